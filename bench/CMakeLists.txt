@@ -1,0 +1,5 @@
+file(GLOB BENCH_KERNEL_SOURCES CONFIGURE_DEPENDS kernels/*.cpp)
+if(BENCH_KERNEL_SOURCES)
+  add_executable(bench_kernels ${BENCH_KERNEL_SOURCES})
+  target_link_libraries(bench_kernels PRIVATE thinshell_kernels benchmark::benchmark_main)
+endif()

@@ -1,0 +1,98 @@
+// The validated settings of a load case, read from the PETSc options database (a load case is a
+// YAML file of PETSc options; the command line overrides it).
+#pragma once
+
+#include "thinshell/mesh/local_mesh.hpp"
+
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace thinshell {
+
+enum class BendingModel { Hinge, None };
+enum class HingeEnergyKind { Shells, Willmore, Cloth };
+enum class MembraneModel { StVK, Linear, None };
+
+struct MeshSettings {
+  std::string file;                 ///< -mesh_file, resolved against the case file's folder
+  double size = 0.0;                ///< -mesh_size (0: as the .geo says)
+  bool view = false;                ///< -mesh_view
+  PartitionMethod partition = PartitionMethod::Metis;  ///< -partition
+};
+
+struct ModelSettings {
+  BendingModel bending = BendingModel::Hinge;
+  HingeEnergyKind hinge_energy = HingeEnergyKind::Shells;
+  MembraneModel membrane = MembraneModel::StVK;
+  bool linear = false;              ///< -model_linear: one linear solve about the rest state
+};
+
+struct Material {
+  double E = 1.0, nu = 0.3, thickness = 0.01;
+};
+
+using Vec3 = std::array<double, 3>;
+
+struct Supports {
+  std::vector<std::string> clamped, pinned;
+  std::vector<std::string> fix[3];       ///< -bc_fix_x, _y, _z
+  std::vector<std::string> symmetry[3];  ///< -bc_symmetry_x, _y, _z
+  std::vector<std::pair<std::string, Vec3>> displace;  ///< -bc_displace G, -bc_displace_G u
+};
+
+struct Loads {
+  double pressure = 0.0;
+  Vec3 traction{0, 0, 0};
+  std::vector<std::pair<std::string, Vec3>> force;     ///< -load_force G, -load_force_G f
+  std::vector<std::pair<std::string, double>> moment;  ///< -load_moment G, -load_moment_G m
+  bool any() const;
+};
+
+struct StepSettings {
+  int steps = 1;          ///< -load_steps
+  int max_cutbacks = 8;   ///< -load_max_cutbacks
+};
+
+struct Probe {
+  std::string name;
+  Vec3 point;
+};
+
+struct OutputSettings {
+  std::string dir;        ///< -output (default results/<case name>)
+  std::vector<Probe> probes;
+};
+
+struct Case {
+  std::string file;       ///< the case YAML ("" when none)
+  std::string name;       ///< case file name without .yaml
+  MeshSettings mesh;
+  ModelSettings model;
+  Material material;
+  Supports bc;
+  Loads load;
+  StepSettings steps;
+  OutputSettings output;
+};
+
+/// Insert the case file (YAML) into the options database, below the command line: options on the
+/// command line (argc, argv without the case file) override the file's. Collective.
+PetscErrorCode insert_case_file(MPI_Comm comm, const std::string &case_file, int argc, char **argv);
+
+/// Read and validate every thinshell option (printing them all under -help). Collective.
+/// `argc, argv` are the command line, used to tell paths given there (resolved against the
+/// working directory) from paths in the case file (resolved against the case file's folder).
+PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, char **argv,
+                         Case &c);
+
+/// Error on any option left unused whose name starts with one of thinshell's prefixes (a typo);
+/// when `all` is set, on any unused option at all. Collective.
+PetscErrorCode check_unused_options(MPI_Comm comm, bool all);
+
+const char *to_string(BendingModel m);
+const char *to_string(HingeEnergyKind m);
+const char *to_string(MembraneModel m);
+
+} // namespace thinshell

@@ -1,0 +1,81 @@
+// The part of the mesh one MPI rank holds: its triangles, hinges and boundary edges, its owned
+// vertices (contiguous global numbers, as PETSc ownership ranges) and the ghost vertices its
+// stencils need.
+#pragma once
+
+#include "thinshell/mesh/surface_mesh.hpp"
+
+#include "thinshell/petsc_compat.hpp"
+
+#include <petscviewer.h>
+
+namespace thinshell {
+
+enum class PartitionMethod { Metis, Simple };
+
+/// A physical group as one rank sees it.
+struct LocalGroup {
+  std::string name;
+  int dim = 0;
+  std::vector<int> vertices;              ///< local vertex ids (owned and ghost) in the group
+  std::vector<std::array<int, 2>> edges;  ///< curves: edges this rank owns (local vertex ids)
+  std::vector<int> triangles;             ///< surfaces: local triangle ids
+  PetscInt global_vertices = 0;           ///< vertex count of the whole group
+};
+
+/// Boundary edge a -> b (counter-clockwise in its triangle t), opposite vertex c; local ids.
+struct LocalBoundaryEdge {
+  int a, b, c, t;
+};
+
+struct LocalMesh {
+  MPI_Comm comm = MPI_COMM_NULL;
+  std::string source;
+  int rank = 0, size = 1;
+
+  // Global counts.
+  PetscInt global_vertices = 0, global_triangles = 0, global_hinges = 0, global_boundary = 0;
+  PetscInt global_edges = 0, edge_cut = 0;
+  int components = 0, reoriented = 0;
+
+  // Local vertices: owned first (global numbers owned_begin .. owned_begin + num_owned - 1, in
+  // increasing order), then ghosts.
+  PetscInt owned_begin = 0;
+  int num_owned = 0;
+  std::vector<PetscInt> global;             ///< global number of each local vertex
+  std::vector<std::array<double, 3>> x;     ///< rest coordinates
+  std::vector<std::size_t> node_tag;        ///< gmsh node tag
+
+  std::vector<std::array<int, 3>> tri;      ///< triangles this rank owns (local vertex ids)
+  std::vector<std::size_t> tri_tag;         ///< their gmsh element tags
+  std::vector<std::array<int, 4>> hinge;    ///< hinges this rank owns: x0, x1, x2, x3
+  std::vector<LocalBoundaryEdge> boundary;  ///< boundary edges this rank owns
+  std::map<std::string, LocalGroup> groups;
+
+  std::vector<int> owned_per_rank, ghosts_per_rank, triangles_per_rank; ///< on every rank
+
+  int num_local() const { return static_cast<int>(global.size()); }
+  int num_ghost() const { return num_local() - num_owned; }
+  /// The group called name, or a PETSc user error that names it (with `what`, e.g. the option)
+  /// and lists the groups the mesh has.
+  PetscErrorCode find_group(const std::string &name, const char *what, const LocalGroup **g) const;
+  std::string group_names() const;
+};
+
+/// Owner rank of every triangle: METIS k-way on the triangle dual graph, or contiguous blocks.
+std::vector<int> partition_triangles(const SurfaceMesh &mesh, const Topology &topo, int nparts,
+                                     PartitionMethod method);
+
+/// Read (on rank 0), check, partition and distribute a mesh. Collective. A mesh error on rank 0
+/// becomes a PETSc user error on every rank, with the same message.
+PetscErrorCode load_local_mesh(MPI_Comm comm, const std::string &path, const MeshReadOptions &opts,
+                               PartitionMethod method, LocalMesh &local);
+
+/// Distribute a mesh held by rank 0 (mesh and topo are ignored on other ranks). Collective.
+PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Topology &topo,
+                               PartitionMethod method, LocalMesh &local);
+
+/// Print the statistics of -mesh_view (on rank 0). Collective.
+PetscErrorCode view_mesh(const LocalMesh &local, PetscViewer viewer);
+
+} // namespace thinshell

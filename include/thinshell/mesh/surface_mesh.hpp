@@ -1,0 +1,103 @@
+// The serial surface mesh read from gmsh on rank 0, its topology and its checks.
+// No PETSc and no MPI here: errors are thrown as MeshError, whose text names the file and the
+// gmsh element or node tags at fault.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace thinshell {
+
+/// A user-facing input error of the mesh layer (bad file, bad mesh).
+class MeshError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A named gmsh physical group, restricted to the vertices that triangles use.
+struct MeshGroup {
+  std::string name;
+  int dim = 0;                             ///< 0 point, 1 curve, 2 surface
+  std::vector<int> vertices;               ///< sorted vertex indices
+  std::vector<std::array<int, 2>> edges;   ///< curves only: mesh edges (vertex pairs)
+  std::vector<int> triangles;              ///< surfaces only: triangle indices
+};
+
+/// Vertices, triangles and named groups, with vertices compacted to those triangles use.
+struct SurfaceMesh {
+  std::string source;                          ///< file the mesh came from
+  std::vector<std::array<double, 3>> x;        ///< rest coordinates
+  std::vector<std::size_t> node_tag;           ///< gmsh node tag of each vertex
+  std::vector<std::array<int, 3>> tri;         ///< vertex indices, consistently oriented
+  std::vector<std::size_t> tri_tag;            ///< gmsh element tag of each triangle
+  std::map<std::string, MeshGroup> groups;     ///< by physical name
+  int reoriented = 0;                          ///< triangles flipped by orient()
+
+  int num_vertices() const { return static_cast<int>(x.size()); }
+  int num_triangles() const { return static_cast<int>(tri.size()); }
+  /// "a, b, c" list of the group names, for error messages.
+  std::string group_names() const;
+};
+
+/// Hinge stencil of HINGE_MATH.md: T = (x0, x1, x2) and T~ = (x3, x2, x1), hinge edge x1-x2.
+struct Hinge {
+  std::array<int, 4> v;  ///< x0, x1, x2, x3 (vertex indices)
+  std::array<int, 2> t;  ///< T, T~ (triangle indices)
+  int edge;              ///< edge index
+};
+
+/// Boundary edge a -> b in the counter-clockwise order of its one triangle, opposite vertex c.
+struct BoundaryEdge {
+  int a, b, c;
+  int t;
+  int edge;
+};
+
+/// Edges and adjacency of a consistently oriented triangle mesh.
+struct Topology {
+  std::vector<std::array<int, 2>> edges;       ///< vertex pairs, first < second
+  std::vector<std::array<int, 2>> edge_tris;   ///< the one or two triangles of an edge (-1: none)
+  std::vector<std::array<int, 3>> tri_edges;   ///< edge i of a triangle is opposite its vertex i
+  std::vector<Hinge> hinges;                   ///< interior edges
+  std::vector<BoundaryEdge> boundary;          ///< boundary edges
+  int num_components = 0;                      ///< connected components (through edges)
+
+  int num_edges() const { return static_cast<int>(edges.size()); }
+  /// Index of edge (a, b), or -1.
+  int find_edge(int a, int b, const std::vector<std::vector<int>> *vertex_edges = nullptr) const;
+};
+
+/// Options for reading a mesh.
+struct MeshReadOptions {
+  double mesh_size = 0.0;  ///< target element size for .geo files (0: as in the .geo)
+};
+
+/// Read a .msh (formats 2 and 4, ASCII or binary) or a .geo (meshed in-process) through the gmsh
+/// API; check it and orient it consistently. Throws MeshError.
+SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts = {});
+
+/// Build edges and adjacency; throws MeshError on an edge shared by more than two triangles.
+Topology build_topology(const SurfaceMesh &mesh);
+
+/// Orient every connected component consistently (flipping triangles against the first one of
+/// their component), then rebuild hinges. Throws MeshError when a component is not orientable.
+void orient(SurfaceMesh &mesh, Topology &topo);
+
+/// Throw MeshError for zero-area triangles (naming their gmsh tags).
+void check_triangle_areas(const SurfaceMesh &mesh);
+
+/// Hinges and boundary edges from edges and adjacency of an oriented mesh.
+void build_hinges(const SurfaceMesh &mesh, Topology &topo);
+
+} // namespace thinshell
+
+namespace thinshell {
+/// read_mesh, then the checks: triangle areas, manifold edges, orientation; hinges built.
+void load_surface(const std::string &path, const MeshReadOptions &opts, SurfaceMesh &mesh,
+                  Topology &topo);
+} // namespace thinshell

@@ -1,0 +1,3 @@
+#include "thinshell/app/app.hpp"
+
+int main(int argc, char **argv) { return thinshell::run(argc, argv); }

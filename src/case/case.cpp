@@ -1,0 +1,385 @@
+#include "thinshell/case/case.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+
+namespace thinshell {
+
+namespace {
+
+std::string trim(const std::string &s) {
+  const auto b = s.find_first_not_of(" \t\n\r");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\n\r");
+  return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> split_list(const std::string &s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!trim(item).empty()) out.push_back(trim(item));
+  return out;
+}
+
+bool parse_double(const std::string &s, double &v) {
+  const std::string t = trim(s);
+  if (t.empty()) return false;
+  errno = 0;
+  char *end = nullptr;
+  v = std::strtod(t.c_str(), &end);
+  return end && *end == '\0' && errno != ERANGE && std::isfinite(v);
+}
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// The option readers publish to -help through PetscOptionsString and parse the value themselves,
+// so that a malformed value names its option.
+PetscErrorCode opt_string(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
+                          const std::string &def, std::string &value, PetscBool *set) {
+  char buf[PETSC_MAX_PATH_LEN];
+  PetscFunctionBeginUser;
+  PetscCall(PetscStrncpy(buf, def.c_str(), sizeof buf));
+  PetscCall(PetscOptionsString(name, help, "thinshell", buf, buf, sizeof buf, set));
+  value = buf;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode opt_real(PetscOptionItems *PetscOptionsObject, MPI_Comm comm, const char *name,
+                        const char *help, double &value) {
+  std::string s;
+  PetscBool set;
+  PetscFunctionBeginUser;
+  PetscCall(opt_string(PetscOptionsObject, name, help, fmt(value), s, &set));
+  if (set) {
+    double v;
+    PetscCheck(parse_double(s, v), comm, PETSC_ERR_USER_INPUT,
+               "option %s: '%s' is not a number (expected a finite real such as 0.25 or 1e6)",
+               name, s.c_str());
+    value = v;
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode opt_int(PetscOptionItems *PetscOptionsObject, MPI_Comm comm, const char *name,
+                       const char *help, int &value, int min_value) {
+  std::string s;
+  PetscBool set;
+  PetscFunctionBeginUser;
+  PetscCall(opt_string(PetscOptionsObject, name, help, std::to_string(value), s, &set));
+  if (set) {
+    char *end = nullptr;
+    errno = 0;
+    const long v = std::strtol(trim(s).c_str(), &end, 10);
+    PetscCheck(!trim(s).empty() && end && *end == '\0' && errno == 0 && v >= min_value &&
+                   v < 1000000000L,
+               comm, PETSC_ERR_USER_INPUT,
+               "option %s: '%s' is not a valid value (expected an integer >= %d)", name,
+               s.c_str(), min_value);
+    value = static_cast<int>(v);
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode opt_vec3(PetscOptionItems *PetscOptionsObject, MPI_Comm comm, const char *name,
+                        const char *help, Vec3 &value, PetscBool *was_set = nullptr) {
+  std::string s;
+  PetscBool set;
+  PetscFunctionBeginUser;
+  PetscCall(opt_string(PetscOptionsObject, name, help,
+                       fmt(value[0]) + "," + fmt(value[1]) + "," + fmt(value[2]), s, &set));
+  if (set) {
+    std::vector<std::string> parts = split_list(s);
+    bool ok = parts.size() == 3;
+    for (int d = 0; ok && d < 3; ++d) ok = parse_double(parts[d], value[d]);
+    PetscCheck(ok, comm, PETSC_ERR_USER_INPUT,
+               "option %s: '%s' is not a vector (expected three comma-separated numbers x,y,z)",
+               name, s.c_str());
+  }
+  if (was_set) *was_set = set;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode opt_list(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
+                        std::vector<std::string> &value) {
+  std::string s;
+  PetscBool set;
+  PetscFunctionBeginUser;
+  PetscCall(opt_string(PetscOptionsObject, name, help, "", s, &set));
+  value = split_list(s);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+template <class E>
+PetscErrorCode opt_choice(PetscOptionItems *PetscOptionsObject, MPI_Comm comm, const char *name,
+                          const char *help, const std::vector<std::pair<const char *, E>> &choices,
+                          E &value) {
+  std::string def, known, s;
+  PetscBool set;
+  PetscFunctionBeginUser;
+  for (const auto &c : choices) {
+    if (c.second == value) def = c.first;
+    known += (known.empty() ? "" : ", ") + std::string(c.first);
+  }
+  const std::string text = std::string(help) + " (" + known + ")";
+  PetscCall(opt_string(PetscOptionsObject, name, text.c_str(), def, s, &set));
+  if (set) {
+    bool found = false;
+    for (const auto &c : choices)
+      if (trim(s) == c.first) {
+        value = c.second;
+        found = true;
+      }
+    PetscCheck(found, comm, PETSC_ERR_USER_INPUT, "option %s: unknown value '%s'; known: %s", name,
+               s.c_str(), known.c_str());
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+std::string dirname_of(const std::string &path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
+}
+
+std::string stem_of(const std::string &path) {
+  std::string base = path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
+  for (const char *ext : {".yaml", ".yml"}) {
+    const std::size_t n = std::strlen(ext);
+    if (base.size() > n && base.compare(base.size() - n, n, ext) == 0) return base.substr(0, base.size() - n);
+  }
+  return base;
+}
+
+bool on_command_line(int argc, char **argv, const char *name) {
+  for (int i = 1; i < argc; ++i)
+    if (argv[i] && std::strcmp(argv[i], name) == 0) return true;
+  return false;
+}
+
+std::string resolve(const std::string &path, const std::string &case_file, bool from_command_line) {
+  if (path.empty() || path[0] == '/' || from_command_line || case_file.empty()) return path;
+  return dirname_of(case_file) + "/" + path;
+}
+
+const char *const kPrefixes[] = {"mesh_", "model_", "material_", "bc_", "load_", "probe",
+                                 "output", "partition", "restart"};
+
+} // namespace
+
+bool Loads::any() const {
+  return pressure != 0 || traction[0] != 0 || traction[1] != 0 || traction[2] != 0 ||
+         !force.empty() || !moment.empty();
+}
+
+const char *to_string(BendingModel m) { return m == BendingModel::Hinge ? "hinge" : "none"; }
+const char *to_string(HingeEnergyKind m) {
+  return m == HingeEnergyKind::Shells ? "shells" : m == HingeEnergyKind::Willmore ? "willmore" : "cloth";
+}
+const char *to_string(MembraneModel m) {
+  return m == MembraneModel::StVK ? "stvk" : m == MembraneModel::Linear ? "linear" : "none";
+}
+
+PetscErrorCode insert_case_file(MPI_Comm comm, const std::string &case_file, int argc, char **argv) {
+  PetscFunctionBeginUser;
+  if (case_file.empty()) PetscFunctionReturn(PETSC_SUCCESS);
+  {
+    FILE *f = std::fopen(case_file.c_str(), "r");
+    PetscCheck(f, comm, PETSC_ERR_USER_INPUT,
+               "case file '%s' does not exist or cannot be read (usage: thinshell CASE.yaml "
+               "[options])", case_file.c_str());
+    std::fclose(f);
+  }
+  PetscCall(PetscOptionsInsertFileYAML(comm, nullptr, case_file.c_str(), PETSC_TRUE));
+  // The command line wins over the file: insert it again on top.
+  if (argc > 1) PetscCall(PetscOptionsInsertArgs(nullptr, argc - 1, argv + 1));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, char **argv,
+                         Case &c) {
+  PetscFunctionBeginUser;
+  c = Case();
+  c.file = case_file;
+  c.name = case_file.empty() ? "thinshell" : stem_of(case_file);
+  std::vector<std::string> displace, force, moment, probes;
+
+  PetscBool view = PETSC_FALSE, linear = PETSC_FALSE, out_set = PETSC_FALSE;
+  PetscOptionsBegin(comm, nullptr, "thinshell: mesh", "thinshell");
+  PetscCall(opt_string(PetscOptionsObject, "-mesh_file",
+                       "gmsh mesh: .msh (formats 2, 4) or .geo (meshed here); relative to the "
+                       "case file's folder", "", c.mesh.file, nullptr));
+  PetscCall(opt_real(PetscOptionsObject, comm, "-mesh_size",
+                     "target element size for a .geo (0: the sizes the .geo sets)", c.mesh.size));
+  PetscCall(PetscOptionsBool("-mesh_view", "print mesh statistics and exit", "thinshell", view,
+                             &view, nullptr));
+  c.mesh.view = view;
+  PetscCall(opt_choice<PartitionMethod>(PetscOptionsObject, comm, "-partition",
+                                        "triangle partition",
+                                        {{"metis", PartitionMethod::Metis},
+                                         {"simple", PartitionMethod::Simple}},
+                                        c.mesh.partition));
+  PetscOptionsEnd();
+
+  PetscOptionsBegin(comm, nullptr, "thinshell: model and material", "thinshell");
+  PetscCall(opt_choice<BendingModel>(PetscOptionsObject, comm, "-model_bending", "bending model",
+                                     {{"hinge", BendingModel::Hinge}, {"none", BendingModel::None}},
+                                     c.model.bending));
+  PetscCall(opt_choice<HingeEnergyKind>(PetscOptionsObject, comm, "-model_hinge_energy",
+                                        "energy per hinge of the hinge model",
+                                        {{"shells", HingeEnergyKind::Shells},
+                                         {"willmore", HingeEnergyKind::Willmore},
+                                         {"cloth", HingeEnergyKind::Cloth}},
+                                        c.model.hinge_energy));
+  PetscCall(opt_choice<MembraneModel>(PetscOptionsObject, comm, "-model_membrane",
+                                      "membrane model",
+                                      {{"stvk", MembraneModel::StVK},
+                                       {"linear", MembraneModel::Linear},
+                                       {"none", MembraneModel::None}},
+                                      c.model.membrane));
+  PetscCall(PetscOptionsBool("-model_linear",
+                             "one linear solve about the rest state (small deflection)",
+                             "thinshell", linear, &linear, nullptr));
+  c.model.linear = linear;
+  PetscCall(opt_real(PetscOptionsObject, comm, "-material_E", "Young's modulus (> 0)", c.material.E));
+  PetscCall(opt_real(PetscOptionsObject, comm, "-material_nu", "Poisson ratio, in (-1, 0.5)",
+                     c.material.nu));
+  PetscCall(opt_real(PetscOptionsObject, comm, "-material_thickness", "shell thickness (> 0)",
+                     c.material.thickness));
+  PetscOptionsEnd();
+
+  PetscOptionsBegin(comm, nullptr, "thinshell: supports (comma-separated physical groups)",
+                    "thinshell");
+  PetscCall(opt_list(PetscOptionsObject, "-bc_clamped", "displacement and rotation fixed",
+                     c.bc.clamped));
+  PetscCall(opt_list(PetscOptionsObject, "-bc_pinned",
+                     "displacement fixed, rotation free (simply supported)", c.bc.pinned));
+  const char *axis[3] = {"x", "y", "z"};
+  for (int d = 0; d < 3; ++d) {
+    const std::string fixname = std::string("-bc_fix_") + axis[d];
+    const std::string symname = std::string("-bc_symmetry_") + axis[d];
+    const std::string fixhelp = std::string("displacement u_") + axis[d] + " fixed";
+    const std::string symhelp = std::string("mirror plane normal to ") + axis[d] +
+                                " through the group: u_" + axis[d] + " = 0, zero slope across";
+    PetscCall(opt_list(PetscOptionsObject, fixname.c_str(), fixhelp.c_str(), c.bc.fix[d]));
+    PetscCall(opt_list(PetscOptionsObject, symname.c_str(), symhelp.c_str(), c.bc.symmetry[d]));
+  }
+  PetscCall(opt_list(PetscOptionsObject, "-bc_displace",
+                     "prescribed displacement on groups G (each with -bc_displace_G ux,uy,uz), "
+                     "ramped with the load steps", displace));
+  c.bc.displace.clear();
+  for (const auto &g : displace) {
+    Vec3 u{0, 0, 0};
+    PetscBool set;
+    const std::string name = "-bc_displace_" + g;
+    PetscCall(opt_vec3(PetscOptionsObject, comm, name.c_str(), "displacement of the group", u, &set));
+    PetscCheck(set, comm, PETSC_ERR_USER_INPUT,
+               "option -bc_displace names group '%s' but %s ux,uy,uz is missing", g.c_str(),
+               name.c_str());
+    c.bc.displace.emplace_back(g, u);
+  }
+  PetscOptionsEnd();
+
+  PetscOptionsBegin(comm, nullptr, "thinshell: loads (scaled by the load factor of each step)",
+                    "thinshell");
+  PetscCall(opt_real(PetscOptionsObject, comm, "-load_pressure",
+                     "pressure along the deformed normal", c.load.pressure));
+  PetscCall(opt_vec3(PetscOptionsObject, comm, "-load_traction",
+                     "dead load per unit rest area gx,gy,gz", c.load.traction));
+  PetscCall(opt_list(PetscOptionsObject, "-load_force",
+                     "groups G carrying a total dead force (each with -load_force_G fx,fy,fz)",
+                     force));
+  c.load.force.clear();
+  for (const auto &g : force) {
+    Vec3 f{0, 0, 0};
+    PetscBool set;
+    const std::string name = "-load_force_" + g;
+    PetscCall(opt_vec3(PetscOptionsObject, comm, name.c_str(), "total force on the group", f, &set));
+    PetscCheck(set, comm, PETSC_ERR_USER_INPUT,
+               "option -load_force names group '%s' but %s fx,fy,fz is missing", g.c_str(),
+               name.c_str());
+    c.load.force.emplace_back(g, f);
+  }
+  PetscCall(opt_list(PetscOptionsObject, "-load_moment",
+                     "boundary curves G carrying a total bending moment about their tangent "
+                     "(each with -load_moment_G m)", moment));
+  c.load.moment.clear();
+  for (const auto &g : moment) {
+    double m = 0;
+    const std::string name = "-load_moment_" + g;
+    PetscBool set;
+    PetscCall(PetscOptionsHasName(nullptr, nullptr, name.c_str(), &set));
+    PetscCheck(set, comm, PETSC_ERR_USER_INPUT,
+               "option -load_moment names group '%s' but %s m is missing", g.c_str(), name.c_str());
+    PetscCall(opt_real(PetscOptionsObject, comm, name.c_str(), "total moment on the curve", m));
+    c.load.moment.emplace_back(g, m);
+  }
+  PetscCall(opt_int(PetscOptionsObject, comm, "-load_steps", "number of load steps", c.steps.steps,
+                    1));
+  PetscCall(opt_int(PetscOptionsObject, comm, "-load_max_cutbacks",
+                    "halvings of a failed load step before giving up", c.steps.max_cutbacks, 0));
+  PetscOptionsEnd();
+
+  PetscOptionsBegin(comm, nullptr, "thinshell: output", "thinshell");
+  const std::string default_dir = "results/" + c.name;
+  PetscCall(opt_string(PetscOptionsObject, "-output",
+                       "output folder (solution.h5, solution.xdmf, summary.json)", default_dir,
+                       c.output.dir, &out_set));
+  PetscCall(opt_list(PetscOptionsObject, "-probe",
+                     "probe names N (each with -probe_N x,y,z: a rest point)", probes));
+  c.output.probes.clear();
+  for (const auto &p : probes) {
+    Probe probe{p, {0, 0, 0}};
+    PetscBool set;
+    const std::string name = "-probe_" + p;
+    PetscCall(opt_vec3(PetscOptionsObject, comm, name.c_str(), "rest point of the probe",
+                       probe.point, &set));
+    PetscCheck(set, comm, PETSC_ERR_USER_INPUT,
+               "option -probe names '%s' but %s x,y,z is missing", p.c_str(), name.c_str());
+    c.output.probes.push_back(probe);
+  }
+  PetscOptionsEnd();
+
+  // Validation with ranges.
+  PetscCheck(c.material.E > 0, comm, PETSC_ERR_USER_INPUT,
+             "option -material_E: Young's modulus must be positive, got %g", c.material.E);
+  PetscCheck(c.material.thickness > 0, comm, PETSC_ERR_USER_INPUT,
+             "option -material_thickness: the thickness must be positive, got %g",
+             c.material.thickness);
+  PetscCheck(c.material.nu > -1 && c.material.nu < 0.5, comm, PETSC_ERR_USER_INPUT,
+             "option -material_nu: the Poisson ratio must lie in (-1, 0.5), got %g", c.material.nu);
+  PetscCheck(c.mesh.size >= 0, comm, PETSC_ERR_USER_INPUT,
+             "option -mesh_size: the element size must be positive (or 0 for the .geo's own "
+             "sizes), got %g", c.mesh.size);
+
+  c.mesh.file = resolve(c.mesh.file, case_file, on_command_line(argc, argv, "-mesh_file"));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode check_unused_options(MPI_Comm comm, bool all) {
+  PetscInt n;
+  char **names, **values;
+  std::string bad;
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsLeftGet(nullptr, &n, &names, &values));
+  for (PetscInt i = 0; i < n; ++i) {
+    const char *nm = names[i][0] == '-' ? names[i] + 1 : names[i];
+    bool ours = all;
+    for (const char *p : kPrefixes) ours = ours || std::strncmp(nm, p, std::strlen(p)) == 0;
+    if (ours) bad += (bad.empty() ? "-" : ", -") + std::string(nm);
+  }
+  PetscCall(PetscOptionsLeftRestore(nullptr, &n, &names, &values));
+  PetscCheck(bad.empty(), comm, PETSC_ERR_USER_INPUT,
+             "unknown or unused option(s): %s; check the spelling (thinshell -help lists every "
+             "option)", bad.c_str());
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+} // namespace thinshell

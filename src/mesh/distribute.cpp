@@ -1,0 +1,356 @@
+// Rank 0 reads, checks and partitions the mesh, then sends every rank only its part.
+#include "thinshell/mesh/local_mesh.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <numeric>
+#include <type_traits>
+
+namespace thinshell {
+
+namespace {
+
+// A flat byte buffer of vectors of trivially copyable values.
+class Packer {
+public:
+  template <class T> void put(const std::vector<T> &v) {
+    static_assert(std::is_trivially_copyable<T>::value, "POD only");
+    const std::uint64_t n = v.size();
+    raw(&n, sizeof n);
+    raw(v.data(), n * sizeof(T));
+  }
+  void put(const std::string &s) { put(std::vector<char>(s.begin(), s.end())); }
+  template <class T> void get(std::vector<T> &v) {
+    std::uint64_t n;
+    std::memcpy(&n, &buf[pos], sizeof n);
+    pos += sizeof n;
+    v.resize(n);
+    if (n) std::memcpy(static_cast<void *>(v.data()), &buf[pos], n * sizeof(T));
+    pos += n * sizeof(T);
+  }
+  void get(std::string &s) {
+    std::vector<char> c;
+    get(c);
+    s.assign(c.begin(), c.end());
+  }
+  std::vector<char> buf;
+  std::size_t pos = 0;
+
+private:
+  void raw(const void *p, std::size_t n) {
+    const char *c = static_cast<const char *>(p);
+    buf.insert(buf.end(), c, c + n);
+  }
+};
+
+constexpr int kTagSize = 7001, kTagData = 7002;
+
+PetscErrorCode send_buffer(MPI_Comm comm, int dest, const std::vector<char> &buf) {
+  PetscFunctionBeginUser;
+  const std::uint64_t n = buf.size();
+  PetscCallMPI(MPI_Send(&n, 1, MPI_UINT64_T, dest, kTagSize, comm));
+  // Large-count safe: send in chunks below 2^31 bytes.
+  const std::uint64_t chunk = 1u << 30;
+  for (std::uint64_t off = 0; off < n; off += chunk) {
+    const int len = static_cast<int>(std::min<std::uint64_t>(chunk, n - off));
+    PetscCallMPI(MPI_Send(buf.data() + off, len, MPI_CHAR, dest, kTagData, comm));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode recv_buffer(MPI_Comm comm, std::vector<char> &buf) {
+  PetscFunctionBeginUser;
+  std::uint64_t n = 0;
+  PetscCallMPI(MPI_Recv(&n, 1, MPI_UINT64_T, 0, kTagSize, comm, MPI_STATUS_IGNORE));
+  buf.resize(n);
+  const std::uint64_t chunk = 1u << 30;
+  for (std::uint64_t off = 0; off < n; off += chunk) {
+    const int len = static_cast<int>(std::min<std::uint64_t>(chunk, n - off));
+    PetscCallMPI(MPI_Recv(buf.data() + off, len, MPI_CHAR, 0, kTagData, comm, MPI_STATUS_IGNORE));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+struct GlobalInfo {
+  PetscInt counts[6]; // vertices, triangles, hinges, boundary, edges, edge_cut
+  int components, reoriented;
+};
+
+// Build the package of rank r. vertex_owner and global_number are over all vertices.
+void pack_rank(const SurfaceMesh &mesh, const Topology &topo, const std::vector<int> &part,
+               const std::vector<int> &vertex_owner, const std::vector<PetscInt> &global_number,
+               const std::vector<PetscInt> &rank_begin, int r, Packer &pk) {
+  const int nv = mesh.num_vertices();
+  std::vector<int> tris, hinges, bnd;
+  for (int t = 0; t < mesh.num_triangles(); ++t)
+    if (part[t] == r) tris.push_back(t);
+  for (int h = 0; h < static_cast<int>(topo.hinges.size()); ++h)
+    if (part[topo.hinges[h].t[0]] == r) hinges.push_back(h);
+  for (int b = 0; b < static_cast<int>(topo.boundary.size()); ++b)
+    if (part[topo.boundary[b].t] == r) bnd.push_back(b);
+
+  // Local vertices: owned in global order, then ghosts in global order.
+  std::vector<int> needed;
+  for (int t : tris) needed.insert(needed.end(), mesh.tri[t].begin(), mesh.tri[t].end());
+  for (int h : hinges) needed.insert(needed.end(), topo.hinges[h].v.begin(), topo.hinges[h].v.end());
+  std::sort(needed.begin(), needed.end());
+  needed.erase(std::unique(needed.begin(), needed.end()), needed.end());
+  std::vector<int> owned, ghosts;
+  for (int v : needed) (vertex_owner[v] == r ? owned : ghosts).push_back(v);
+  auto by_global = [&](int a, int b) { return global_number[a] < global_number[b]; };
+  std::sort(owned.begin(), owned.end(), by_global);
+  std::sort(ghosts.begin(), ghosts.end(), by_global);
+  std::vector<int> local_vertices(owned);
+  local_vertices.insert(local_vertices.end(), ghosts.begin(), ghosts.end());
+  std::vector<int> local_of(0);
+  // Sparse map: vertex -> local id (binary search over needed).
+  std::vector<int> needed_local(needed.size());
+  for (std::size_t i = 0; i < local_vertices.size(); ++i) {
+    const auto it = std::lower_bound(needed.begin(), needed.end(), local_vertices[i]);
+    needed_local[it - needed.begin()] = static_cast<int>(i);
+  }
+  auto lid = [&](int v) {
+    const auto it = std::lower_bound(needed.begin(), needed.end(), v);
+    return (it != needed.end() && *it == v) ? needed_local[it - needed.begin()] : -1;
+  };
+  (void)nv;
+
+  std::vector<PetscInt> gnum;
+  std::vector<std::array<double, 3>> x;
+  std::vector<std::size_t> tags;
+  for (int v : local_vertices) {
+    gnum.push_back(global_number[v]);
+    x.push_back(mesh.x[v]);
+    tags.push_back(mesh.node_tag[v]);
+  }
+  std::vector<std::array<int, 3>> ltri;
+  std::vector<std::size_t> ltag;
+  std::vector<int> tri_local_of_global; // for groups: sorted tris -> local index by position
+  for (int t : tris) {
+    ltri.push_back({lid(mesh.tri[t][0]), lid(mesh.tri[t][1]), lid(mesh.tri[t][2])});
+    ltag.push_back(mesh.tri_tag[t]);
+  }
+  std::vector<std::array<int, 4>> lh;
+  for (int h : hinges) {
+    const auto &v = topo.hinges[h].v;
+    lh.push_back({lid(v[0]), lid(v[1]), lid(v[2]), lid(v[3])});
+  }
+  std::vector<LocalBoundaryEdge> lb;
+  for (int b : bnd) {
+    const auto &e = topo.boundary[b];
+    const int lt = static_cast<int>(std::lower_bound(tris.begin(), tris.end(), e.t) - tris.begin());
+    lb.push_back({lid(e.a), lid(e.b), lid(e.c), lt});
+  }
+  pk.put(std::vector<PetscInt>{rank_begin[r], static_cast<PetscInt>(owned.size())});
+  pk.put(gnum);
+  pk.put(x);
+  pk.put(tags);
+  pk.put(ltri);
+  pk.put(ltag);
+  pk.put(lh);
+  pk.put(lb);
+
+  // Groups.
+  pk.put(std::vector<std::uint64_t>{mesh.groups.size()});
+  for (const auto &kv : mesh.groups) {
+    const MeshGroup &g = kv.second;
+    std::vector<int> gv, gt;
+    std::vector<std::array<int, 2>> ge;
+    for (int v : g.vertices) {
+      const int l = lid(v);
+      if (l >= 0) gv.push_back(l);
+    }
+    for (const auto &e : g.edges) {
+      // An edge belongs to the rank of its first triangle.
+      const int eid = topo.find_edge(e[0], e[1]);
+      if (eid >= 0 && part[topo.edge_tris[eid][0]] == r) ge.push_back({lid(e[0]), lid(e[1])});
+    }
+    for (int t : g.triangles) {
+      if (part[t] != r) continue;
+      gt.push_back(static_cast<int>(std::lower_bound(tris.begin(), tris.end(), t) - tris.begin()));
+    }
+    pk.put(g.name);
+    pk.put(std::vector<PetscInt>{g.dim, static_cast<PetscInt>(g.vertices.size())});
+    pk.put(gv);
+    pk.put(ge);
+    pk.put(gt);
+  }
+}
+
+void unpack_rank(Packer &pk, LocalMesh &local) {
+  std::vector<PetscInt> head;
+  pk.get(head);
+  local.owned_begin = head[0];
+  local.num_owned = static_cast<int>(head[1]);
+  pk.get(local.global);
+  pk.get(local.x);
+  pk.get(local.node_tag);
+  pk.get(local.tri);
+  pk.get(local.tri_tag);
+  pk.get(local.hinge);
+  pk.get(local.boundary);
+  std::vector<std::uint64_t> ng;
+  pk.get(ng);
+  local.groups.clear();
+  for (std::uint64_t i = 0; i < ng[0]; ++i) {
+    LocalGroup g;
+    std::vector<PetscInt> dims;
+    pk.get(g.name);
+    pk.get(dims);
+    g.dim = static_cast<int>(dims[0]);
+    g.global_vertices = dims[1];
+    pk.get(g.vertices);
+    pk.get(g.edges);
+    pk.get(g.triangles);
+    local.groups[g.name] = std::move(g);
+  }
+}
+
+} // namespace
+
+std::string LocalMesh::group_names() const {
+  if (groups.empty()) return "(none: the mesh has no physical groups)";
+  std::string s;
+  for (const auto &g : groups) s += (s.empty() ? "" : ", ") + g.first;
+  return s;
+}
+
+PetscErrorCode LocalMesh::find_group(const std::string &name, const char *what,
+                                     const LocalGroup **g) const {
+  PetscFunctionBeginUser;
+  auto it = groups.find(name);
+  PetscCheck(it != groups.end(), comm, PETSC_ERR_USER_INPUT,
+             "%s: the mesh '%s' has no physical group '%s'; its groups are: %s", what,
+             source.c_str(), name.c_str(), group_names().c_str());
+  *g = &it->second;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Topology &topo,
+                               PartitionMethod method, LocalMesh &local) {
+  PetscFunctionBeginUser;
+  PetscMPIInt rank, size;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  local = LocalMesh();
+  local.comm = comm;
+  local.rank = rank;
+  local.size = size;
+  GlobalInfo info{};
+  std::vector<char> mine;
+  std::string source;
+  if (rank == 0) {
+    source = mesh.source;
+    const std::vector<int> part = partition_triangles(mesh, topo, size, method);
+    const int nv = mesh.num_vertices();
+    // A vertex belongs to the rank of its first triangle.
+    std::vector<int> vertex_owner(nv, -1);
+    for (int t = 0; t < mesh.num_triangles(); ++t)
+      for (int v : mesh.tri[t])
+        if (vertex_owner[v] < 0) vertex_owner[v] = part[t];
+    std::vector<PetscInt> rank_begin(size + 1, 0);
+    for (int v = 0; v < nv; ++v) ++rank_begin[vertex_owner[v] + 1];
+    for (int r = 0; r < size; ++r) rank_begin[r + 1] += rank_begin[r];
+    std::vector<PetscInt> next(rank_begin.begin(), rank_begin.end() - 1), global_number(nv);
+    for (int v = 0; v < nv; ++v) global_number[v] = next[vertex_owner[v]]++;
+    PetscInt cut = 0;
+    for (const auto &h : topo.hinges) cut += part[h.t[0]] != part[h.t[1]];
+    info.counts[0] = nv;
+    info.counts[1] = mesh.num_triangles();
+    info.counts[2] = static_cast<PetscInt>(topo.hinges.size());
+    info.counts[3] = static_cast<PetscInt>(topo.boundary.size());
+    info.counts[4] = topo.num_edges();
+    info.counts[5] = cut;
+    info.components = topo.num_components;
+    info.reoriented = mesh.reoriented;
+    for (int r = size - 1; r >= 0; --r) {
+      Packer pk;
+      pack_rank(mesh, topo, part, vertex_owner, global_number, rank_begin, r, pk);
+      if (r == 0) mine.swap(pk.buf);
+      else PetscCall(send_buffer(comm, r, pk.buf));
+    }
+  } else {
+    PetscCall(recv_buffer(comm, mine));
+  }
+  PetscCallMPI(MPI_Bcast(&info, sizeof info, MPI_BYTE, 0, comm));
+  {
+    std::uint64_t n = source.size();
+    PetscCallMPI(MPI_Bcast(&n, 1, MPI_UINT64_T, 0, comm));
+    source.resize(n);
+    PetscCallMPI(MPI_Bcast(source.data(), static_cast<int>(n), MPI_CHAR, 0, comm));
+  }
+  Packer pk;
+  pk.buf.swap(mine);
+  unpack_rank(pk, local);
+  local.source = source;
+  local.global_vertices = info.counts[0];
+  local.global_triangles = info.counts[1];
+  local.global_hinges = info.counts[2];
+  local.global_boundary = info.counts[3];
+  local.global_edges = info.counts[4];
+  local.edge_cut = info.counts[5];
+  local.components = info.components;
+  local.reoriented = info.reoriented;
+  const int mine3[3] = {local.num_owned, local.num_ghost(), static_cast<int>(local.tri.size())};
+  std::vector<int> all(3 * size);
+  PetscCallMPI(MPI_Allgather(mine3, 3, MPI_INT, all.data(), 3, MPI_INT, comm));
+  for (int r = 0; r < size; ++r) {
+    local.owned_per_rank.push_back(all[3 * r]);
+    local.ghosts_per_rank.push_back(all[3 * r + 1]);
+    local.triangles_per_rank.push_back(all[3 * r + 2]);
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode load_local_mesh(MPI_Comm comm, const std::string &path, const MeshReadOptions &opts,
+                               PartitionMethod method, LocalMesh &local) {
+  PetscFunctionBeginUser;
+  PetscMPIInt rank;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  SurfaceMesh mesh;
+  Topology topo;
+  std::string error;
+  if (rank == 0) {
+    try {
+      load_surface(path, opts, mesh, topo);
+    } catch (const std::exception &e) {
+      error = e.what();
+    }
+  }
+  std::uint64_t n = error.size();
+  PetscCallMPI(MPI_Bcast(&n, 1, MPI_UINT64_T, 0, comm));
+  error.resize(n);
+  PetscCallMPI(MPI_Bcast(error.data(), static_cast<int>(n), MPI_CHAR, 0, comm));
+  PetscCheck(error.empty(), comm, PETSC_ERR_USER_INPUT, "%s", error.c_str());
+  PetscCall(distribute_mesh(comm, mesh, topo, method, local));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode view_mesh(const LocalMesh &m, PetscViewer viewer) {
+  PetscFunctionBeginUser;
+  PetscCall(PetscViewerASCIIPrintf(viewer, "Mesh %s\n", m.source.c_str()));
+  PetscCall(PetscViewerASCIIPrintf(
+      viewer,
+      "  vertices %" PetscInt_FMT ", triangles %" PetscInt_FMT ", edges %" PetscInt_FMT
+      ", hinges %" PetscInt_FMT ", boundary edges %" PetscInt_FMT "\n",
+      m.global_vertices, m.global_triangles, m.global_edges, m.global_hinges, m.global_boundary));
+  PetscCall(PetscViewerASCIIPrintf(
+      viewer, "  Euler characteristic %" PetscInt_FMT ", components %d, triangles reoriented %d\n",
+      m.global_vertices - m.global_edges + m.global_triangles, m.components, m.reoriented));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "  groups:%s\n", m.groups.empty() ? " none" : ""));
+  for (const auto &kv : m.groups) {
+    const char *dim = kv.second.dim == 0 ? "points" : kv.second.dim == 1 ? "curve" : "surface";
+    PetscCall(PetscViewerASCIIPrintf(viewer, "    %-20s %-8s %" PetscInt_FMT " vertices\n",
+                                     kv.first.c_str(), dim, kv.second.global_vertices));
+  }
+  PetscCall(PetscViewerASCIIPrintf(viewer, "  partition over %d rank(s), edge cut %" PetscInt_FMT
+                                           "\n", m.size, m.edge_cut));
+  for (int r = 0; r < m.size; ++r)
+    PetscCall(PetscViewerASCIIPrintf(viewer,
+                                     "    rank %d: %d triangles, %d owned vertices, %d ghosts\n", r,
+                                     m.triangles_per_rank[r], m.owned_per_rank[r],
+                                     m.ghosts_per_rank[r]));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+} // namespace thinshell

@@ -1,0 +1,259 @@
+// Mesh input through the gmsh C++ API: .msh (2 and 4, ASCII and binary) and .geo meshed here.
+#include "thinshell/mesh/surface_mesh.hpp"
+
+#include <gmsh.h>
+
+#include <algorithm>
+#include <fstream>
+#include <mutex>
+#include <numeric>
+#include <sstream>
+#include <unordered_map>
+
+namespace thinshell {
+
+namespace {
+
+std::string extension(const std::string &path) {
+  const auto dot = path.find_last_of('.');
+  const auto slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string ext = path.substr(dot);
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  return ext;
+}
+
+// One gmsh session for the scope of a read; gmsh keeps global state.
+class GmshSession {
+public:
+  GmshSession() {
+    gmsh::initialize(0, nullptr, false);
+    gmsh::option::setNumber("General.Terminal", 0);
+    gmsh::option::setNumber("General.Verbosity", 1);
+    gmsh::logger::start();
+  }
+  ~GmshSession() {
+    try {
+      gmsh::logger::stop();
+      gmsh::finalize();
+    } catch (...) {
+    }
+  }
+  // The errors gmsh logged, one line.
+  static std::string errors() {
+    std::vector<std::string> log;
+    try {
+      gmsh::logger::get(log);
+    } catch (...) {
+    }
+    std::string s;
+    for (const auto &l : log)
+      if (l.rfind("Error", 0) == 0) s += (s.empty() ? "" : "; ") + l;
+    if (s.empty()) {
+      std::string last;
+      try {
+        gmsh::logger::getLastError(last);
+      } catch (...) {
+      }
+      s = last;
+    }
+    return s.empty() ? "gmsh reported no details" : s;
+  }
+};
+
+const char *dim_word(int dim) { return dim == 0 ? "point" : dim == 1 ? "curve" : "surface"; }
+
+} // namespace
+
+SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts) {
+  {
+    std::ifstream f(path);
+    if (!f.good())
+      throw MeshError("mesh file '" + path + "' does not exist or cannot be read");
+  }
+  const std::string ext = extension(path);
+  if (ext != ".msh" && ext != ".geo")
+    throw MeshError("mesh file '" + path + "': unknown format '" + ext +
+                    "'; thinshell reads gmsh .msh (formats 2 and 4) and .geo files");
+  if (ext == ".msh") {
+    // gmsh silently accepts some files that are not meshes at all; check the header first.
+    std::ifstream f(path, std::ios::binary);
+    std::string first;
+    std::getline(f, first);
+    if (first.rfind("$MeshFormat", 0) != 0)
+      throw MeshError("mesh file '" + path +
+                      "' is not a gmsh mesh: it does not start with $MeshFormat");
+  }
+
+  static std::mutex gmsh_mutex; // gmsh is one global state
+  std::lock_guard<std::mutex> lock(gmsh_mutex);
+  GmshSession session;
+  SurfaceMesh mesh;
+  mesh.source = path;
+
+  std::vector<int> types;
+  std::vector<std::vector<std::size_t>> elem_tags, elem_nodes;
+  std::vector<std::size_t> node_tags;
+  std::vector<double> coords, param;
+  gmsh::vectorpair physicals;
+  try {
+    gmsh::open(path);
+    if (ext == ".geo") {
+      if (opts.mesh_size > 0) {
+        gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
+        gmsh::option::setNumber("Mesh.MeshSizeMax", opts.mesh_size);
+        gmsh::option::setNumber("Mesh.MeshSizeMin", 0);
+      }
+      gmsh::model::mesh::generate(2);
+    }
+    gmsh::model::getPhysicalGroups(physicals);
+    // With physical surfaces, they are the domain (as gmsh saves it); otherwise every surface.
+    std::vector<int> surfaces;
+    for (const auto &p : physicals)
+      if (p.first == 2) {
+        std::vector<int> ents;
+        gmsh::model::getEntitiesForPhysicalGroup(2, p.second, ents);
+        surfaces.insert(surfaces.end(), ents.begin(), ents.end());
+      }
+    std::sort(surfaces.begin(), surfaces.end());
+    surfaces.erase(std::unique(surfaces.begin(), surfaces.end()), surfaces.end());
+    if (surfaces.empty()) {
+      gmsh::model::mesh::getElements(types, elem_tags, elem_nodes, 2, -1);
+    } else {
+      for (int s : surfaces) {
+        std::vector<int> ty;
+        std::vector<std::vector<std::size_t>> et, en;
+        gmsh::model::mesh::getElements(ty, et, en, 2, s);
+        for (std::size_t i = 0; i < ty.size(); ++i) {
+          types.push_back(ty[i]);
+          elem_tags.push_back(std::move(et[i]));
+          elem_nodes.push_back(std::move(en[i]));
+        }
+      }
+    }
+    gmsh::model::mesh::getNodes(node_tags, coords, param, -1, -1, false, false);
+  } catch (...) {
+    throw MeshError("cannot read mesh '" + path + "': " + GmshSession::errors());
+  }
+
+  // Surface elements must be 3-node triangles.
+  std::vector<std::size_t> tri_nodes;
+  std::map<std::string, std::vector<std::size_t>> others;
+  for (std::size_t i = 0; i < types.size(); ++i) {
+    if (types[i] == 2) {
+      mesh.tri_tag.insert(mesh.tri_tag.end(), elem_tags[i].begin(), elem_tags[i].end());
+      tri_nodes.insert(tri_nodes.end(), elem_nodes[i].begin(), elem_nodes[i].end());
+    } else {
+      std::string name;
+      int edim, order, nn, np;
+      std::vector<double> lc;
+      gmsh::model::mesh::getElementProperties(types[i], name, edim, order, nn, lc, np);
+      auto &v = others[name];
+      v.insert(v.end(), elem_tags[i].begin(), elem_tags[i].end());
+    }
+  }
+  if (!others.empty()) {
+    std::string msg = "mesh '" + path + "' has surface elements that are not 3-node triangles:";
+    for (const auto &o : others) {
+      msg += " " + std::to_string(o.second.size()) + " " + o.first + " (element tags ";
+      for (std::size_t k = 0; k < o.second.size() && k < 5; ++k)
+        msg += (k ? ", " : "") + std::to_string(o.second[k]);
+      msg += o.second.size() > 5 ? ", ...)" : ")";
+    }
+    msg += "; thinshell needs first-order triangles: remove 'Recombine Surface' from the .geo "
+           "(or set Mesh.RecombineAll = 0) and keep Mesh.ElementOrder = 1";
+    throw MeshError(msg);
+  }
+  if (mesh.tri_tag.empty())
+    throw MeshError("mesh '" + path +
+                    "' has no triangles; thinshell needs a surface meshed with triangles "
+                    "(for a .geo, define a Plane Surface or Surface to mesh in 2D)");
+
+  // Vertices: the nodes triangles use, in increasing gmsh node tag order.
+  std::unordered_map<std::size_t, std::size_t> coord_of;
+  coord_of.reserve(node_tags.size());
+  for (std::size_t i = 0; i < node_tags.size(); ++i) coord_of[node_tags[i]] = i;
+  std::vector<std::size_t> used(tri_nodes);
+  std::sort(used.begin(), used.end());
+  used.erase(std::unique(used.begin(), used.end()), used.end());
+  std::unordered_map<std::size_t, int> vertex_of;
+  vertex_of.reserve(used.size());
+  mesh.node_tag = used;
+  mesh.x.resize(used.size());
+  for (std::size_t v = 0; v < used.size(); ++v) {
+    auto it = coord_of.find(used[v]);
+    if (it == coord_of.end())
+      throw MeshError("mesh '" + path + "': triangles refer to node " + std::to_string(used[v]) +
+                      ", which the file does not define");
+    for (int d = 0; d < 3; ++d) mesh.x[v][d] = coords[3 * it->second + d];
+    vertex_of[used[v]] = static_cast<int>(v);
+  }
+  const std::size_t nt = mesh.tri_tag.size();
+  mesh.tri.resize(nt);
+  std::unordered_map<std::size_t, int> tri_of;
+  tri_of.reserve(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    for (int k = 0; k < 3; ++k) mesh.tri[t][k] = vertex_of[tri_nodes[3 * t + k]];
+    tri_of[mesh.tri_tag[t]] = static_cast<int>(t);
+  }
+
+  // Physical groups by name, restricted to the vertices triangles use.
+  try {
+    for (const auto &p : physicals) {
+      const int dim = p.first, tag = p.second;
+      if (dim > 2) continue;
+      std::string name;
+      gmsh::model::getPhysicalName(dim, tag, name);
+      if (name.empty()) name = std::string(dim_word(dim)) + std::to_string(tag);
+      MeshGroup &g = mesh.groups[name];
+      if (!g.name.empty() && g.dim != dim)
+        throw MeshError("mesh '" + path + "': the physical name '" + name +
+                        "' is used for groups of different dimensions; give each a unique name");
+      g.name = name;
+      g.dim = dim;
+      std::vector<std::size_t> nodes;
+      std::vector<double> c;
+      gmsh::model::mesh::getNodesForPhysicalGroup(dim, tag, nodes, c);
+      for (auto n : nodes) {
+        auto it = vertex_of.find(n);
+        if (it != vertex_of.end()) g.vertices.push_back(it->second);
+      }
+      std::vector<int> ents;
+      gmsh::model::getEntitiesForPhysicalGroup(dim, tag, ents);
+      for (int ent : ents) {
+        if (dim == 0) continue;
+        std::vector<int> ty;
+        std::vector<std::vector<std::size_t>> et, en;
+        gmsh::model::mesh::getElements(ty, et, en, dim, ent);
+        for (std::size_t i = 0; i < ty.size(); ++i) {
+          if (dim == 1 && ty[i] == 1) {
+            for (std::size_t k = 0; k < et[i].size(); ++k) {
+              auto a = vertex_of.find(en[i][2 * k]), b = vertex_of.find(en[i][2 * k + 1]);
+              if (a != vertex_of.end() && b != vertex_of.end())
+                g.edges.push_back({std::min(a->second, b->second), std::max(a->second, b->second)});
+            }
+          } else if (dim == 2 && ty[i] == 2) {
+            for (auto etag : et[i]) {
+              auto it = tri_of.find(etag);
+              if (it != tri_of.end()) g.triangles.push_back(it->second);
+            }
+          }
+        }
+      }
+      std::sort(g.vertices.begin(), g.vertices.end());
+      g.vertices.erase(std::unique(g.vertices.begin(), g.vertices.end()), g.vertices.end());
+      std::sort(g.edges.begin(), g.edges.end());
+      g.edges.erase(std::unique(g.edges.begin(), g.edges.end()), g.edges.end());
+      std::sort(g.triangles.begin(), g.triangles.end());
+      g.triangles.erase(std::unique(g.triangles.begin(), g.triangles.end()), g.triangles.end());
+    }
+  } catch (const MeshError &) {
+    throw;
+  } catch (...) {
+    throw MeshError("cannot read the physical groups of mesh '" + path +
+                    "': " + GmshSession::errors());
+  }
+  return mesh;
+}
+
+} // namespace thinshell

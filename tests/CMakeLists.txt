@@ -1,0 +1,50 @@
+include(GoogleTest)
+
+# mpiexec as root on a 2-core machine (Open MPI)
+set(THINSHELL_MPIEXEC ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe --bind-to none)
+set(THINSHELL_TEST_MESHES ${CMAKE_CURRENT_SOURCE_DIR}/meshes)
+set(THINSHELL_SOURCE_DIR ${PROJECT_SOURCE_DIR})
+
+# Kernel tests: pure functions, no MPI, no PETSc.
+file(GLOB KERNEL_TEST_SOURCES CONFIGURE_DEPENDS kernels/*.cpp)
+if(KERNEL_TEST_SOURCES)
+  add_executable(test_kernels ${KERNEL_TEST_SOURCES})
+  target_link_libraries(test_kernels PRIVATE thinshell_kernels GTest::gtest_main quadmath)
+  gtest_discover_tests(test_kernels DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS kernels)
+endif()
+
+if(THINSHELL_KERNELS_ONLY)
+  return()
+endif()
+
+# Unit tests of the library (mesh reading, topology, checks) on one process.
+file(GLOB UNIT_TEST_SOURCES CONFIGURE_DEPENDS unit/*.cpp)
+if(UNIT_TEST_SOURCES)
+  add_executable(test_unit ${UNIT_TEST_SOURCES})
+  target_link_libraries(test_unit PRIVATE thinshell GTest::gtest_main)
+  target_include_directories(test_unit PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_definitions(test_unit PRIVATE
+    THINSHELL_TEST_MESHES="${THINSHELL_TEST_MESHES}"
+    THINSHELL_SOURCE_DIR="${THINSHELL_SOURCE_DIR}")
+  gtest_discover_tests(test_unit DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS unit)
+endif()
+
+# MPI tests: one GoogleTest binary with a PETSc main, run on 1 and 2 ranks.
+file(GLOB MPI_TEST_SOURCES CONFIGURE_DEPENDS mpi/*.cpp)
+if(MPI_TEST_SOURCES)
+  add_executable(test_mpi ${MPI_TEST_SOURCES})
+  target_link_libraries(test_mpi PRIVATE thinshell GTest::gtest)
+  target_include_directories(test_mpi PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_definitions(test_mpi PRIVATE
+    THINSHELL_TEST_MESHES="${THINSHELL_TEST_MESHES}"
+    THINSHELL_SOURCE_DIR="${THINSHELL_SOURCE_DIR}")
+  foreach(np 1 2)
+    add_test(NAME mpi_np${np} COMMAND ${THINSHELL_MPIEXEC} -n ${np} $<TARGET_FILE:test_mpi>)
+    set_tests_properties(mpi_np${np} PROPERTIES TIMEOUT 600 LABELS mpi PROCESSORS ${np})
+  endforeach()
+endif()
+
+# End-to-end tests of the executable (scripts under tests/e2e).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/CMakeLists.txt)
+  add_subdirectory(e2e)
+endif()
