@@ -118,7 +118,9 @@ void pack_rank(const SurfaceMesh &mesh, const Topology &topo, const std::vector<
   std::vector<PetscInt> gnum;
   std::vector<std::array<double, 3>> x;
   std::vector<std::size_t> tags;
+  std::vector<PetscInt> findex;
   for (int v : local_vertices) {
+    findex.push_back(v);
     gnum.push_back(global_number[v]);
     x.push_back(mesh.x[v]);
     tags.push_back(mesh.node_tag[v]);
@@ -145,6 +147,7 @@ void pack_rank(const SurfaceMesh &mesh, const Topology &topo, const std::vector<
   pk.put(gnum);
   pk.put(x);
   pk.put(tags);
+  pk.put(findex);
   pk.put(ltri);
   pk.put(ltag);
   pk.put(lh);
@@ -185,6 +188,7 @@ void unpack_rank(Packer &pk, LocalMesh &local) {
   pk.get(local.global);
   pk.get(local.x);
   pk.get(local.node_tag);
+  pk.get(local.file_index);
   pk.get(local.tri);
   pk.get(local.tri_tag);
   pk.get(local.hinge);

@@ -45,6 +45,8 @@ struct LocalMesh {
   std::vector<PetscInt> global;             ///< global number of each local vertex
   std::vector<std::array<double, 3>> x;     ///< rest coordinates
   std::vector<std::size_t> node_tag;        ///< gmsh node tag
+  std::vector<PetscInt> file_index;         ///< index in gmsh node order (increasing node tag) of
+                                            ///< the vertices triangles use: the output order
 
   std::vector<std::array<int, 3>> tri;      ///< triangles this rank owns (local vertex ids)
   std::vector<std::size_t> tri_tag;         ///< their gmsh element tags
