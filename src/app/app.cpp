@@ -1,7 +1,9 @@
 #include "thinshell/app/app.hpp"
 
 #include "thinshell/case/case.hpp"
+#include "thinshell/io/output.hpp"
 #include "thinshell/mesh/local_mesh.hpp"
+#include "thinshell/solver/static_solver.hpp"
 
 #include <petscviewer.h>
 
@@ -41,8 +43,31 @@ bool is_case_file(const char *arg) {
          (n > 4 && std::strcmp(arg + n - 4, ".yml") == 0);
 }
 
-PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, char **argv) {
+PetscErrorCode report_reference(const Case &c, const SolveOutcome &out, SummaryInfo &info) {
   PetscFunctionBeginUser;
+  if (!c.reference.active() || out.steps.empty() || !out.steps.back().converged)
+    PetscFunctionReturn(PETSC_SUCCESS);
+  for (const auto &p : out.steps.back().probes) {
+    if (p.name != c.reference.probe) continue;
+    const double v = p.displacement[c.reference.component];
+    const double err = (v - c.reference.value) / c.reference.value;
+    const char comp = "xyz"[c.reference.component];
+    PetscCall(PetscPrintf(PETSC_COMM_WORLD,
+                          "probe %s: u_%c = %.8g, reference %.8g%s%s%s, relative error %+.3e\n",
+                          p.name.c_str(), comp, v, c.reference.value,
+                          c.reference.source.empty() ? "" : " (", c.reference.source.c_str(),
+                          c.reference.source.empty() ? "" : ")", err));
+    info.extra.emplace_back("reference_value", c.reference.value);
+    info.extra.emplace_back("reference_computed", v);
+    info.extra.emplace_back("reference_relative_error", err);
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, char **argv,
+                        bool &solve_failed) {
+  PetscFunctionBeginUser;
+  const double t_start = MPI_Wtime();
   PetscCall(insert_case_file(comm, case_file, argc, argv));
   Case c;
   PetscCall(read_case(comm, case_file, argc, argv, c));
@@ -63,7 +88,42 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
     PetscCall(check_unused_options(comm, true));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
+  Model model;
+  PetscCall(model.setup(c, mesh));
+  Assembler assembler;
+  PetscCall(assembler.setup(model));
+  StaticSolver solver;
+  PetscCall(solver.setup(c, model, assembler));
   PetscCall(check_unused_options(comm, true));
+  ResultWriter writer;
+  PetscCall(writer.open(mesh, c.output.dir));
+  const double t_setup = MPI_Wtime() - t_start;
+
+  SolveOutcome out;
+  PetscCall(solver.solve(&writer, out));
+
+  SummaryInfo info;
+  info.case_name = c.name;
+  info.ranks = mesh.size;
+  info.vertices = mesh.global_vertices;
+  info.triangles = mesh.global_triangles;
+  info.hinges = mesh.global_hinges;
+  info.unknowns = assembler.global_dofs();
+  info.converged = out.converged;
+  info.message = out.message;
+  PetscCall(report_reference(c, out, info));
+  info.timing.setup_s = t_setup;
+  info.timing.assembly_s = assembler.assembly_seconds();
+  info.timing.solve_s = out.solve_seconds;
+  info.timing.total_s = MPI_Wtime() - t_start;
+  PetscCall(writer.write_summary(info, out.steps));
+  PetscCall(PetscPrintf(comm, "results in %s (solution.xdmf, summary.json); setup %.3f s, solve %.3f s (assembly %.3f s), total %.3f s\n",
+                        writer.dir().c_str(), info.timing.setup_s, info.timing.solve_s,
+                        info.timing.assembly_s, info.timing.total_s));
+  if (!out.converged) {
+    PetscCall(PetscPrintf(comm, "thinshell: error: %s\n", out.message.c_str()));
+    solve_failed = true;
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -86,14 +146,16 @@ int run(int argc, char **argv) {
   char **pargv = args.data();
   if (PetscInitialize(&pargc, &pargv, nullptr, kHelp)) return 1;
   PetscPushErrorHandler(error_handler, nullptr);
-  const PetscErrorCode ierr = run_case(PETSC_COMM_WORLD, case_file, pargc, pargv);
+  bool solve_failed = false;
+  const PetscErrorCode ierr = run_case(PETSC_COMM_WORLD, case_file, pargc, pargv, solve_failed);
   PetscPopErrorHandler();
   if (ierr) {
     // Unused-option warnings at finalize would only repeat the error.
     PetscOptionsSetValue(nullptr, "-options_left", "0");
   }
   PetscFinalize();
-  return ierr == 0 ? 0 : ierr == PETSC_ERR_USER_INPUT ? 2 : 1;
+  if (ierr == 0) return solve_failed ? 1 : 0;
+  return ierr == PETSC_ERR_USER_INPUT ? 2 : 1;
 }
 
 } // namespace thinshell

@@ -170,7 +170,7 @@ std::string resolve(const std::string &path, const std::string &case_file, bool 
 }
 
 const char *const kPrefixes[] = {"mesh_", "model_", "material_", "bc_", "load_", "probe",
-                                 "output", "partition", "restart"};
+                                 "output", "partition", "restart", "reference_"};
 
 } // namespace
 
@@ -345,6 +345,16 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
                "option -probe names '%s' but %s x,y,z is missing", p.c_str(), name.c_str());
     c.output.probes.push_back(probe);
   }
+  PetscCall(opt_string(PetscOptionsObject, "-reference_probe",
+                       "probe compared with a reference value at the end of the run", "",
+                       c.reference.probe, nullptr));
+  PetscCall(opt_choice<int>(PetscOptionsObject, comm, "-reference_component",
+                            "displacement component compared", {{"x", 0}, {"y", 1}, {"z", 2}},
+                            c.reference.component));
+  PetscCall(opt_real(PetscOptionsObject, comm, "-reference_value", "the reference displacement",
+                     c.reference.value));
+  PetscCall(opt_string(PetscOptionsObject, "-reference_source",
+                       "where the reference value comes from", "", c.reference.source, nullptr));
   PetscOptionsEnd();
 
   // Validation with ranges.
@@ -359,6 +369,13 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
              "option -mesh_size: the element size must be positive (or 0 for the .geo's own "
              "sizes), got %g", c.mesh.size);
 
+  if (c.reference.active()) {
+    bool known = false;
+    for (const auto &p : c.output.probes) known = known || p.name == c.reference.probe;
+    PetscCheck(known, comm, PETSC_ERR_USER_INPUT,
+               "option -reference_probe: '%s' is not one of the probes (-probe)",
+               c.reference.probe.c_str());
+  }
   c.mesh.file = resolve(c.mesh.file, case_file, on_command_line(argc, argv, "-mesh_file"));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -65,6 +65,15 @@ struct OutputSettings {
   std::vector<Probe> probes;
 };
 
+/// A reference value to compare one probe component with at the end of the run.
+struct Reference {
+  std::string probe;      ///< -reference_probe
+  int component = 2;      ///< -reference_component x|y|z
+  double value = 0.0;     ///< -reference_value
+  std::string source;     ///< -reference_source: where the value comes from (free text)
+  bool active() const { return !probe.empty(); }
+};
+
 struct Case {
   std::string file;       ///< the case YAML ("" when none)
   std::string name;       ///< case file name without .yaml
@@ -75,6 +84,7 @@ struct Case {
   Loads load;
   StepSettings steps;
   OutputSettings output;
+  Reference reference;
 };
 
 /// Insert the case file (YAML) into the options database, below the command line: options on the

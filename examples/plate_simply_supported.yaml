@@ -1,0 +1,26 @@
+# Simply supported unit square plate under a uniform pressure, small deflection.
+# Reference (Timoshenko & Woinowsky-Krieger, ../shared/BENCHMARKS.md section 1):
+#   w_center = 0.00406235 q a^4 / D,  D = E t^3 / (12 (1 - nu^2)).
+# With E = 1.092e6, t = 0.01, nu = 0.3: D = 0.1; q = 1e-4, a = 1: w_center = 4.06235e-6
+# (w/t = 4e-4: deep in the linear regime).
+mesh:
+  file: ../meshes/square.geo
+  size: 0.015625            # 1/64
+material:
+  E: 1.092e6
+  nu: 0.3
+  thickness: 0.01
+model:
+  bending: hinge
+  membrane: stvk
+bc:
+  pinned: boundary
+load:
+  pressure: 1.0e-4
+probe: center
+probe_center: 0.5,0.5,0
+reference:
+  probe: center
+  component: z
+  value: 4.06235e-6
+  source: "Timoshenko, simply supported square, 0.00406235 q a^4/D"

@@ -1,0 +1,115 @@
+// The energy terms a load case asks for, and nothing else: membrane triangles, bending hinges,
+// boundary hinges of clamps and symmetry planes, loads; and the supports as constrained dofs.
+// A Model works on one rank's part of the mesh, in local vertex numbering, and knows nothing of
+// PETSc matrices: element gradients and Hessians go to an ElementSink (the assembly layer).
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include "thinshell/case/case.hpp"
+#include "thinshell/kernels/hinge_energy.hpp"
+#include "thinshell/kernels/membrane.hpp"
+#include "thinshell/mesh/local_mesh.hpp"
+
+#include <array>
+#include <vector>
+
+namespace thinshell {
+
+/// Receives one element's Hessian: n local vertices, a 3n x 3n row-major matrix whose dofs are
+/// (vertex k, component c) at 3k + c.
+class ElementSink {
+public:
+  virtual ~ElementSink() = default;
+  virtual void add(int n, const int *vertices, const double *hessian) = 0;
+};
+
+/// What one evaluation returns besides the arrays.
+struct EnergyParts {
+  double membrane = 0, bending = 0, loads = 0;  ///< loads: minus the work of the dead loads
+  double total() const { return membrane + bending + loads; }
+};
+
+class Model {
+public:
+  /// Build the terms of the case on this rank's mesh and validate every group the case names
+  /// (an unknown group is a user error listing the mesh's groups). Collective.
+  PetscErrorCode setup(const Case &c, const LocalMesh &mesh);
+
+  /// Energy of this rank's stencils at the displacement u (3 per local vertex, owned then ghosts;
+  /// constrained dofs must already hold their prescribed values: apply_constraints). Adds the
+  /// gradient into grad (3 per local vertex; ghost entries belong to other ranks' rows) when not
+  /// null, and every element Hessian into hess when not null. lambda scales the loads.
+  EnergyParts evaluate(const double *u, double lambda, double *grad, ElementSink *hess) const;
+
+  /// Write the prescribed values (scaled by lambda) into the constrained dofs of u (local).
+  void apply_constraints(double *u, double lambda) const;
+
+  /// Visit the vertex list of every stencil (for preallocation).
+  template <class F> void for_each_stencil(F &&f) const;
+
+  /// Local dofs (3 v + c) that are constrained, and their prescribed value at lambda = 1.
+  const std::vector<int> &constrained_dofs() const { return fixed_dofs_; }
+  const std::vector<double> &constrained_values() const { return fixed_values_; }
+  /// True when every load has a potential (no follower pressure): the energy is an objective.
+  bool conservative() const { return pressure_ == 0.0; }
+  /// Accept the state u (local) as converged: unwraps the end rotations of moment loads.
+  void accept(const double *u);
+  const LocalMesh &mesh() const { return *mesh_; }
+
+private:
+  struct HingeTerm {
+    std::array<int, 4> v;
+    double theta_rest, kw;
+  };
+  // A boundary hinge: the triangle (x0, x1, x2) = (c, a, b) and a ghost wing x3 that is fixed
+  // (clamp), the mirror of x0 (symmetry plane), or x1 + d with d fixed (moment load).
+  enum class WingKind { Fixed, Mirror, Follow };
+  struct WingTerm {
+    std::array<int, 3> v;
+    WingKind kind;
+    std::array<double, 3> wing;  ///< Fixed: rest position; Follow: the offset d
+    int axis;                    ///< Mirror: the axis normal to the plane
+    double plane;                ///< Mirror: the plane's coordinate
+    double theta_rest, kw;       ///< bending term (kw = 0 for a pure moment)
+    double moment;               ///< Follow: moment at load factor 1
+    double angle_ref;            ///< Follow: unwrapped angle at the last accepted state
+  };
+  struct MembraneTerm {
+    std::array<int, 3> v;
+    kernels::MembraneRest rest;
+  };
+
+  void stencil_x(const std::array<int, 3> &v, const double *u, kernels::Vec9 &x) const;
+  double wing_term(const WingTerm &w, const double *u, double lambda, double *grad,
+                   ElementSink *hess) const;
+  PetscErrorCode add_supports(const Case &c);
+  PetscErrorCode add_loads(const Case &c);
+  PetscErrorCode group_vertices(const std::string &name, const char *option,
+                                std::vector<int> &vertices, const LocalGroup **g) const;
+  std::vector<int> boundary_edges_of(const LocalGroup &g) const;
+
+  const LocalMesh *mesh_ = nullptr;
+  Material material_;
+  ModelSettings settings_;
+  kernels::HingeEnergy hinge_energy_ = kernels::HingeEnergy::Shells;
+  std::vector<MembraneTerm> membrane_;
+  std::vector<HingeTerm> hinges_;
+  std::vector<WingTerm> wings_;
+  // Dead loads: force per local dof at load factor 1 (only on rows this rank adds).
+  std::vector<double> dead_force_;
+  double pressure_ = 0.0;
+  bool load_stiffness_ = true;
+  std::vector<int> fixed_dofs_;
+  std::vector<double> fixed_values_;
+};
+
+template <class F> void Model::for_each_stencil(F &&f) const {
+  for (const auto &m : membrane_) f(3, m.v.data());
+  for (const auto &h : hinges_) f(4, h.v.data());
+  for (const auto &w : wings_) f(3, w.v.data());
+  if (pressure_ != 0.0)
+    for (const auto &t : mesh_->tri) f(3, t.data());
+}
+
+} // namespace thinshell

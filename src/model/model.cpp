@@ -1,0 +1,435 @@
+#include "thinshell/model/model.hpp"
+
+#include "thinshell/kernels/pressure.hpp"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+namespace thinshell {
+
+using kernels::Mat12;
+using kernels::Mat9;
+using kernels::Vec12;
+using kernels::Vec9;
+
+namespace {
+
+Eigen::Vector3d vec(const std::array<double, 3> &a) { return {a[0], a[1], a[2]}; }
+
+// Sign between the hinge angle against the flat continuation and the rotation of a boundary
+// triangle about its edge a -> b (right-hand rule).
+constexpr double kMomentSign = -1.0;
+
+double triangle_area(const Eigen::Vector3d &a, const Eigen::Vector3d &b, const Eigen::Vector3d &c) {
+  return 0.5 * (b - a).cross(c - a).norm();
+}
+
+} // namespace
+
+void Model::stencil_x(const std::array<int, 3> &v, const double *u, Vec9 &x) const {
+  for (int k = 0; k < 3; ++k)
+    for (int d = 0; d < 3; ++d) x[3 * k + d] = mesh_->x[v[k]][d] + u[3 * v[k] + d];
+}
+
+PetscErrorCode Model::group_vertices(const std::string &name, const char *option,
+                                     std::vector<int> &vertices, const LocalGroup **g) const {
+  PetscFunctionBeginUser;
+  PetscCall(mesh_->find_group(name, option, g));
+  PetscCheck((*g)->global_vertices > 0, mesh_->comm, PETSC_ERR_USER_INPUT,
+             "%s: physical group '%s' of mesh '%s' has no vertex on the triangles", option,
+             name.c_str(), mesh_->source.c_str());
+  vertices = (*g)->vertices;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// Boundary edges (indices into mesh.boundary) that belong to group g: for a curve its edges, for
+// other groups the boundary edges with both ends in the group.
+std::vector<int> Model::boundary_edges_of(const LocalGroup &g) const {
+  std::vector<int> out;
+  if (g.dim == 1) {
+    std::set<std::array<int, 2>> edges;
+    for (const auto &e : g.edges) edges.insert({std::min(e[0], e[1]), std::max(e[0], e[1])});
+    for (int b = 0; b < static_cast<int>(mesh_->boundary.size()); ++b) {
+      const auto &be = mesh_->boundary[b];
+      if (edges.count({std::min(be.a, be.b), std::max(be.a, be.b)})) out.push_back(b);
+    }
+  } else {
+    std::vector<char> in(mesh_->num_local(), 0);
+    for (int v : g.vertices) in[v] = 1;
+    for (int b = 0; b < static_cast<int>(mesh_->boundary.size()); ++b)
+      if (in[mesh_->boundary[b].a] && in[mesh_->boundary[b].b]) out.push_back(b);
+  }
+  return out;
+}
+
+PetscErrorCode Model::setup(const Case &c, const LocalMesh &mesh) {
+  PetscFunctionBeginUser;
+  mesh_ = &mesh;
+  material_ = c.material;
+  settings_ = c.model;
+  hinge_energy_ = c.model.hinge_energy == HingeEnergyKind::Shells   ? kernels::HingeEnergy::Shells
+                  : c.model.hinge_energy == HingeEnergyKind::Willmore ? kernels::HingeEnergy::Willmore
+                                                                      : kernels::HingeEnergy::Cloth;
+  membrane_.clear();
+  hinges_.clear();
+  wings_.clear();
+  if (c.model.membrane != MembraneModel::None) {
+    membrane_.reserve(mesh.tri.size());
+    for (const auto &t : mesh.tri) {
+      Vec9 X;
+      for (int k = 0; k < 3; ++k)
+        for (int d = 0; d < 3; ++d) X[3 * k + d] = mesh.x[t[k]][d];
+      membrane_.push_back({t, kernels::membrane_rest(X)});
+    }
+  }
+  if (c.model.bending == BendingModel::Hinge) {
+    const double D = kernels::plate_rigidity(material_.E, material_.nu, material_.thickness);
+    hinges_.reserve(mesh.hinge.size());
+    for (const auto &h : mesh.hinge) {
+      Vec12 X;
+      for (int k = 0; k < 4; ++k)
+        for (int d = 0; d < 3; ++d) X[3 * k + d] = mesh.x[h[k]][d];
+      const Eigen::Vector3d x0 = X.segment<3>(0), x1 = X.segment<3>(3), x2 = X.segment<3>(6),
+                            x3 = X.segment<3>(9);
+      const double area = triangle_area(x0, x1, x2) + triangle_area(x3, x2, x1);
+      hinges_.push_back({h, kernels::hinge_angle(X, nullptr, nullptr),
+                         kernels::hinge_stiffness(D, (x2 - x1).norm(), area)});
+    }
+  }
+  PetscCall(add_supports(c));
+  PetscCall(add_loads(c));
+  load_stiffness_ = !c.model.linear;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Model::add_supports(const Case &c) {
+  const LocalMesh &m = *mesh_;
+  std::map<int, double> fixed; // local dof -> prescribed value at lambda = 1
+  const double D = kernels::plate_rigidity(material_.E, material_.nu, material_.thickness);
+  const bool bending = c.model.bending != BendingModel::None;
+  auto fix = [&](const std::vector<int> &verts, int comp, double value) {
+    for (int v : verts) fixed[3 * v + comp] = value;
+  };
+  auto boundary_stencil = [&](int b, Eigen::Vector3d &xc, Eigen::Vector3d &xa, Eigen::Vector3d &xb) {
+    const auto &be = m.boundary[b];
+    xc = vec(m.x[be.c]);
+    xa = vec(m.x[be.a]);
+    xb = vec(m.x[be.b]);
+  };
+  PetscFunctionBeginUser;
+  std::vector<int> verts;
+  const LocalGroup *g;
+  for (const auto &name : c.bc.clamped) {
+    PetscCall(group_vertices(name, "option -bc_clamped", verts, &g));
+    for (int d = 0; d < 3; ++d) fix(verts, d, 0.0);
+    if (!bending) continue;
+    for (int b : boundary_edges_of(*g)) {
+      Eigen::Vector3d xc, xa, xb;
+      boundary_stencil(b, xc, xa, xb);
+      // Ghost wing: the point reflection of x0 through the edge midpoint, held fixed; weighted
+      // with the one boundary triangle's area.
+      const Eigen::Vector3d w = xa + xb - xc;
+      WingTerm t{};
+      t.v = {m.boundary[b].c, m.boundary[b].a, m.boundary[b].b};
+      t.kind = WingKind::Fixed;
+      t.wing = {w[0], w[1], w[2]};
+      t.theta_rest = 0.0;
+      t.kw = kernels::hinge_stiffness(D, (xb - xa).norm(), triangle_area(xc, xa, xb));
+      wings_.push_back(t);
+    }
+  }
+  for (const auto &name : c.bc.pinned) {
+    PetscCall(group_vertices(name, "option -bc_pinned", verts, &g));
+    for (int d = 0; d < 3; ++d) fix(verts, d, 0.0);
+  }
+  const char *axis[3] = {"x", "y", "z"};
+  for (int d = 0; d < 3; ++d) {
+    const std::string fixopt = std::string("option -bc_fix_") + axis[d];
+    for (const auto &name : c.bc.fix[d]) {
+      PetscCall(group_vertices(name, fixopt.c_str(), verts, &g));
+      fix(verts, d, 0.0);
+    }
+    const std::string symopt = std::string("option -bc_symmetry_") + axis[d];
+    for (const auto &name : c.bc.symmetry[d]) {
+      PetscCall(group_vertices(name, symopt.c_str(), verts, &g));
+      // The group must lie in one plane normal to the axis.
+      double lo = PETSC_MAX_REAL, hi = PETSC_MIN_REAL, ext = 0;
+      for (int v : verts) {
+        lo = std::min(lo, m.x[v][d]);
+        hi = std::max(hi, m.x[v][d]);
+      }
+      for (const auto &x : m.x)
+        for (int k = 0; k < 3; ++k) ext = std::max(ext, std::abs(x[k]));
+      PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &lo, 1, MPI_DOUBLE, MPI_MIN, m.comm));
+      PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &hi, 1, MPI_DOUBLE, MPI_MAX, m.comm));
+      PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &ext, 1, MPI_DOUBLE, MPI_MAX, m.comm));
+      PetscCheck(hi - lo <= 1e-8 * std::max(ext, 1.0), m.comm, PETSC_ERR_USER_INPUT,
+                 "%s: group '%s' does not lie in a plane %s = const (its %s ranges over [%g, %g])",
+                 symopt.c_str(), name.c_str(), axis[d], axis[d], lo, hi);
+      const double plane = 0.5 * (lo + hi);
+      fix(verts, d, 0.0);
+      if (!bending) continue;
+      for (int b : boundary_edges_of(*g)) {
+        Eigen::Vector3d xc, xa, xb;
+        boundary_stencil(b, xc, xa, xb);
+        Eigen::Vector3d w = xc;
+        w[d] = 2 * plane - xc[d];
+        WingTerm t{};
+        t.v = {m.boundary[b].c, m.boundary[b].a, m.boundary[b].b};
+        t.kind = WingKind::Mirror;
+        t.axis = d;
+        t.plane = plane;
+        Vec12 X;
+        X << xc, xa, xb, w;
+        t.theta_rest = kernels::hinge_angle(X, nullptr, nullptr);
+        // Half of the full hinge across the plane: the other half is the mirror model's.
+        t.kw = 0.5 * kernels::hinge_stiffness(D, (xb - xa).norm(), 2 * triangle_area(xc, xa, xb));
+        wings_.push_back(t);
+      }
+    }
+  }
+  for (const auto &gd : c.bc.displace) {
+    const std::string opt = "option -bc_displace (group " + gd.first + ")";
+    PetscCall(group_vertices(gd.first, opt.c_str(), verts, &g));
+    for (int d = 0; d < 3; ++d) fix(verts, d, gd.second[d]);
+  }
+  fixed_dofs_.clear();
+  fixed_values_.clear();
+  for (const auto &kv : fixed) {
+    fixed_dofs_.push_back(kv.first);
+    fixed_values_.push_back(kv.second);
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Model::add_loads(const Case &c) {
+  const LocalMesh &m = *mesh_;
+  PetscFunctionBeginUser;
+  dead_force_.assign(3 * m.num_local(), 0.0);
+  pressure_ = c.load.pressure;
+  const auto &g = c.load.traction;
+  if (g[0] != 0 || g[1] != 0 || g[2] != 0) {
+    for (const auto &t : m.tri) {
+      const double a = triangle_area(vec(m.x[t[0]]), vec(m.x[t[1]]), vec(m.x[t[2]]));
+      for (int v : t)
+        for (int d = 0; d < 3; ++d) dead_force_[3 * v + d] += g[d] * a / 3.0;
+    }
+  }
+  for (const auto &gf : c.load.force) {
+    const LocalGroup *grp;
+    std::vector<int> verts;
+    const std::string opt = "option -load_force (group " + gf.first + ")";
+    PetscCall(group_vertices(gf.first, opt.c_str(), verts, &grp));
+    const Vec3 &F = gf.second;
+    if (grp->dim == 0) {
+      for (int v : verts)
+        if (v < m.num_owned)
+          for (int d = 0; d < 3; ++d) dead_force_[3 * v + d] += F[d] / grp->global_vertices;
+    } else if (grp->dim == 1) {
+      double length = 0;
+      for (const auto &e : grp->edges) length += (vec(m.x[e[0]]) - vec(m.x[e[1]])).norm();
+      PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &length, 1, MPI_DOUBLE, MPI_SUM, m.comm));
+      for (const auto &e : grp->edges) {
+        const double share = (vec(m.x[e[0]]) - vec(m.x[e[1]])).norm() / length / 2.0;
+        for (int v : e)
+          for (int d = 0; d < 3; ++d) dead_force_[3 * v + d] += F[d] * share;
+      }
+    } else {
+      double area = 0;
+      for (int t : grp->triangles) {
+        const auto &tv = m.tri[t];
+        area += triangle_area(vec(m.x[tv[0]]), vec(m.x[tv[1]]), vec(m.x[tv[2]]));
+      }
+      PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &area, 1, MPI_DOUBLE, MPI_SUM, m.comm));
+      for (int t : grp->triangles) {
+        const auto &tv = m.tri[t];
+        const double share =
+            triangle_area(vec(m.x[tv[0]]), vec(m.x[tv[1]]), vec(m.x[tv[2]])) / area / 3.0;
+        for (int v : tv)
+          for (int d = 0; d < 3; ++d) dead_force_[3 * v + d] += F[d] * share;
+      }
+    }
+  }
+  for (const auto &gm : c.load.moment) {
+    const LocalGroup *grp;
+    std::vector<int> verts;
+    const std::string opt = "option -load_moment (group " + gm.first + ")";
+    PetscCall(group_vertices(gm.first, opt.c_str(), verts, &grp));
+    PetscCheck(grp->dim == 1, m.comm, PETSC_ERR_USER_INPUT,
+               "%s: a moment needs a boundary curve, but '%s' is a %s group", opt.c_str(),
+               gm.first.c_str(), grp->dim == 0 ? "point" : "surface");
+    const std::vector<int> edges = boundary_edges_of(*grp);
+    long missing = static_cast<long>(grp->edges.size()) - static_cast<long>(edges.size());
+    double length = 0;
+    for (int b : edges) length += (vec(m.x[m.boundary[b].a]) - vec(m.x[m.boundary[b].b])).norm();
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &missing, 1, MPI_LONG, MPI_SUM, m.comm));
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &length, 1, MPI_DOUBLE, MPI_SUM, m.comm));
+    PetscCheck(missing == 0, m.comm, PETSC_ERR_USER_INPUT,
+               "%s: %ld edge(s) of curve '%s' are not on the boundary of the surface; a moment "
+               "acts on a free boundary curve", opt.c_str(), missing, gm.first.c_str());
+    for (int b : edges) {
+      const auto &be = m.boundary[b];
+      const Eigen::Vector3d xc = vec(m.x[be.c]), xa = vec(m.x[be.a]), xb = vec(m.x[be.b]);
+      const Eigen::Vector3d d = xb - xc; // wing x3 = x1 + d: the flat continuation at rest
+      WingTerm t{};
+      t.v = {be.c, be.a, be.b};
+      t.kind = WingKind::Follow;
+      t.wing = {d[0], d[1], d[2]};
+      t.kw = 0.0;
+      t.moment = gm.second * (xb - xa).norm() / length;
+      t.angle_ref = 0.0;
+      wings_.push_back(t);
+    }
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+void Model::apply_constraints(double *u, double lambda) const {
+  for (std::size_t i = 0; i < fixed_dofs_.size(); ++i) u[fixed_dofs_[i]] = lambda * fixed_values_[i];
+}
+
+// One boundary hinge: x3 is derived from (x0, x1, x2), so the 12-dof hinge reduces to 9 dofs
+// through x = J y + const: g9 = J^T g12, H9 = J^T H12 J.
+double Model::wing_term(const WingTerm &w, const double *u, double lambda, double *grad,
+                        ElementSink *hess) const {
+  Vec9 y;
+  stencil_x(w.v, u, y);
+  Vec12 x;
+  x.head<9>() = y;
+  Eigen::Matrix<double, 12, 9> J = Eigen::Matrix<double, 12, 9>::Zero();
+  J.topRows<9>().setIdentity();
+  switch (w.kind) {
+  case WingKind::Fixed:
+    x.segment<3>(9) = vec(w.wing);
+    break;
+  case WingKind::Mirror:
+    x.segment<3>(9) = y.head<3>();
+    x[9 + w.axis] = 2 * w.plane - y[w.axis];
+    J.block<3, 3>(9, 0).setIdentity();
+    J(9 + w.axis, w.axis) = -1.0;
+    break;
+  case WingKind::Follow:
+    x.segment<3>(9) = y.segment<3>(3) + vec(w.wing);
+    J.block<3, 3>(9, 3).setIdentity();
+    break;
+  }
+  Vec12 g12;
+  Mat12 H12;
+  double e = 0.0;
+  if (w.kind == WingKind::Follow) {
+    // Potential of the moment: -M phi, phi = the rotation of the boundary triangle about its
+    // edge since the rest state, unwrapped from the last accepted state (so it may exceed pi:
+    // roll-up to a full circle). phi = kMomentSign * theta against the flat continuation x3 =
+    // x1 + d; kMomentSign makes M > 0 turn the normal by the right-hand rule about a -> b.
+    const double theta = kernels::hinge_angle(x, grad ? &g12 : nullptr, hess ? &H12 : nullptr);
+    const double phi = w.angle_ref + kernels::wrap_angle(kMomentSign * theta - w.angle_ref);
+    const double M = lambda * w.moment;
+    e = -M * phi;
+    g12 *= -M * kMomentSign;
+    H12 *= -M * kMomentSign;
+  } else {
+    e = kernels::hinge_bending(hinge_energy_, x, w.theta_rest, w.kw, grad ? &g12 : nullptr,
+                               hess ? &H12 : nullptr);
+  }
+  if (grad) {
+    const Vec9 g9 = J.transpose() * g12;
+    for (int k = 0; k < 3; ++k)
+      for (int d = 0; d < 3; ++d) grad[3 * w.v[k] + d] += g9[3 * k + d];
+  }
+  if (hess) {
+    const Eigen::Matrix<double, 9, 9, Eigen::RowMajor> H9 = J.transpose() * H12 * J;
+    hess->add(3, w.v.data(), H9.data());
+  }
+  return e;
+}
+
+EnergyParts Model::evaluate(const double *u, double lambda, double *grad, ElementSink *hess) const {
+  EnergyParts parts;
+  const double E = material_.E, nu = material_.nu, t = material_.thickness;
+  const bool linear_membrane = settings_.membrane == MembraneModel::Linear;
+  Vec9 g9, uu;
+  Eigen::Matrix<double, 9, 9, Eigen::RowMajor> H9;
+  Mat9 K9;
+  for (const auto &m : membrane_) {
+    for (int k = 0; k < 3; ++k)
+      for (int d = 0; d < 3; ++d) uu[3 * k + d] = u[3 * m.v[k] + d];
+    Vec9 *gp = grad ? &g9 : nullptr;
+    Mat9 *hp = hess ? &K9 : nullptr;
+    parts.membrane += linear_membrane ? kernels::membrane_linear(m.rest, uu, E, nu, t, gp, hp)
+                                      : kernels::membrane_stvk(m.rest, uu, E, nu, t, gp, hp);
+    if (grad)
+      for (int k = 0; k < 3; ++k)
+        for (int d = 0; d < 3; ++d) grad[3 * m.v[k] + d] += g9[3 * k + d];
+    if (hess) {
+      H9 = K9;
+      hess->add(3, m.v.data(), H9.data());
+    }
+  }
+  Vec12 x, g12;
+  Mat12 H12;
+  Eigen::Matrix<double, 12, 12, Eigen::RowMajor> H12r;
+  for (const auto &h : hinges_) {
+    for (int k = 0; k < 4; ++k)
+      for (int d = 0; d < 3; ++d) x[3 * k + d] = mesh_->x[h.v[k]][d] + u[3 * h.v[k] + d];
+    parts.bending += kernels::hinge_bending(hinge_energy_, x, h.theta_rest, h.kw,
+                                            grad ? &g12 : nullptr, hess ? &H12 : nullptr);
+    if (grad)
+      for (int k = 0; k < 4; ++k)
+        for (int d = 0; d < 3; ++d) grad[3 * h.v[k] + d] += g12[3 * k + d];
+    if (hess) {
+      H12r = H12;
+      hess->add(4, h.v.data(), H12r.data());
+    }
+  }
+  for (const auto &w : wings_) {
+    const double e = wing_term(w, u, lambda, grad, hess);
+    (w.kind == WingKind::Follow ? parts.loads : parts.bending) += e;
+  }
+  // Dead loads: potential -f . u.
+  const int n = 3 * mesh_->num_local();
+  for (int i = 0; i < n; ++i) {
+    if (dead_force_[i] == 0.0) continue;
+    parts.loads -= lambda * dead_force_[i] * u[i];
+    if (grad) grad[i] -= lambda * dead_force_[i];
+  }
+  // Follower pressure: residual -f(x), Jacobian -df/dx (none in the linear model).
+  if (pressure_ != 0.0 && (grad || hess)) {
+    for (const auto &tv : mesh_->tri) {
+      Vec9 xp;
+      if (load_stiffness_) {
+        stencil_x(tv, u, xp);
+      } else {
+        for (int k = 0; k < 3; ++k)
+          for (int d = 0; d < 3; ++d) xp[3 * k + d] = mesh_->x[tv[k]][d];
+      }
+      kernels::pressure_force(xp, lambda * pressure_, &g9, (hess && load_stiffness_) ? &K9 : nullptr);
+      if (grad)
+        for (int k = 0; k < 3; ++k)
+          for (int d = 0; d < 3; ++d) grad[3 * tv[k] + d] -= g9[3 * k + d];
+      if (hess && load_stiffness_) {
+        H9 = -K9;
+        hess->add(3, tv.data(), H9.data());
+      }
+    }
+  }
+  return parts;
+}
+
+void Model::accept(const double *u) {
+  for (auto &w : wings_) {
+    if (w.kind != WingKind::Follow) continue;
+    Vec9 y;
+    stencil_x(w.v, u, y);
+    Vec12 x;
+    x.head<9>() = y;
+    x.segment<3>(9) = y.segment<3>(3) + vec(w.wing);
+    const double theta = kernels::hinge_angle(x, nullptr, nullptr);
+    w.angle_ref = w.angle_ref + kernels::wrap_angle(kMomentSign * theta - w.angle_ref);
+  }
+}
+
+} // namespace thinshell
