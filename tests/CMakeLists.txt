@@ -21,7 +21,7 @@ endif()
 file(GLOB UNIT_TEST_SOURCES CONFIGURE_DEPENDS unit/*.cpp)
 if(UNIT_TEST_SOURCES)
   add_executable(test_unit ${UNIT_TEST_SOURCES})
-  target_link_libraries(test_unit PRIVATE thinshell GTest::gtest_main)
+  target_link_libraries(test_unit PRIVATE thinshell GTest::gmock GTest::gtest_main)
   target_include_directories(test_unit PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(test_unit PRIVATE
     THINSHELL_TEST_MESHES="${THINSHELL_TEST_MESHES}"
@@ -33,7 +33,7 @@ endif()
 file(GLOB MPI_TEST_SOURCES CONFIGURE_DEPENDS mpi/*.cpp)
 if(MPI_TEST_SOURCES)
   add_executable(test_mpi ${MPI_TEST_SOURCES})
-  target_link_libraries(test_mpi PRIVATE thinshell GTest::gtest)
+  target_link_libraries(test_mpi PRIVATE thinshell GTest::gmock GTest::gtest)
   target_include_directories(test_mpi PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(test_mpi PRIVATE
     THINSHELL_TEST_MESHES="${THINSHELL_TEST_MESHES}"
@@ -47,4 +47,14 @@ endif()
 # End-to-end tests of the executable (scripts under tests/e2e).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/CMakeLists.txt)
   add_subdirectory(e2e)
+endif()
+
+# Output tests (tests/io).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/io/CMakeLists.txt)
+  add_subdirectory(io)
+endif()
+
+# Assembly and solver tests, and the examples as regression tests.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/solver/CMakeLists.txt)
+  add_subdirectory(solver)
 endif()

@@ -94,7 +94,8 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
   PetscCall(assembler.setup(model));
   StaticSolver solver;
   PetscCall(solver.setup(c, model, assembler));
-  PetscCall(check_unused_options(comm, true));
+  // PETSc reads some options only inside the first solve (-snes_test_jacobian, -mat_mumps_*,
+  // -ksp_view, ...): the solver checks for unused options right after it.
   ResultWriter writer;
   PetscCall(writer.open(mesh, c.output.dir));
   const double t_setup = MPI_Wtime() - t_start;

@@ -380,7 +380,7 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode check_unused_options(MPI_Comm comm, bool all) {
+PetscErrorCode check_unused_options(MPI_Comm comm, bool all, const char *defer) {
   PetscInt n;
   char **names, **values;
   std::string bad;
@@ -388,7 +388,7 @@ PetscErrorCode check_unused_options(MPI_Comm comm, bool all) {
   PetscCall(PetscOptionsLeftGet(nullptr, &n, &names, &values));
   for (PetscInt i = 0; i < n; ++i) {
     const char *nm = names[i][0] == '-' ? names[i] + 1 : names[i];
-    bool ours = all;
+    bool ours = all && !(defer && std::strncmp(nm, defer, std::strlen(defer)) == 0);
     for (const char *p : kPrefixes) ours = ours || std::strncmp(nm, p, std::strlen(p)) == 0;
     if (ours) bad += (bad.empty() ? "-" : ", -") + std::string(nm);
   }

@@ -98,6 +98,7 @@ PetscErrorCode StaticSolver::solve(ResultWriter *writer, SolveOutcome &out) {
   PetscCall(VecDuplicate(u_, &u_prev));
   const int nsteps = case_->steps.steps;
   double done = 0.0;
+  bool first_solve = true;
   for (int k = 1; k <= nsteps; ++k) {
     const double target = static_cast<double>(k) / nsteps;
     double inc = target - done;
@@ -110,6 +111,9 @@ PetscErrorCode StaticSolver::solve(ResultWriter *writer, SolveOutcome &out) {
       const double t0 = MPI_Wtime();
       PetscCall(SNESSolve(snes_, nullptr, u_));
       out.solve_seconds += MPI_Wtime() - t0;
+      // A misspelled PETSc option is an error, found once every option has been read.
+      if (first_solve) PetscCall(check_unused_options(comm, true));
+      first_solve = false;
       SNESConvergedReason reason;
       PetscInt its;
       PetscReal fnorm;

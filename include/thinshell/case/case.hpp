@@ -98,8 +98,9 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
                          Case &c);
 
 /// Error on any option left unused whose name starts with one of thinshell's prefixes (a typo);
-/// when `all` is set, on any unused option at all. Collective.
-PetscErrorCode check_unused_options(MPI_Comm comm, bool all);
+/// when `all` is set, on any unused option at all, except those starting with `defer` (options
+/// that PETSc reads only later, e.g. "mat_" for the factorization's). Collective.
+PetscErrorCode check_unused_options(MPI_Comm comm, bool all, const char *defer = nullptr);
 
 const char *to_string(BendingModel m);
 const char *to_string(HingeEnergyKind m);

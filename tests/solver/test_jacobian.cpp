@@ -1,0 +1,201 @@
+// The assembled Hessian against finite differences of the assembled residual, and the residual
+// against finite differences of the energy, on a small curved shell with every energy term,
+// support and load switched on; exact preallocation; symmetry. Runs on 1 and 2 ranks.
+#include "thinshell/assembly/assembler.hpp"
+#include "thinshell/case/case.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace thinshell;
+
+namespace {
+
+struct Problem {
+  LocalMesh mesh;
+  Case c;
+  Model model;
+  Assembler assembler;
+};
+
+// Build a problem from an options string (the options database is cleared first).
+void build(Problem &p, const std::string &options) {
+  ASSERT_EQ(PetscOptionsClear(nullptr), 0);
+  ASSERT_EQ(PetscOptionsInsertString(nullptr, options.c_str()), 0);
+  ASSERT_EQ(read_case(PETSC_COMM_WORLD, "", 0, nullptr, p.c), 0);
+  ASSERT_EQ(load_local_mesh(PETSC_COMM_WORLD, p.c.mesh.file, {p.c.mesh.size},
+                            PartitionMethod::Metis, p.mesh),
+            0);
+  ASSERT_EQ(p.model.setup(p.c, p.mesh), 0);
+  ASSERT_EQ(p.assembler.setup(p.model), 0);
+}
+
+// A smooth random-looking displacement of size `amp`, identical on any number of ranks (a
+// function of the rest position), with the constraints imposed at lambda.
+void make_state(Problem &p, double amp, double lambda, Vec u) {
+  PetscScalar *a;
+  VecGetArray(u, &a);
+  for (int v = 0; v < p.mesh.num_owned; ++v) {
+    const auto &x = p.mesh.x[v];
+    for (int d = 0; d < 3; ++d)
+      a[3 * v + d] = amp * std::sin(1.3 * x[0] + 2.1 * x[1] + 0.7 * x[2] + 1.7 * d + 0.3);
+  }
+  VecRestoreArray(u, &a);
+  p.assembler.impose_constraints(u, lambda);
+}
+
+// Direction v: smooth, zero on constrained dofs when free_only.
+void make_direction(Problem &p, bool free_only, Vec v) {
+  PetscScalar *a;
+  VecGetArray(v, &a);
+  for (int k = 0; k < p.mesh.num_owned; ++k) {
+    const auto &x = p.mesh.x[k];
+    for (int d = 0; d < 3; ++d) a[3 * k + d] = std::cos(3.1 * x[0] - 1.7 * x[1] + 2.3 * x[2] + d);
+  }
+  if (free_only)
+    for (int dof : p.model.constrained_dofs())
+      if (dof < 3 * p.mesh.num_owned) a[dof] = 0.0;
+  VecRestoreArray(v, &a);
+}
+
+double rel_diff(Vec a, Vec b) {
+  Vec d;
+  PetscReal nd, nb;
+  VecDuplicate(a, &d);
+  VecWAXPY(d, -1.0, a, b);
+  VecNorm(d, NORM_INFINITY, &nd);
+  VecNorm(b, NORM_INFINITY, &nb);
+  VecDestroy(&d);
+  return nd / nb;
+}
+
+const std::string kMesh = "-mesh_file " THINSHELL_SOURCE_DIR "/meshes/cylinder_patch.geo ";
+const std::string kAllTerms =
+    kMesh +
+    "-material_E 1e4 -material_nu 0.3 -material_thickness 0.05 "
+    "-bc_clamped arc0 -bc_symmetry_x side0 -bc_displace arc1 -bc_displace_arc1 0.01,0.02,-0.03 "
+    "-load_traction 0.1,0.2,-1 -load_force crown -load_force_crown 0,0,-1 "
+    "-load_moment side1 -load_moment_side1 0.3 ";
+
+// J v against (F(u + h v) - F(u - h v)) / 2h.
+double jacobian_error(Problem &p, double lambda) {
+  Vec u, v, up, um, Fp, Fm, Jv, fd;
+  p.assembler.create_vector(&u);
+  VecDuplicate(u, &v);
+  VecDuplicate(u, &up);
+  VecDuplicate(u, &um);
+  VecDuplicate(u, &Fp);
+  VecDuplicate(u, &Fm);
+  VecDuplicate(u, &Jv);
+  VecDuplicate(u, &fd);
+  make_state(p, 0.05, lambda, u);
+  make_direction(p, false, v);
+  const double h = 1e-6;
+  VecWAXPY(up, h, v, u);
+  VecWAXPY(um, -h, v, u);
+  p.assembler.residual(up, lambda, Fp);
+  p.assembler.residual(um, lambda, Fm);
+  VecWAXPY(fd, -1.0, Fm, Fp);
+  VecScale(fd, 0.5 / h);
+  Mat J = p.assembler.matrix();
+  p.assembler.jacobian(u, lambda, J);
+  MatMult(J, v, Jv);
+  const double err = rel_diff(Jv, fd);
+  for (Vec *w : {&u, &v, &up, &um, &Fp, &Fm, &Jv, &fd}) VecDestroy(w);
+  return err;
+}
+
+} // namespace
+
+TEST(Jacobian, AllTermsShellsStVK) {
+  Problem p;
+  build(p, kAllTerms + "-load_pressure 5");
+  EXPECT_FALSE(p.model.conservative());
+  const double err = jacobian_error(p, 0.7);
+  PetscPrintf(PETSC_COMM_WORLD, "    relative error of J v: %.2e\n", err);
+  EXPECT_LT(err, 1e-6);
+}
+
+TEST(Jacobian, AllTermsWillmoreLinearMembrane) {
+  Problem p;
+  build(p, kAllTerms + "-load_pressure 5 -model_hinge_energy willmore -model_membrane linear");
+  EXPECT_LT(jacobian_error(p, 0.4), 1e-6);
+}
+
+TEST(Jacobian, AllTermsCloth) {
+  Problem p;
+  build(p, kAllTerms + "-model_hinge_energy cloth");
+  EXPECT_LT(jacobian_error(p, 1.0), 1e-6);
+}
+
+TEST(Jacobian, ExactPreallocationNoMallocs) {
+  Problem p;
+  build(p, kAllTerms + "-load_pressure 5");
+  jacobian_error(p, 0.5);
+  MatInfo info;
+  MatGetInfo(p.assembler.matrix(), MAT_GLOBAL_SUM, &info);
+  EXPECT_EQ(info.mallocs, 0.0);
+  // Every preallocated nonzero is used (exact, not an upper bound).
+  EXPECT_EQ(info.nz_unneeded, 0.0);
+}
+
+TEST(Jacobian, SymmetricWhenConservative) {
+  Problem p;
+  build(p, kAllTerms);
+  ASSERT_TRUE(p.model.conservative());
+  Vec u;
+  p.assembler.create_vector(&u);
+  make_state(p, 0.05, 0.8, u);
+  Mat J = p.assembler.matrix();
+  p.assembler.jacobian(u, 0.8, J);
+  PetscBool sym = PETSC_FALSE;
+  MatIsSymmetric(J, 1e-9, &sym);
+  EXPECT_TRUE(sym);
+  VecDestroy(&u);
+}
+
+// F . v against (E(u + h v) - E(u - h v)) / 2h, v zero on constrained dofs.
+TEST(Gradient, ResidualIsEnergyGradient) {
+  Problem p;
+  build(p, kAllTerms);
+  Vec u, v, up, um, F;
+  p.assembler.create_vector(&u);
+  VecDuplicate(u, &v);
+  VecDuplicate(u, &up);
+  VecDuplicate(u, &um);
+  VecDuplicate(u, &F);
+  const double lambda = 0.6;
+  make_state(p, 0.05, lambda, u);
+  make_direction(p, true, v);
+  const double h = 1e-5;
+  VecWAXPY(up, h, v, u);
+  VecWAXPY(um, -h, v, u);
+  double Ep, Em;
+  p.assembler.energy(up, lambda, &Ep);
+  p.assembler.energy(um, lambda, &Em);
+  p.assembler.residual(u, lambda, F);
+  PetscScalar Fv;
+  VecDot(F, v, &Fv);
+  const double fd = (Ep - Em) / (2 * h);
+  EXPECT_NEAR(Fv, fd, 1e-6 * std::abs(fd));
+  for (Vec *w : {&u, &v, &up, &um, &F}) VecDestroy(w);
+}
+
+int main(int argc, char **argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  if (PetscInitialize(&argc, &argv, nullptr, nullptr)) return 1;
+  PetscMPIInt rank;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  if (rank != 0) {
+    auto &listeners = ::testing::UnitTest::GetInstance()->listeners();
+    delete listeners.Release(listeners.default_result_printer());
+  }
+  int result = RUN_ALL_TESTS();
+  // A failure on any rank fails the run.
+  MPI_Allreduce(MPI_IN_PLACE, &result, 1, MPI_INT, MPI_MAX, PETSC_COMM_WORLD);
+  PetscOptionsClear(nullptr);
+  PetscFinalize();
+  return result;
+}
