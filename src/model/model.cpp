@@ -1,6 +1,7 @@
 #include "thinshell/model/model.hpp"
 
 #include "thinshell/kernels/pressure.hpp"
+#include "thinshell/kernels/volume.hpp"
 
 #include <Eigen/Geometry>
 
@@ -102,7 +103,6 @@ PetscErrorCode Model::setup(const Case &c, const LocalMesh &mesh) {
   }
   PetscCall(add_supports(c));
   PetscCall(add_loads(c));
-  load_stiffness_ = !c.model.linear;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -206,11 +206,57 @@ PetscErrorCode Model::add_supports(const Case &c) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+// Pressure: in the linear model a dead load on the rest normals; otherwise a follower load, which
+// has the potential -p V (V the volume of the cones from an origin on every symmetry plane) when
+// every boundary edge is held or lies on a symmetry plane.
+PetscErrorCode Model::setup_pressure(const Case &c) {
+  const LocalMesh &m = *mesh_;
+  PetscFunctionBeginUser;
+  pressure_ = 0.0;
+  pressure_volume_ = false;
+  if (c.load.pressure == 0.0) PetscFunctionReturn(PETSC_SUCCESS);
+  if (c.model.linear) {
+    for (const auto &t : m.tri) {
+      Vec9 X, f;
+      for (int k = 0; k < 3; ++k)
+        for (int d = 0; d < 3; ++d) X[3 * k + d] = m.x[t[k]][d];
+      kernels::pressure_force(X, c.load.pressure, &f, nullptr);
+      for (int k = 0; k < 3; ++k)
+        for (int d = 0; d < 3; ++d) dead_force_[3 * t[k] + d] += f[3 * k + d];
+    }
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  pressure_ = c.load.pressure;
+  std::vector<char> held(m.num_local(), 1);
+  {
+    std::vector<int> count(m.num_local(), 0);
+    for (int d : fixed_dofs_) ++count[d / 3];
+    for (int v = 0; v < m.num_local(); ++v) held[v] = count[v] == 3;
+  }
+  std::set<std::array<int, 2>> mirror_edges;
+  for (const auto &w : wings_)
+    if (w.kind == WingKind::Mirror) {
+      mirror_edges.insert({std::min(w.v[1], w.v[2]), std::max(w.v[1], w.v[2])});
+      volume_origin_[w.axis] = w.plane;
+    }
+  int closed = 1;
+  for (const auto &be : m.boundary)
+    if (!(held[be.a] && held[be.b]) &&
+        !mirror_edges.count({std::min(be.a, be.b), std::max(be.a, be.b)}))
+      closed = 0;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &closed, 1, MPI_INT, MPI_MIN, m.comm));
+  // Symmetry planes of different ranks: the same planes (supports are global), so the origin
+  // agrees; take the max over ranks for ranks that have no symmetry edge.
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, volume_origin_.data(), 3, MPI_DOUBLE, MPI_MAX, m.comm));
+  pressure_volume_ = closed != 0;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode Model::add_loads(const Case &c) {
   const LocalMesh &m = *mesh_;
   PetscFunctionBeginUser;
   dead_force_.assign(3 * m.num_local(), 0.0);
-  pressure_ = c.load.pressure;
+  PetscCall(setup_pressure(c));
   const auto &g = c.load.traction;
   if (g[0] != 0 || g[1] != 0 || g[2] != 0) {
     for (const auto &t : m.tri) {
@@ -396,21 +442,36 @@ EnergyParts Model::evaluate(const double *u, double lambda, double *grad, Elemen
     parts.loads -= lambda * dead_force_[i] * u[i];
     if (grad) grad[i] -= lambda * dead_force_[i];
   }
-  // Follower pressure: residual -f(x), Jacobian -df/dx (none in the linear model).
-  if (pressure_ != 0.0 && (grad || hess)) {
+  if (pressure_ != 0.0 && pressure_volume_) {
+    // Potential -p (V - V_rest).
+    for (const auto &tv : mesh_->tri) {
+      Vec9 xp, Xp;
+      stencil_x(tv, u, xp);
+      for (int k = 0; k < 3; ++k)
+        for (int d = 0; d < 3; ++d) {
+          xp[3 * k + d] -= volume_origin_[d];
+          Xp[3 * k + d] = mesh_->x[tv[k]][d] - volume_origin_[d];
+        }
+      const double V = kernels::cone_volume(xp, grad ? &g9 : nullptr, hess ? &K9 : nullptr);
+      parts.loads -= lambda * pressure_ * (V - kernels::cone_volume(Xp, nullptr, nullptr));
+      if (grad)
+        for (int k = 0; k < 3; ++k)
+          for (int d = 0; d < 3; ++d) grad[3 * tv[k] + d] -= lambda * pressure_ * g9[3 * k + d];
+      if (hess) {
+        H9 = -lambda * pressure_ * K9;
+        hess->add(3, tv.data(), H9.data());
+      }
+    }
+  } else if (pressure_ != 0.0 && (grad || hess)) {
+    // Follower pressure without a potential: residual -f(x), Jacobian -df/dx.
     for (const auto &tv : mesh_->tri) {
       Vec9 xp;
-      if (load_stiffness_) {
-        stencil_x(tv, u, xp);
-      } else {
-        for (int k = 0; k < 3; ++k)
-          for (int d = 0; d < 3; ++d) xp[3 * k + d] = mesh_->x[tv[k]][d];
-      }
-      kernels::pressure_force(xp, lambda * pressure_, &g9, (hess && load_stiffness_) ? &K9 : nullptr);
+      stencil_x(tv, u, xp);
+      kernels::pressure_force(xp, lambda * pressure_, &g9, hess ? &K9 : nullptr);
       if (grad)
         for (int k = 0; k < 3; ++k)
           for (int d = 0; d < 3; ++d) grad[3 * tv[k] + d] -= g9[3 * k + d];
-      if (hess && load_stiffness_) {
+      if (hess) {
         H9 = -K9;
         hess->add(3, tv.data(), H9.data());
       }

@@ -59,7 +59,10 @@ PetscErrorCode StaticSolver::setup(const Case &c, Model &model, Assembler &assem
   // iteration once Newton's update is negligible against the displacement.
   PetscCall(SNESSetTolerances(snes_, 1e-50, 1e-9, 1e-10, 50, 10000));
   PetscCall(SNESGetLineSearch(snes_, &ls));
-  PetscCall(SNESLineSearchSetType(ls, SNESLINESEARCHBT));
+  // With a potential, backtracking on the energy; the residual norm is a poor merit function on
+  // thin shells (membrane forces dwarf bending forces), so without one take full Newton steps
+  // and rely on load-step cutbacks.
+  PetscCall(SNESLineSearchSetType(ls, model.conservative() ? SNESLINESEARCHBT : SNESLINESEARCHBASIC));
   PetscCall(SNESGetKSP(snes_, &ksp));
   PetscCall(KSPSetType(ksp, KSPPREONLY));
   PetscCall(KSPGetPC(ksp, &pc));
@@ -85,6 +88,7 @@ PetscErrorCode StaticSolver::record_step(double lambda, int iterations, bool con
     ProbeResult pr{p.name, p.point, {0, 0, 0}};
     double dist;
     PetscCall(probe_displacement(model_->mesh(), local.data(), p.point, pr.displacement, &dist));
+    pr.distance = dist;
     rec.probes.push_back(pr);
   }
   PetscFunctionReturn(PETSC_SUCCESS);

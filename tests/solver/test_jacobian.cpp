@@ -156,10 +156,26 @@ TEST(Jacobian, SymmetricWhenConservative) {
   VecDestroy(&u);
 }
 
-// F . v against (E(u + h v) - E(u - h v)) / 2h, v zero on constrained dofs.
-TEST(Gradient, ResidualIsEnergyGradient) {
+// Held boundary and a symmetry plane: the pressure has a potential.
+const std::string kHeldPressure =
+    kMesh + "-material_E 1e4 -material_nu 0.3 -material_thickness 0.05 "
+            "-bc_clamped arc0,side1 -bc_pinned arc1 -bc_symmetry_x side0 -load_pressure 5 "
+            "-load_traction 0.1,0.2,-1 ";
+
+TEST(Jacobian, PressureWithPotential) {
   Problem p;
-  build(p, kAllTerms);
+  build(p, kHeldPressure);
+  EXPECT_TRUE(p.model.conservative());
+  EXPECT_LT(jacobian_error(p, 0.9), 1e-6);
+}
+
+class GradientTest : public ::testing::TestWithParam<std::string> {};
+
+// F . v against (E(u + h v) - E(u - h v)) / 2h, v zero on constrained dofs.
+TEST_P(GradientTest, ResidualIsEnergyGradient) {
+  Problem p;
+  build(p, GetParam());
+  ASSERT_TRUE(p.model.conservative());
   Vec u, v, up, um, F;
   p.assembler.create_vector(&u);
   VecDuplicate(u, &v);
@@ -182,6 +198,8 @@ TEST(Gradient, ResidualIsEnergyGradient) {
   EXPECT_NEAR(Fv, fd, 1e-6 * std::abs(fd));
   for (Vec *w : {&u, &v, &up, &um, &F}) VecDestroy(w);
 }
+
+INSTANTIATE_TEST_SUITE_P(Cases, GradientTest, ::testing::Values(kAllTerms, kHeldPressure));
 
 int main(int argc, char **argv) {
   ::testing::InitGoogleTest(&argc, argv);

@@ -51,8 +51,10 @@ public:
   /// Local dofs (3 v + c) that are constrained, and their prescribed value at lambda = 1.
   const std::vector<int> &constrained_dofs() const { return fixed_dofs_; }
   const std::vector<double> &constrained_values() const { return fixed_values_; }
-  /// True when every load has a potential (no follower pressure): the energy is an objective.
-  bool conservative() const { return pressure_ == 0.0; }
+  /// True when every load has a potential: the energy is then an objective for the line search.
+  /// A pressure has one (p times the enclosed volume) when the boundary is held or lies on
+  /// symmetry planes; on a surface with a free boundary it is a follower load without one.
+  bool conservative() const { return pressure_ == 0.0 || pressure_volume_; }
   /// Accept the state u (local) as converged: unwraps the end rotations of moment loads.
   void accept(const double *u);
   const LocalMesh &mesh() const { return *mesh_; }
@@ -85,6 +87,7 @@ private:
                    ElementSink *hess) const;
   PetscErrorCode add_supports(const Case &c);
   PetscErrorCode add_loads(const Case &c);
+  PetscErrorCode setup_pressure(const Case &c);
   PetscErrorCode group_vertices(const std::string &name, const char *option,
                                 std::vector<int> &vertices, const LocalGroup **g) const;
   std::vector<int> boundary_edges_of(const LocalGroup &g) const;
@@ -98,8 +101,9 @@ private:
   std::vector<WingTerm> wings_;
   // Dead loads: force per local dof at load factor 1 (only on rows this rank adds).
   std::vector<double> dead_force_;
-  double pressure_ = 0.0;
-  bool load_stiffness_ = true;
+  double pressure_ = 0.0;           ///< follower pressure (0 when it became a dead load)
+  bool pressure_volume_ = false;    ///< pressure through its volume potential
+  std::array<double, 3> volume_origin_{0, 0, 0};
   std::vector<int> fixed_dofs_;
   std::vector<double> fixed_values_;
 };

@@ -1,0 +1,111 @@
+// Results on disk: solution.h5 (rest coordinates, triangles, displacement of every converged load
+// step, all in gmsh node order), solution.xdmf (opens in ParaView; the load steps are its time
+// series) and summary.json. Every file is written atomically (temporary name, then rename).
+#pragma once
+
+#include "thinshell/case/case.hpp"
+#include "thinshell/mesh/local_mesh.hpp"
+
+#include <petscvec.h>
+
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace thinshell {
+
+struct ProbeResult {
+  std::string name;
+  Vec3 point;        ///< requested rest point
+  Vec3 displacement; ///< interpolated on the nearest triangle
+  double distance = std::numeric_limits<double>::quiet_NaN(); ///< of the point from the rest
+                                                              ///< surface (NaN: not known)
+};
+
+struct StepRecord {
+  double load_factor = 0;
+  bool converged = false;
+  int newton_iterations = 0;
+  double energy = 0; ///< total potential energy (NaN when not defined)
+  std::vector<ProbeResult> probes;
+};
+
+struct Timing {
+  double setup_s = 0, assembly_s = 0, solve_s = 0, total_s = 0;
+};
+
+/// Everything summary.json says besides the steps.
+struct SummaryInfo {
+  std::string case_name;
+  int ranks = 1;
+  PetscInt vertices = 0, triangles = 0, hinges = 0, unknowns = 0;
+  bool converged = false;
+  std::string message; ///< why a run failed ("" when it converged)
+  Timing timing;
+  std::vector<std::pair<std::string, double>> extra; ///< further numbers, e.g. reference values
+};
+
+/// Writes the results of one run into a folder. Collective on the mesh's communicator; only rank
+/// 0 touches files. Displacements are gathered to rank 0 in gmsh node order.
+///
+/// solution.h5 (HDF5, all arrays in gmsh order, identical for any number of ranks):
+///   /geometry/coordinates      nv x 3 float64  rest coordinates, row i = vertex of file_index i
+///   /geometry/node_tags        nv     uint64   gmsh node tag of each row (increasing)
+///   /topology/triangles        nt x 3 int64    0-based rows of /geometry/coordinates, triangles
+///                                              in increasing gmsh element tag order
+///   /topology/triangle_tags    nt     uint64   gmsh element tag of each triangle
+///   /steps/<k>/displacement    nv x 3 float64  converged step k = 0, 1, ... (decimal, no padding)
+///   /steps/<k> attributes      load_factor (float64), newton_iterations (int64), energy (float64)
+///   / attributes               format = "thinshell", format_version = 1, mesh_source, num_steps
+/// solution.xdmf (XDMF 3): a temporal collection, one Uniform grid per converged step with
+/// <Time Value=load_factor>, the triangles, the coordinates and a node Vector "displacement"
+/// (before the first step: one Uniform grid of the rest geometry, no time).
+/// summary.json: see write_summary. Every file is written under "<name>.tmp" and renamed.
+class ResultWriter {
+public:
+  /// Create (or reuse) the folder, check that it can be written, and write the rest geometry
+  /// (solution.h5 and solution.xdmf with no steps; a summary.json left by an earlier run is
+  /// removed, so the folder never pairs new results with an old summary).
+  /// An unwritable folder is a PETSc user error (PETSC_ERR_USER_INPUT) on every rank that names
+  /// it and the reason. The mesh must outlive the writer.
+  PetscErrorCode open(const LocalMesh &mesh, const std::string &dir);
+  /// Append one converged load step (step.converged must be true): u is the displacement Vec
+  /// with block size 3 and the mesh's owned vertices as its local part, in local order
+  /// (3 * num_owned values: ux, uy, uz of owned vertex 0, 1, ...). Rewrites solution.h5 (a copy
+  /// with the step added, renamed over the old one) and solution.xdmf.
+  PetscErrorCode write_step(const StepRecord &step, Vec u);
+  /// (Re)write summary.json with all steps written so far (converged or not):
+  ///   {"case", "ranks", "mesh": {"vertices", "triangles", "hinges", "unknowns"},
+  ///    "steps": [{"load_factor", "converged", "newton_iterations", "energy",
+  ///               "probes": {NAME: {"point": [x,y,z], "displacement": [ux,uy,uz]}}}],
+  ///    "converged", "message", "timing": {"setup_s", "assembly_s", "solve_s", "total_s"},
+  ///    "extra": {NAME: number}, "solution": {"h5", "xdmf", "steps_written"}}
+  /// Numbers round-trip exactly (shortest of %.15g..%.17g that reads back the same); NaN and
+  /// infinities are written as null. Collective; may be called before open() has written any
+  /// step, but needs open() to have succeeded.
+  PetscErrorCode write_summary(const SummaryInfo &info, const std::vector<StepRecord> &steps);
+  const std::string &dir() const { return dir_; }
+  int steps_written() const { return steps_written_; }
+
+private:
+  PetscErrorCode write_xdmf() const;
+
+  const LocalMesh *mesh_ = nullptr;
+  std::string dir_;
+  int steps_written_ = 0;
+  std::vector<double> load_factors_;
+  PetscInt nv_ = 0, nt_ = 0;
+  // Gather of the owned vertices to rank 0: counts and offsets per rank (in vertices), and on
+  // rank 0 the file_index of each gathered vertex.
+  std::vector<int> counts_, displs_;
+  std::vector<PetscInt> gathered_index_;
+};
+
+/// Interpolate the displacement at a rest point: the nearest triangle over all ranks (distance
+/// from the point to the triangle), linear interpolation with the closest point's barycentric
+/// coordinates. u_local holds 3 values per local vertex (owned, then ghosts, as in LocalMesh).
+/// Collective. Sets *distance to the distance of the point from the rest surface.
+PetscErrorCode probe_displacement(const LocalMesh &mesh, const double *u_local, const Vec3 &point,
+                                  Vec3 &disp, double *distance);
+
+} // namespace thinshell

@@ -1,0 +1,681 @@
+// ResultWriter: solution.h5 (HDF5 C API, serial, rank 0 only), solution.xdmf and summary.json.
+// Rank 0 does all file work and records the first failure as a message; the message is then
+// broadcast, so that every rank raises the same PETSc error instead of waiting in a collective.
+#include "thinshell/io/output.hpp"
+
+#include <hdf5.h>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <numeric>
+#include <set>
+#include <stdexcept>
+
+namespace thinshell {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const char *const kH5Name = "solution.h5";
+const char *const kXdmfName = "solution.xdmf";
+const char *const kSummaryName = "summary.json";
+
+std::string join(const std::string &dir, const char *name) {
+  return (fs::path(dir) / name).string();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Errors decided on rank 0, raised everywhere.
+
+/// Broadcast rank 0's error message (empty: none) and raise it on every rank with `code`.
+PetscErrorCode raise_from_root(MPI_Comm comm, const std::string &root_error, PetscErrorCode code) {
+  PetscMPIInt rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  std::string msg = rank == 0 ? root_error : std::string();
+  int len = static_cast<int>(msg.size());
+  PetscCallMPI(MPI_Bcast(&len, 1, MPI_INT, 0, comm));
+  if (len == 0) PetscFunctionReturn(PETSC_SUCCESS);
+  msg.resize(static_cast<std::size_t>(len));
+  PetscCallMPI(MPI_Bcast(msg.data(), len, MPI_CHAR, 0, comm));
+  SETERRQ(comm, code, "%s", msg.c_str());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Files.
+
+/// Flush a file (or folder) to disk, so that a rename after it never publishes a file whose
+/// data is still only in the page cache. "" on success.
+std::string fsync_path(const std::string &path) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) return "cannot open '" + path + "' to flush it: " + std::strerror(errno);
+  std::string err;
+  if (::fsync(fd) != 0 && errno != EINVAL) // EINVAL: a file system without fsync on folders
+    err = "cannot flush '" + path + "': " + std::strerror(errno);
+  ::close(fd);
+  return err;
+}
+
+/// Rename tmp over final (after flushing tmp), then flush the folder. On failure tmp is removed.
+std::string publish(const std::string &tmp, const std::string &final_path) {
+  std::string err = fsync_path(tmp);
+  if (err.empty() && std::rename(tmp.c_str(), final_path.c_str()) != 0)
+    err = "cannot rename '" + tmp + "' to '" + final_path + "': " + std::strerror(errno);
+  if (!err.empty()) {
+    std::remove(tmp.c_str());
+    return err;
+  }
+  const std::string dir = fs::path(final_path).parent_path().string();
+  fsync_path(dir.empty() ? "." : dir); // best effort: the data itself is already safe
+  return "";
+}
+
+/// Write a text file atomically: "<path>.tmp", then rename. "" on success.
+std::string write_text_atomic(const std::string &path, const std::string &text) {
+  const std::string tmp = path + ".tmp";
+  std::FILE *f = std::fopen(tmp.c_str(), "wb");
+  if (!f) return "cannot create '" + tmp + "': " + std::strerror(errno);
+  const bool wrote = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  const int write_errno = errno;
+  const bool closed = std::fclose(f) == 0;
+  if (!wrote || !closed) {
+    const std::string reason = std::strerror(wrote ? errno : write_errno);
+    std::remove(tmp.c_str());
+    return "cannot write '" + tmp + "': " + reason;
+  }
+  return publish(tmp, path);
+}
+
+/// Create the folder if needed and check that a file can be created in it. "" on success.
+std::string prepare_folder(const std::string &dir) {
+  const std::string head = "output folder '" + dir + "' cannot be written: ";
+  const std::string tail = "; choose another with -output DIR";
+  if (dir.empty()) return head + "the name is empty" + tail;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return head + ec.message() + tail;
+  if (!fs::is_directory(dir, ec)) return head + "it exists and is not a folder" + tail;
+  const std::string probe =
+      join(dir, (".thinshell-write-test-" + std::to_string(getpid())).c_str());
+  std::FILE *f = std::fopen(probe.c_str(), "wb");
+  if (!f) return head + std::strerror(errno) + tail;
+  const bool ok = std::fputc('x', f) != EOF;
+  const int put_errno = errno;
+  const bool closed = std::fclose(f) == 0;
+  const int close_errno = errno;
+  std::remove(probe.c_str());
+  if (!ok || !closed) return head + std::strerror(ok ? close_errno : put_errno) + tail;
+  return "";
+}
+
+// ---------------------------------------------------------------------------------------------
+// HDF5.
+
+/// Silence HDF5's own error printing while alive; HDF5 failures become our messages.
+class H5Quiet {
+public:
+  H5Quiet() {
+    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~H5Quiet() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+  H5Quiet(const H5Quiet &) = delete;
+  H5Quiet &operator=(const H5Quiet &) = delete;
+
+private:
+  H5E_auto2_t func_ = nullptr;
+  void *data_ = nullptr;
+};
+
+herr_t collect_error(unsigned, const H5E_error2_t *e, void *data) {
+  auto *out = static_cast<std::vector<std::string> *>(data);
+  out->push_back(std::string(e->func_name ? e->func_name : "?") +
+                 "(): " + (e->desc ? e->desc : ""));
+  return 0;
+}
+
+/// The outermost and innermost messages of HDF5's error stack (then cleared).
+std::string h5_error_text() {
+  std::vector<std::string> stack;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect_error, &stack);
+  H5Eclear2(H5E_DEFAULT);
+  if (stack.empty()) return "HDF5 error";
+  if (stack.size() == 1) return stack.front();
+  return stack.front() + " (" + stack.back() + ")";
+}
+
+/// Thrown inside the rank-0 HDF5 code; caught and turned into a message naming the file.
+struct H5Failure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// An HDF5 identifier closed on scope exit.
+class H5Id {
+public:
+  H5Id(hid_t id, herr_t (*close)(hid_t), const std::string &what) : id_(id), close_(close) {
+    if (id_ < 0) throw H5Failure(what + ": " + h5_error_text());
+  }
+  ~H5Id() {
+    if (id_ >= 0) close_(id_);
+  }
+  H5Id(const H5Id &) = delete;
+  H5Id &operator=(const H5Id &) = delete;
+  operator hid_t() const { return id_; }
+  /// Close now and report failure (closing a file flushes it).
+  void close(const std::string &what) {
+    const herr_t status = close_(id_);
+    id_ = -1;
+    if (status < 0) throw H5Failure(what + ": " + h5_error_text());
+  }
+
+private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+void h5_check(herr_t status, const std::string &what) {
+  if (status < 0) throw H5Failure(what + ": " + h5_error_text());
+}
+
+H5Id h5_group(hid_t loc, const std::string &name) {
+  return H5Id(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+              "cannot create group " + name);
+}
+
+/// A 1-d (cols == 0) or 2-d dataset, written whole.
+void h5_dataset(hid_t loc, const std::string &name, hid_t file_type, hid_t mem_type, hsize_t rows,
+                hsize_t cols, const void *data) {
+  const hsize_t dims[2] = {rows, cols};
+  H5Id space(H5Screate_simple(cols ? 2 : 1, dims, nullptr), H5Sclose, "cannot create dataspace");
+  H5Id set(H5Dcreate2(loc, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+           H5Dclose, "cannot create dataset " + name);
+  if (rows > 0)
+    h5_check(H5Dwrite(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
+             "cannot write dataset " + name);
+}
+
+/// A scalar attribute (replaced when it exists).
+void h5_attribute(hid_t loc, const char *name, hid_t file_type, hid_t mem_type, const void *value) {
+  if (H5Aexists(loc, name) > 0)
+    h5_check(H5Adelete(loc, name), std::string("cannot replace attribute ") + name);
+  H5Id space(H5Screate(H5S_SCALAR), H5Sclose, "cannot create dataspace");
+  H5Id attr(H5Acreate2(loc, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+            std::string("cannot create attribute ") + name);
+  h5_check(H5Awrite(attr, mem_type, value), std::string("cannot write attribute ") + name);
+}
+
+void h5_string_attribute(hid_t loc, const char *name, const std::string &value) {
+  H5Id type(H5Tcopy(H5T_C_S1), H5Tclose, "cannot create string type");
+  h5_check(H5Tset_size(type, std::max<std::size_t>(value.size(), 1)), "cannot size string type");
+  h5_check(H5Tset_strpad(type, H5T_STR_NULLPAD), "cannot pad string type");
+  std::string padded = value;
+  padded.resize(std::max<std::size_t>(value.size(), 1), '\0');
+  h5_attribute(loc, name, type, type, padded.data());
+}
+
+/// The rest geometry in gmsh order, as rank 0 holds it after the gather.
+struct Geometry {
+  std::vector<double> x;               // nv x 3
+  std::vector<std::uint64_t> node_tag; // nv
+  std::vector<std::int64_t> tri;       // nt x 3
+  std::vector<std::uint64_t> tri_tag;  // nt
+  std::string source;
+};
+
+void write_geometry_h5(const std::string &path, const Geometry &g) {
+  H5Id file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
+            "cannot create the file");
+  {
+    const std::int64_t version = 1, steps = 0;
+    h5_string_attribute(file, "format", "thinshell");
+    h5_attribute(file, "format_version", H5T_STD_I64LE, H5T_NATIVE_INT64, &version);
+    h5_string_attribute(file, "mesh_source", g.source);
+    h5_attribute(file, "num_steps", H5T_STD_I64LE, H5T_NATIVE_INT64, &steps);
+    const hsize_t nv = g.node_tag.size(), nt = g.tri_tag.size();
+    H5Id geometry = h5_group(file, "/geometry");
+    h5_dataset(geometry, "coordinates", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, nv, 3, g.x.data());
+    h5_dataset(geometry, "node_tags", H5T_STD_U64LE, H5T_NATIVE_UINT64, nv, 0, g.node_tag.data());
+    H5Id topology = h5_group(file, "/topology");
+    h5_dataset(topology, "triangles", H5T_STD_I64LE, H5T_NATIVE_INT64, nt, 3, g.tri.data());
+    h5_dataset(topology, "triangle_tags", H5T_STD_U64LE, H5T_NATIVE_UINT64, nt, 0,
+               g.tri_tag.data());
+    H5Id steps_group = h5_group(file, "/steps");
+  }
+  file.close("cannot close the file");
+}
+
+void append_step_h5(const std::string &path, int k, const StepRecord &step,
+                    const std::vector<double> &u) {
+  H5Id file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "cannot open the file");
+  {
+    const std::string name = "/steps/" + std::to_string(k);
+    H5Id group = h5_group(file, name);
+    h5_dataset(group, "displacement", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, u.size() / 3, 3, u.data());
+    const std::int64_t its = step.newton_iterations, steps = k + 1;
+    h5_attribute(group, "load_factor", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &step.load_factor);
+    h5_attribute(group, "newton_iterations", H5T_STD_I64LE, H5T_NATIVE_INT64, &its);
+    h5_attribute(group, "energy", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &step.energy);
+    h5_attribute(file, "num_steps", H5T_STD_I64LE, H5T_NATIVE_INT64, &steps);
+  }
+  file.close("cannot close the file");
+}
+
+/// Run an HDF5 writer on "<path>.tmp" and publish it; "" on success, else a message naming the
+/// file. `prepare` may fill the temporary file first (e.g. copy the current one).
+template <class Prepare, class Write>
+std::string h5_atomic(const std::string &path, Prepare prepare, Write write) {
+  const std::string tmp = path + ".tmp";
+  std::string err;
+  try {
+    H5Quiet quiet;
+    err = prepare(tmp);
+    if (err.empty()) write(tmp);
+  } catch (const H5Failure &e) {
+    err = "HDF5 cannot write '" + tmp + "': " + e.what();
+  } catch (const std::exception &e) {
+    err = "cannot write '" + tmp + "': " + e.what();
+  }
+  if (!err.empty()) {
+    std::remove(tmp.c_str());
+    return err;
+  }
+  return publish(tmp, path);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Text formats.
+
+/// Shortest of %.15g, %.16g, %.17g that reads back as the same double; "null" for NaN and Inf.
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[40];
+  for (int p = 15; p <= 17; ++p) {
+    std::snprintf(buf, sizeof buf, "%.*g", p, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
+std::string json_string(const std::string &s) {
+  std::string out = "\"";
+  for (const unsigned char ch : s) {
+    switch (ch) {
+    case '"':
+      out += "\\\"";
+      break;
+    case '\\':
+      out += "\\\\";
+      break;
+    case '\b':
+      out += "\\b";
+      break;
+    case '\f':
+      out += "\\f";
+      break;
+    case '\n':
+      out += "\\n";
+      break;
+    case '\r':
+      out += "\\r";
+      break;
+    case '\t':
+      out += "\\t";
+      break;
+    default:
+      if (ch < 0x20) {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "\\u%04x", ch);
+        out += buf;
+      } else {
+        out += static_cast<char>(ch);
+      }
+    }
+  }
+  return out + "\"";
+}
+
+std::string json_vec3(const Vec3 &v) {
+  return "[" + json_number(v[0]) + ", " + json_number(v[1]) + ", " + json_number(v[2]) + "]";
+}
+
+std::string json_bool(bool b) {
+  return b ? "true" : "false";
+}
+
+std::string summary_json(const SummaryInfo &info, const std::vector<StepRecord> &steps,
+                         int steps_written) {
+  std::string j = "{\n";
+  j += "  \"case\": " + json_string(info.case_name) + ",\n";
+  j += "  \"ranks\": " + std::to_string(info.ranks) + ",\n";
+  j += "  \"mesh\": {\"vertices\": " + std::to_string(info.vertices) +
+       ", \"triangles\": " + std::to_string(info.triangles) +
+       ", \"hinges\": " + std::to_string(info.hinges) +
+       ", \"unknowns\": " + std::to_string(info.unknowns) + "},\n";
+  j += "  \"steps\": [";
+  for (std::size_t s = 0; s < steps.size(); ++s) {
+    const StepRecord &r = steps[s];
+    j += s ? ",\n    {" : "\n    {";
+    j += "\"load_factor\": " + json_number(r.load_factor) +
+         ", \"converged\": " + json_bool(r.converged) +
+         ", \"newton_iterations\": " + std::to_string(r.newton_iterations) +
+         ", \"energy\": " + json_number(r.energy) + ",\n     \"probes\": {";
+    for (std::size_t p = 0; p < r.probes.size(); ++p) {
+      const ProbeResult &q = r.probes[p];
+      j += p ? ",\n       " : "\n       ";
+      j += json_string(q.name) + ": {\"point\": " + json_vec3(q.point) +
+           ", \"displacement\": " + json_vec3(q.displacement) +
+           ", \"distance\": " + json_number(q.distance) + "}";
+    }
+    j += r.probes.empty() ? "}}" : "\n     }}";
+  }
+  j += steps.empty() ? "],\n" : "\n  ],\n";
+  j += "  \"converged\": " + json_bool(info.converged) + ",\n";
+  j += "  \"message\": " + json_string(info.message) + ",\n";
+  j += "  \"timing\": {\"setup_s\": " + json_number(info.timing.setup_s) +
+       ", \"assembly_s\": " + json_number(info.timing.assembly_s) +
+       ", \"solve_s\": " + json_number(info.timing.solve_s) +
+       ", \"total_s\": " + json_number(info.timing.total_s) + "},\n";
+  j += "  \"extra\": {";
+  for (std::size_t e = 0; e < info.extra.size(); ++e)
+    j += (e ? ", " : "") + json_string(info.extra[e].first) + ": " +
+         json_number(info.extra[e].second);
+  j += "},\n";
+  j += "  \"solution\": {\"h5\": " + json_string(kH5Name) +
+       ", \"xdmf\": " + json_string(kXdmfName) +
+       ", \"steps_written\": " + std::to_string(steps_written) + "}\n";
+  return j + "}\n";
+}
+
+std::string xdmf_item(const std::string &dims, bool integer, const std::string &h5_path) {
+  return std::string("<DataItem Dimensions=\"") + dims + "\" NumberType=\"" +
+         (integer ? "Int" : "Float") + "\" Precision=\"8\" Format=\"HDF\">" + kH5Name + ":" +
+         h5_path + "</DataItem>";
+}
+
+/// One Uniform grid: the rest mesh, with the displacement of step k when k >= 0.
+std::string xdmf_grid(PetscInt nv, PetscInt nt, int k, double load_factor, const char *indent) {
+  const std::string in = indent;
+  const std::string nv3 = std::to_string(nv) + " 3", nt3 = std::to_string(nt) + " 3";
+  std::string g = in + "<Grid Name=\"" + (k >= 0 ? "step_" + std::to_string(k) : "mesh") +
+                  "\" GridType=\"Uniform\">\n";
+  if (k >= 0) g += in + "  <Time Value=\"" + json_number(load_factor) + "\"/>\n";
+  g += in + "  <Topology TopologyType=\"Triangle\" NumberOfElements=\"" + std::to_string(nt) +
+       "\" NodesPerElement=\"3\">\n";
+  g += in + "    " + xdmf_item(nt3, true, "/topology/triangles") + "\n";
+  g += in + "  </Topology>\n";
+  g += in + "  <Geometry GeometryType=\"XYZ\">\n";
+  g += in + "    " + xdmf_item(nv3, false, "/geometry/coordinates") + "\n";
+  g += in + "  </Geometry>\n";
+  if (k >= 0) {
+    g += in + "  <Attribute Name=\"displacement\" AttributeType=\"Vector\" Center=\"Node\">\n";
+    g +=
+        in + "    " + xdmf_item(nv3, false, "/steps/" + std::to_string(k) + "/displacement") + "\n";
+    g += in + "  </Attribute>\n";
+  }
+  return g + in + "</Grid>\n";
+}
+
+std::string xdmf_text(PetscInt nv, PetscInt nt, const std::vector<double> &load_factors) {
+  std::string x = "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
+                  "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n"
+                  "  <Domain>\n";
+  if (load_factors.empty()) {
+    x += xdmf_grid(nv, nt, -1, 0, "    ");
+  } else {
+    x += "    <Grid Name=\"thinshell\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (std::size_t k = 0; k < load_factors.size(); ++k)
+      x += xdmf_grid(nv, nt, static_cast<int>(k), load_factors[k], "      ");
+    x += "    </Grid>\n";
+  }
+  return x + "  </Domain>\n</Xdmf>\n";
+}
+
+// ---------------------------------------------------------------------------------------------
+// Gathers to rank 0.
+
+/// Gather `per` items per entry of every rank's `send` (send.size() == per * n_local) to rank 0,
+/// in rank order. counts/displs (in entries, rank 0 only) are returned when asked for.
+template <class T>
+PetscErrorCode gather_to_root(MPI_Comm comm, const std::vector<T> &send, int per, MPI_Datatype type,
+                              std::vector<T> &recv, std::vector<int> *counts_out = nullptr,
+                              std::vector<int> *displs_out = nullptr) {
+  PetscMPIInt rank, size;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  int mine = static_cast<int>(send.size());
+  std::vector<int> counts(rank == 0 ? size : 0), displs(rank == 0 ? size : 0);
+  PetscCallMPI(MPI_Gather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm));
+  std::size_t total = 0;
+  for (int r = 0; r < static_cast<int>(counts.size()); ++r) {
+    displs[r] = static_cast<int>(total);
+    total += static_cast<std::size_t>(counts[r]);
+  }
+  PetscCheck(total <= static_cast<std::size_t>(std::numeric_limits<int>::max()), comm,
+             PETSC_ERR_SUP, "output gather of %zu values exceeds the MPI count limit", total);
+  recv.resize(total);
+  PetscCallMPI(MPI_Gatherv(send.data(), mine, type, recv.data(), counts.data(), displs.data(), type,
+                           0, comm));
+  if (counts_out) {
+    counts_out->resize(counts.size());
+    displs_out->resize(counts.size());
+    for (std::size_t r = 0; r < counts.size(); ++r) {
+      (*counts_out)[r] = counts[r] / per;
+      (*displs_out)[r] = displs[r] / per;
+    }
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/// Rank 0: the gathered geometry in gmsh order, or a message saying what is inconsistent.
+std::string arrange_geometry(PetscInt nv_expected, const std::vector<PetscInt> &index,
+                             const std::vector<double> &x, const std::vector<std::uint64_t> &ntag,
+                             const std::vector<std::int64_t> &tri,
+                             const std::vector<std::uint64_t> &ttag, Geometry &g) {
+  const std::size_t nv = index.size(), nt = ttag.size();
+  if (static_cast<PetscInt>(nv) != nv_expected)
+    return "owned vertices add up to " + std::to_string(nv) + ", the mesh has " +
+           std::to_string(nv_expected);
+  g.x.assign(3 * nv, 0.0);
+  g.node_tag.assign(nv, 0);
+  std::vector<char> seen(nv, 0);
+  for (std::size_t i = 0; i < nv; ++i) {
+    const PetscInt f = index[i];
+    if (f < 0 || static_cast<std::size_t>(f) >= nv || seen[f])
+      return "file_index " + std::to_string(f) + " is out of range or owned twice";
+    seen[f] = 1;
+    for (int d = 0; d < 3; ++d)
+      g.x[3 * f + d] = x[3 * i + d];
+    g.node_tag[f] = ntag[i];
+  }
+  std::vector<std::size_t> order(nt);
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return ttag[a] < ttag[b]; });
+  g.tri.resize(3 * nt);
+  g.tri_tag.resize(nt);
+  for (std::size_t i = 0; i < nt; ++i) {
+    const std::size_t t = order[i];
+    if (i > 0 && ttag[t] == g.tri_tag[i - 1])
+      return "triangle tag " + std::to_string(ttag[t]) + " is owned twice";
+    g.tri_tag[i] = ttag[t];
+    for (int k = 0; k < 3; ++k) {
+      const std::int64_t v = tri[3 * t + k];
+      if (v < 0 || static_cast<std::size_t>(v) >= nv)
+        return "triangle " + std::to_string(ttag[t]) + " refers to vertex " + std::to_string(v);
+      g.tri[3 * i + k] = v;
+    }
+  }
+  return "";
+}
+
+} // namespace
+
+// -----------------------------------------------------------------------------------------------
+
+PetscErrorCode ResultWriter::open(const LocalMesh &mesh, const std::string &dir) {
+  const MPI_Comm comm = mesh.comm;
+  PetscFunctionBeginUser;
+  mesh_ = nullptr; // not open until everything below succeeded
+  steps_written_ = 0;
+  load_factors_.clear();
+  dir_ = dir;
+
+  std::string err;
+  if (mesh.rank == 0) err = prepare_folder(dir);
+  PetscCall(raise_from_root(comm, err, PETSC_ERR_USER_INPUT));
+
+  // Owned vertices and local triangles, in file numbering, to rank 0.
+  const int no = mesh.num_owned;
+  PetscCheck(no <= mesh.num_local() && mesh.file_index.size() == mesh.global.size() &&
+                 mesh.node_tag.size() == mesh.global.size() &&
+                 mesh.x.size() == mesh.global.size() && mesh.tri_tag.size() == mesh.tri.size(),
+             PETSC_COMM_SELF, PETSC_ERR_ARG_CORRUPT,
+             "ResultWriter::open: inconsistent LocalMesh on rank %d", mesh.rank);
+  std::vector<PetscInt> index(mesh.file_index.begin(), mesh.file_index.begin() + no);
+  std::vector<double> x(3 * static_cast<std::size_t>(no));
+  std::vector<std::uint64_t> ntag(no);
+  for (int v = 0; v < no; ++v) {
+    for (int d = 0; d < 3; ++d)
+      x[3 * v + d] = mesh.x[v][d];
+    ntag[v] = mesh.node_tag[v];
+  }
+  std::vector<std::int64_t> tri(3 * mesh.tri.size());
+  std::vector<std::uint64_t> ttag(mesh.tri_tag.begin(), mesh.tri_tag.end());
+  for (std::size_t t = 0; t < mesh.tri.size(); ++t)
+    for (int k = 0; k < 3; ++k)
+      tri[3 * t + k] = mesh.file_index[mesh.tri[t][k]];
+
+  std::vector<PetscInt> all_index;
+  std::vector<double> all_x;
+  std::vector<std::uint64_t> all_ntag, all_ttag;
+  std::vector<std::int64_t> all_tri;
+  PetscCall(gather_to_root(comm, index, 1, MPIU_INT, all_index, &counts_, &displs_));
+  PetscCall(gather_to_root(comm, x, 3, MPI_DOUBLE, all_x));
+  PetscCall(gather_to_root(comm, ntag, 1, MPI_UINT64_T, all_ntag));
+  PetscCall(gather_to_root(comm, tri, 3, MPI_INT64_T, all_tri));
+  PetscCall(gather_to_root(comm, ttag, 1, MPI_UINT64_T, all_ttag));
+
+  if (mesh.rank == 0) {
+    Geometry g;
+    g.source = mesh.source;
+    err = arrange_geometry(mesh.global_vertices, all_index, all_x, all_ntag, all_tri, all_ttag, g);
+    if (!err.empty()) err = "output to '" + dir + "': inconsistent distributed mesh: " + err;
+    nv_ = static_cast<PetscInt>(g.node_tag.size());
+    nt_ = static_cast<PetscInt>(g.tri_tag.size());
+    if (err.empty())
+      err = h5_atomic(
+          join(dir, kH5Name), [](const std::string &) { return std::string(); },
+          [&](const std::string &tmp) { write_geometry_h5(tmp, g); });
+    if (err.empty()) err = write_text_atomic(join(dir, kXdmfName), xdmf_text(nv_, nt_, {}));
+    if (err.empty()) {
+      std::error_code ec; // a summary of an earlier run must not sit beside the new results
+      fs::remove(join(dir, kSummaryName), ec);
+      if (ec) err = "cannot remove the old '" + join(dir, kSummaryName) + "': " + ec.message();
+    }
+    gathered_index_ = std::move(all_index);
+  }
+  PetscCall(raise_from_root(comm, err, PETSC_ERR_FILE_WRITE));
+  PetscCallMPI(MPI_Bcast(&nv_, 1, MPIU_INT, 0, comm));
+  PetscCallMPI(MPI_Bcast(&nt_, 1, MPIU_INT, 0, comm));
+  mesh_ = &mesh;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode ResultWriter::write_xdmf() const {
+  std::string err;
+  PetscFunctionBeginUser;
+  if (mesh_->rank == 0)
+    err = write_text_atomic(join(dir_, kXdmfName), xdmf_text(nv_, nt_, load_factors_));
+  PetscCall(raise_from_root(mesh_->comm, err, PETSC_ERR_FILE_WRITE));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode ResultWriter::write_step(const StepRecord &step, Vec u) {
+  MPI_Comm comm;
+  PetscInt n, bs;
+  PetscFunctionBeginUser;
+  PetscCall(PetscObjectGetComm(reinterpret_cast<PetscObject>(u), &comm));
+  PetscCheck(mesh_, comm, PETSC_ERR_ORDER, "ResultWriter::write_step: call open() first");
+  PetscCheck(step.converged, comm, PETSC_ERR_ARG_WRONG,
+             "ResultWriter::write_step: only converged steps are written (load factor %g)",
+             step.load_factor);
+  PetscCheck(std::isfinite(step.load_factor), comm, PETSC_ERR_ARG_OUTOFRANGE,
+             "ResultWriter::write_step: load factor %g is not finite", step.load_factor);
+  PetscCall(VecGetLocalSize(u, &n));
+  PetscCall(VecGetBlockSize(u, &bs));
+  // Collective check, so that a wrong Vec on one rank does not leave the others in the gather.
+  int ok = bs == 3 && n == 3 * static_cast<PetscInt>(mesh_->num_owned), all_ok = 0;
+  PetscCallMPI(MPI_Allreduce(&ok, &all_ok, 1, MPI_INT, MPI_MIN, mesh_->comm));
+  PetscCheck(all_ok, mesh_->comm, PETSC_ERR_ARG_SIZ,
+             "ResultWriter::write_step: the displacement Vec must have block size 3 and 3 values "
+             "per owned vertex on every rank (rank %d: block size %" PetscInt_FMT
+             ", local size %" PetscInt_FMT ", owned vertices %d)",
+             mesh_->rank, bs, n, mesh_->num_owned);
+
+  std::vector<double> mine(static_cast<std::size_t>(n)), all;
+  const PetscScalar *a;
+  PetscCall(VecGetArrayRead(u, &a));
+  for (PetscInt i = 0; i < n; ++i)
+    mine[i] = PetscRealPart(a[i]);
+  PetscCall(VecRestoreArrayRead(u, &a));
+  PetscCall(gather_to_root(mesh_->comm, mine, 3, MPI_DOUBLE, all));
+
+  std::string err;
+  const int k = steps_written_;
+  if (mesh_->rank == 0) {
+    std::vector<double> ordered(3 * static_cast<std::size_t>(nv_));
+    for (std::size_t i = 0; i < gathered_index_.size(); ++i)
+      for (int d = 0; d < 3; ++d)
+        ordered[3 * gathered_index_[i] + d] = all[3 * i + d];
+    const std::string path = join(dir_, kH5Name);
+    err = h5_atomic(
+        path,
+        [&](const std::string &tmp) {
+          std::error_code ec;
+          fs::copy_file(path, tmp, fs::copy_options::overwrite_existing, ec);
+          return ec ? "cannot copy '" + path + "' to '" + tmp + "': " + ec.message()
+                    : std::string();
+        },
+        [&](const std::string &tmp) { append_step_h5(tmp, k, step, ordered); });
+  }
+  PetscCall(raise_from_root(mesh_->comm, err, PETSC_ERR_FILE_WRITE));
+  ++steps_written_;
+  load_factors_.push_back(step.load_factor);
+  PetscCall(write_xdmf());
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode ResultWriter::write_summary(const SummaryInfo &info,
+                                           const std::vector<StepRecord> &steps) {
+  PetscFunctionBeginUser;
+  PetscCheck(mesh_, PETSC_COMM_SELF, PETSC_ERR_ORDER,
+             "ResultWriter::write_summary: call open() first");
+  for (const StepRecord &s : steps) {
+    std::set<std::string> names;
+    for (const ProbeResult &p : s.probes)
+      PetscCheck(names.insert(p.name).second, mesh_->comm, PETSC_ERR_ARG_WRONG,
+                 "summary.json: probe '%s' appears twice in one step", p.name.c_str());
+  }
+  std::set<std::string> extra;
+  for (const auto &e : info.extra)
+    PetscCheck(extra.insert(e.first).second, mesh_->comm, PETSC_ERR_ARG_WRONG,
+               "summary.json: extra value '%s' appears twice", e.first.c_str());
+  std::string err;
+  if (mesh_->rank == 0)
+    err = write_text_atomic(join(dir_, kSummaryName), summary_json(info, steps, steps_written_));
+  PetscCall(raise_from_root(mesh_->comm, err, PETSC_ERR_FILE_WRITE));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+} // namespace thinshell

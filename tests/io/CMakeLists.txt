@@ -1,0 +1,68 @@
+# Output tests: ResultWriter and probes on 1 and 2 ranks, then tools/check_output.py reads the
+# folders back through solution.xdmf with h5py and compares the 1- and 2-rank results.
+add_executable(test_io test_io.cpp)
+target_link_libraries(test_io PRIVATE thinshell GTest::gtest)
+target_compile_definitions(test_io PRIVATE THINSHELL_SOURCE_DIR="${THINSHELL_SOURCE_DIR}")
+
+set(IO_OUT ${CMAKE_CURRENT_BINARY_DIR}/out)
+foreach(np 1 2)
+  add_test(NAME io_np${np}
+           COMMAND ${THINSHELL_MPIEXEC} -n ${np} $<TARGET_FILE:test_io> -io_out ${IO_OUT}/np${np})
+  set_tests_properties(io_np${np} PROPERTIES TIMEOUT 300 LABELS "io;mpi" PROCESSORS ${np}
+                       FIXTURES_SETUP io_np${np})
+endforeach()
+
+# A python with h5py and numpy (Debian's python3-h5py is for /usr/bin/python3; a pyenv python
+# first on PATH may lack it). Override with -DTHINSHELL_PYTHON=...
+if(NOT THINSHELL_PYTHON)
+  foreach(candidate /usr/bin/python3 python3)
+    find_program(_io_python NAMES ${candidate} NO_CACHE)
+    if(_io_python)
+      execute_process(COMMAND ${_io_python} -c "import h5py, numpy" RESULT_VARIABLE _io_rc
+                      OUTPUT_QUIET ERROR_QUIET)
+      if(_io_rc EQUAL 0)
+        set(THINSHELL_PYTHON ${_io_python} CACHE FILEPATH "Python with h5py and numpy")
+        break()
+      endif()
+    endif()
+    unset(_io_python)
+  endforeach()
+endif()
+
+if(THINSHELL_PYTHON)
+  set(CHECK ${THINSHELL_PYTHON} ${THINSHELL_SOURCE_DIR}/tools/check_output.py)
+  foreach(np 1 2)
+    add_test(NAME io_check_xdmf_np${np} COMMAND ${CHECK} ${IO_OUT}/np${np})
+    set_tests_properties(io_check_xdmf_np${np} PROPERTIES TIMEOUT 120 LABELS io
+                         FIXTURES_REQUIRED io_np${np})
+  endforeach()
+  add_test(NAME io_check_rest_geometry COMMAND ${CHECK} ${IO_OUT}/np2_rest)
+  set_tests_properties(io_check_rest_geometry PROPERTIES TIMEOUT 120 LABELS io
+                       FIXTURES_REQUIRED io_np2)
+  add_test(NAME io_ranks_agree
+           COMMAND ${CHECK} ${IO_OUT}/np1 --compare ${IO_OUT}/np2 --rtol 1e-15)
+  set_tests_properties(io_ranks_agree PROPERTIES TIMEOUT 120 LABELS io
+                       FIXTURES_REQUIRED "io_np1;io_np2")
+  # The checker itself: broken copies of a good folder must be rejected.
+  add_test(NAME io_check_detects_errors
+           COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_detects_errors.py
+                   ${THINSHELL_SOURCE_DIR}/tools/check_output.py ${IO_OUT}/np1 ${IO_OUT})
+  set_tests_properties(io_check_detects_errors PROPERTIES TIMEOUT 300 LABELS io
+                       FIXTURES_REQUIRED io_np1)
+else()
+  message(WARNING "No python with h5py and numpy (apt-get install python3-h5py): the "
+                  "io_check_xdmf and io_ranks_agree tests are not registered")
+endif()
+
+# ParaView itself, where it is installed (apt-get install paraview python3-paraview): its XDMF
+# reader must read the files and see the arrays of solution.h5.
+find_program(THINSHELL_PVBATCH pvbatch)
+if(THINSHELL_PVBATCH)
+  foreach(folder np2 np2_rest)
+    add_test(NAME io_paraview_${folder}
+             COMMAND ${THINSHELL_PVBATCH} --force-offscreen-rendering
+                     ${CMAKE_CURRENT_SOURCE_DIR}/paraview_check.py ${IO_OUT}/${folder})
+    set_tests_properties(io_paraview_${folder} PROPERTIES TIMEOUT 120 LABELS io
+                         FIXTURES_REQUIRED io_np2)
+  endforeach()
+endif()
