@@ -6,3 +6,41 @@ foreach(np 1 2)
   add_test(NAME jacobian_np${np} COMMAND ${THINSHELL_MPIEXEC} -n ${np} $<TARGET_FILE:test_jacobian>)
   set_tests_properties(jacobian_np${np} PROPERTIES TIMEOUT 300 LABELS solver PROCESSORS ${np})
 endforeach()
+
+# The plate examples as verification tests: within 1 % of the analytic center deflection
+# (mesh size 1/64 as in the examples), through the nonlinear path and through -model_linear,
+# and the same answer on 1 and 2 ranks.
+set(RUN ${CMAKE_CURRENT_BINARY_DIR}/runs)
+set(CHECK_REF ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_reference.py)
+set(CHECK_OUT ${THINSHELL_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_output.py)
+foreach(plate plate_simply_supported plate_clamped)
+  foreach(variant nonlinear linear)
+    set(extra_args "")
+    if(variant STREQUAL linear)
+      set(extra_args -model_linear)
+    endif()
+    foreach(np 1 2)
+      set(name ${plate}_${variant}_np${np})
+      add_test(NAME ${name}
+               COMMAND ${THINSHELL_MPIEXEC} -n ${np} $<TARGET_FILE:thinshell_exe>
+                       ${PROJECT_SOURCE_DIR}/examples/${plate}.yaml ${extra_args}
+                       -output ${RUN}/${name})
+      set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;examples"
+                           PROCESSORS ${np} FIXTURES_SETUP ${name})
+      if(THINSHELL_PYTHON)
+        add_test(NAME ${name}_reference COMMAND ${CHECK_REF} ${RUN}/${name} 0.01)
+        add_test(NAME ${name}_output COMMAND ${CHECK_OUT} ${RUN}/${name})
+        set_tests_properties(${name}_reference ${name}_output PROPERTIES TIMEOUT 120
+                             LABELS "solver;examples" FIXTURES_REQUIRED ${name})
+      endif()
+    endforeach()
+    if(THINSHELL_PYTHON)
+      add_test(NAME ${plate}_${variant}_ranks_agree
+               COMMAND ${CHECK_OUT} ${RUN}/${plate}_${variant}_np1
+                       --compare ${RUN}/${plate}_${variant}_np2 --rtol 1e-9)
+      set_tests_properties(${plate}_${variant}_ranks_agree PROPERTIES TIMEOUT 120
+                           LABELS "solver;examples"
+                           FIXTURES_REQUIRED "${plate}_${variant}_np1;${plate}_${variant}_np2")
+    endif()
+  endforeach()
+endforeach()

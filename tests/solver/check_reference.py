@@ -1,0 +1,32 @@
+#!/usr/bin/env python3
+"""Check a run's summary.json: converged, and the reference probe within a relative tolerance.
+
+usage: check_reference.py OUTPUT_DIR TOLERANCE
+"""
+import json
+import math
+import sys
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    folder, tol = sys.argv[1], float(sys.argv[2])
+    with open(f"{folder}/summary.json") as f:
+        s = json.load(f)
+    if not s.get("converged"):
+        sys.exit(f"{folder}: the run did not converge: {s.get('message')}")
+    extra = s.get("extra", {})
+    if "reference_relative_error" not in extra:
+        sys.exit(f"{folder}: summary.json has no reference comparison (-reference_probe)")
+    err = extra["reference_relative_error"]
+    computed, ref = extra["reference_computed"], extra["reference_value"]
+    print(f"{s['case']} on {s['ranks']} rank(s), {s['mesh']['unknowns']} unknowns: "
+          f"computed {computed:.8g}, reference {ref:.8g}, relative error {err:+.3e} "
+          f"(tolerance {tol:g})")
+    if not math.isfinite(err) or abs(err) > tol:
+        sys.exit(f"{folder}: relative error {err:+.3e} exceeds {tol:g}")
+
+
+if __name__ == "__main__":
+    main()
