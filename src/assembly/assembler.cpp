@@ -7,10 +7,15 @@ namespace thinshell {
 
 namespace {
 
-// Element Hessians into the matrix, with the rows and columns of constrained dofs removed.
-class MatSink : public ElementSink {
+// Element Hessians straight into the local CSR value arrays of the matrix (the pattern is fixed
+// at setup), with the rows and columns of constrained dofs removed. Blocks of rows owned by other
+// ranks are kept and added through MatSetValuesBlocked at the end (few: stencils on the cut).
+class CsrSink : public ElementSink {
 public:
-  MatSink(Mat J, const std::vector<char> &constrained) : J_(J), constrained_(constrained) {}
+  CsrSink(const Assembler::CsrLayout &layout, const std::vector<char> &constrained,
+          const std::vector<PetscInt> &global, int num_owned, PetscScalar *vd, PetscScalar *vo)
+      : L_(layout), constrained_(constrained), global_(global), no_(num_owned), vd_(vd), vo_(vo) {}
+
   void add(int n, const int *v, const double *H) override {
     const int m = 3 * n;
     buf_.assign(H, H + m * m);
@@ -20,16 +25,68 @@ public:
           const int i = 3 * a + c;
           for (int k = 0; k < m; ++k) buf_[i * m + k] = buf_[k * m + i] = 0.0;
         }
-    if (!error_) error_ = MatSetValuesBlockedLocal(J_, n, v, n, v, buf_.data(), ADD_VALUES);
+    for (int a = 0; a < n; ++a) {
+      if (v[a] >= no_) {
+        for (int b = 0; b < n; ++b) {
+          remote_idx_.push_back(global_[v[a]]);
+          remote_idx_.push_back(global_[v[b]]);
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) remote_val_.push_back(buf_[(3 * a + i) * m + 3 * b + j]);
+        }
+        continue;
+      }
+      const PetscInt r0 = 3 * v[a];
+      for (int b = 0; b < n; ++b) {
+        const bool diag = v[b] < no_;
+        const std::vector<PetscInt> &ia = diag ? L_.ia_d : L_.ia_o;
+        const std::vector<PetscInt> &ja = diag ? L_.ja_d : L_.ja_o;
+        PetscScalar *val = diag ? vd_ : vo_;
+        const PetscInt col = diag ? 3 * v[b] : L_.bcol[v[b] - no_];
+        const PetscInt *row = ja.data() + ia[r0], *end = ja.data() + ia[r0 + 1];
+        const PetscInt p = static_cast<PetscInt>(std::lower_bound(row, end, col) - row);
+        for (int i = 0; i < 3; ++i) {
+          PetscScalar *dst = val + ia[r0 + i] + p;
+          const double *src = &buf_[(3 * a + i) * m + 3 * b];
+          dst[0] += src[0];
+          dst[1] += src[1];
+          dst[2] += src[2];
+        }
+      }
+    }
   }
-  PetscErrorCode error() const { return error_; }
+  PetscErrorCode flush_remote(Mat J) {
+    PetscFunctionBeginUser;
+    for (std::size_t k = 0; k < remote_idx_.size() / 2; ++k)
+      PetscCall(MatSetValuesBlocked(J, 1, &remote_idx_[2 * k], 1, &remote_idx_[2 * k + 1],
+                                    &remote_val_[9 * k], ADD_VALUES));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
 
 private:
-  Mat J_;
+  const Assembler::CsrLayout &L_;
   const std::vector<char> &constrained_;
+  const std::vector<PetscInt> &global_;
+  int no_;
+  PetscScalar *vd_, *vo_;
   std::vector<double> buf_;
-  PetscErrorCode error_ = 0;
+  std::vector<PetscInt> remote_idx_;
+  std::vector<PetscScalar> remote_val_;
 };
+
+// The diagonal and off-diagonal SeqAIJ parts of J (off-diagonal null on one rank).
+PetscErrorCode local_parts(Mat J, Mat *Ad, Mat *Ao, const PetscInt **garray) {
+  PetscBool mpi;
+  PetscFunctionBeginUser;
+  PetscCall(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(J), MATMPIAIJ, &mpi));
+  if (mpi) {
+    PetscCall(MatMPIAIJGetSeqAIJ(J, Ad, Ao, garray));
+  } else {
+    *Ad = J;
+    *Ao = nullptr;
+    *garray = nullptr;
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
 
 } // namespace
 
@@ -110,9 +167,6 @@ PetscErrorCode Assembler::setup(const Model &model) {
     dnz[v] = std::count_if(c.begin(), c.end(), [&](PetscInt g) { return g >= lo && g < hi; });
     onz[v] = static_cast<PetscInt>(c.size()) - dnz[v];
   }
-  cols.clear();
-  cols.shrink_to_fit();
-
   PetscCall(MatCreate(comm, &J_));
   PetscCall(MatSetSizes(J_, 3 * no, 3 * no, PETSC_DETERMINE, PETSC_DETERMINE));
   PetscCall(MatSetType(J_, MATAIJ));
@@ -122,6 +176,59 @@ PetscErrorCode Assembler::setup(const Model &model) {
   PetscCall(MatSetOption(J_, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
   PetscCall(MatSetOption(J_, MAT_SYMMETRIC, model.conservative() ? PETSC_TRUE : PETSC_FALSE));
   PetscCall(MatSetOption(J_, MAT_SYMMETRY_ETERNAL, model.conservative() ? PETSC_TRUE : PETSC_FALSE));
+  cols.resize(no);
+  PetscCall(insert_pattern(cols));
+  cols.clear();
+  cols.shrink_to_fit();
+  PetscCall(build_layout());
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// Fix the nonzero pattern once: explicit zeros at every block of every owned block row.
+PetscErrorCode Assembler::insert_pattern(const std::vector<std::vector<PetscInt>> &cols) {
+  PetscFunctionBeginUser;
+  const LocalMesh &m = model_->mesh();
+  std::vector<PetscScalar> zeros;
+  for (int v = 0; v < m.num_owned; ++v) {
+    const PetscInt row = m.global[v], nc = static_cast<PetscInt>(cols[v].size());
+    zeros.assign(9 * nc, 0.0);
+    PetscCall(MatSetValuesBlocked(J_, 1, &row, nc, cols[v].data(), zeros.data(), INSERT_VALUES));
+  }
+  PetscCall(MatAssemblyBegin(J_, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatAssemblyEnd(J_, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatSetOption(J_, MAT_NEW_NONZERO_LOCATION_ERR, PETSC_TRUE));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// Copy the CSR structure of the local parts, and map ghost vertices to off-diagonal columns.
+PetscErrorCode Assembler::build_layout() {
+  Mat parts[2];
+  const PetscInt *garray;
+  PetscFunctionBeginUser;
+  PetscCall(local_parts(J_, &parts[0], &parts[1], &garray));
+  std::vector<PetscInt> *ia[2] = {&layout_.ia_d, &layout_.ia_o};
+  std::vector<PetscInt> *ja[2] = {&layout_.ja_d, &layout_.ja_o};
+  PetscInt ncols_o = 0;
+  for (int k = 0; k < 2; ++k) {
+    if (!parts[k]) continue;
+    PetscInt n;
+    const PetscInt *i, *j;
+    PetscBool done;
+    PetscCall(MatGetRowIJ(parts[k], 0, PETSC_FALSE, PETSC_FALSE, &n, &i, &j, &done));
+    PetscCheck(done, PETSC_COMM_SELF, PETSC_ERR_SUP, "MatGetRowIJ is not supported here");
+    ia[k]->assign(i, i + n + 1);
+    ja[k]->assign(j, j + i[n]);
+    PetscCall(MatRestoreRowIJ(parts[k], 0, PETSC_FALSE, PETSC_FALSE, &n, &i, &j, &done));
+    if (k == 1) PetscCall(MatGetSize(parts[1], nullptr, &ncols_o));
+  }
+  const LocalMesh &m = model_->mesh();
+  layout_.bcol.assign(m.num_ghost(), -1);
+  for (int g = 0; g < m.num_ghost(); ++g) {
+    if (!garray) break;
+    const PetscInt want = 3 * m.global[m.num_owned + g];
+    const PetscInt *p = std::lower_bound(garray, garray + ncols_o, want);
+    if (p != garray + ncols_o && *p == want) layout_.bcol[g] = static_cast<PetscInt>(p - garray);
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -218,19 +325,31 @@ PetscErrorCode Assembler::residual(Vec u, double lambda, Vec F) {
 }
 
 PetscErrorCode Assembler::jacobian(Vec u, double lambda, Mat J) {
+  Mat Ad, Ao;
+  const PetscInt *garray;
+  PetscScalar *vd, *vo = nullptr;
   PetscFunctionBeginUser;
+  PetscCheck(J == J_, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG,
+             "the Jacobian must be assembled into the assembler's own matrix");
   const double t0 = MPI_Wtime();
   PetscCall(gather_local(u, lambda));
   PetscCall(MatZeroEntries(J));
-  MatSink sink(J, constrained_);
-  model_->evaluate(ulocal_.data(), lambda, nullptr, &sink);
-  PetscCall(sink.error());
+  PetscCall(local_parts(J, &Ad, &Ao, &garray));
+  PetscCall(MatSeqAIJGetArray(Ad, &vd));
+  if (Ao) PetscCall(MatSeqAIJGetArray(Ao, &vo));
   const LocalMesh &m = model_->mesh();
+  CsrSink sink(layout_, constrained_, m.global, m.num_owned, vd, vo);
+  model_->evaluate(ulocal_.data(), lambda, nullptr, &sink);
+  // Identity rows and columns of the owned constrained dofs.
   for (int d : model_->constrained_dofs()) {
     if (d >= 3 * m.num_owned) continue;
-    const PetscInt row = 3 * m.owned_begin + d;
-    PetscCall(MatSetValue(J, row, row, 1.0, ADD_VALUES));
+    const PetscInt *row = layout_.ja_d.data() + layout_.ia_d[d];
+    const PetscInt *end = layout_.ja_d.data() + layout_.ia_d[d + 1];
+    vd[layout_.ia_d[d] + (std::lower_bound(row, end, static_cast<PetscInt>(d)) - row)] += 1.0;
   }
+  PetscCall(MatSeqAIJRestoreArray(Ad, &vd));
+  if (Ao) PetscCall(MatSeqAIJRestoreArray(Ao, &vo));
+  PetscCall(sink.flush_remote(J));
   PetscCall(MatAssemblyBegin(J, MAT_FINAL_ASSEMBLY));
   PetscCall(MatAssemblyEnd(J, MAT_FINAL_ASSEMBLY));
   assembly_seconds_ += MPI_Wtime() - t0;

@@ -39,8 +39,17 @@ public:
   double assembly_seconds() const { return assembly_seconds_; }
   PetscInt global_dofs() const { return 3 * model_->mesh().global_vertices; }
 
+  /// The matrix layout seen from this rank: where each block of an owned block row lives in the
+  /// local CSR arrays of the diagonal and off-diagonal parts. Public for the element sink.
+  struct CsrLayout {
+    std::vector<PetscInt> ia_d, ja_d, ia_o, ja_o;  ///< CSR of the diagonal / off-diagonal parts
+    std::vector<PetscInt> bcol;  ///< per ghost vertex: compressed column of its x dof, or -1
+  };
+
 private:
   PetscErrorCode gather_local(Vec u, double lambda);
+  PetscErrorCode insert_pattern(const std::vector<std::vector<PetscInt>> &cols);
+  PetscErrorCode build_layout();
 
   const Model *model_ = nullptr;
   Vec work_ = nullptr;                 ///< ghosted work vector
@@ -48,6 +57,7 @@ private:
   ISLocalToGlobalMapping l2g_ = nullptr;
   std::vector<double> ulocal_, glocal_;
   std::vector<char> constrained_;      ///< per local dof
+  CsrLayout layout_;
   double assembly_seconds_ = 0.0;
 };
 
