@@ -44,3 +44,15 @@ foreach(plate plate_simply_supported plate_clamped)
     endif()
   endforeach()
 endforeach()
+
+# The thinnest plate of the stability range converges with the default tolerances.
+add_test(NAME thin_plate_1e-5
+         COMMAND $<TARGET_FILE:thinshell_exe> ${CMAKE_CURRENT_SOURCE_DIR}/cases/thin_plate_1e-5.yaml
+                 -output ${RUN}/thin_plate_1e-5)
+set_tests_properties(thin_plate_1e-5 PROPERTIES TIMEOUT 300 LABELS solver
+                     FIXTURES_SETUP thin_plate_1e-5)
+if(THINSHELL_PYTHON)
+  add_test(NAME thin_plate_1e-5_reference COMMAND ${CHECK_REF} ${RUN}/thin_plate_1e-5 0.01)
+  set_tests_properties(thin_plate_1e-5_reference PROPERTIES TIMEOUT 60 LABELS solver
+                       FIXTURES_REQUIRED thin_plate_1e-5)
+endif()
