@@ -2,8 +2,10 @@
 #include "thinshell/mesh/local_mesh.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <numeric>
+#include <thread>
 #include <type_traits>
 
 namespace thinshell {
@@ -44,6 +46,67 @@ private:
 };
 
 constexpr int kTagSize = 7001, kTagData = 7002;
+
+// -log_view events of the mesh pipeline: MeshRead and MeshCheck on rank 0, MeshPartition on
+// rank 0, MeshDistribute (numbering, packing, sending, unpacking) on every rank.
+struct MeshEvents {
+  PetscLogEvent read, check, partition, distribute;
+};
+
+bool mesh_events_registered = false;
+
+PetscErrorCode mesh_events(const MeshEvents **events) {
+  static MeshEvents ev;
+  PetscFunctionBeginUser;
+  if (!mesh_events_registered) {
+    PetscClassId id;
+    PetscCall(PetscClassIdRegister("thinshell mesh", &id));
+    PetscCall(PetscLogEventRegister("MeshRead", id, &ev.read));
+    PetscCall(PetscLogEventRegister("MeshCheck", id, &ev.check));
+    PetscCall(PetscLogEventRegister("MeshPartition", id, &ev.partition));
+    PetscCall(PetscLogEventRegister("MeshDistribute", id, &ev.distribute));
+    PetscCall(PetscRegisterFinalize([]() -> PetscErrorCode {
+      mesh_events_registered = false;
+      return PETSC_SUCCESS;
+    }));
+    mesh_events_registered = true;
+  }
+  *events = &ev;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// A barrier at which ranks other than 0 sleep instead of spinning. They wait here while rank 0
+// alone reads, meshes and partitions; a busy MPI wait on a shared core slows it down (gmsh
+// meshing 2.6e5 triangles: 9 s alone, 17 s next to a spinning process on a 2-core machine).
+PetscErrorCode wait_for_rank_zero(MPI_Comm comm) {
+  PetscMPIInt rank;
+  MPI_Request req;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCallMPI(MPI_Ibarrier(comm, &req));
+  if (rank == 0) {
+    PetscCallMPI(MPI_Wait(&req, MPI_STATUS_IGNORE));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  for (int done = 0;;) {
+    PetscCallMPI(MPI_Test(&req, &done, MPI_STATUS_IGNORE));
+    if (done) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// An event that ends when the scope does, also when an exception leaves it.
+class EventScope {
+public:
+  explicit EventScope(PetscLogEvent e) : e_(e) { (void)PetscLogEventBegin(e_, 0, 0, 0, 0); }
+  ~EventScope() { (void)PetscLogEventEnd(e_, 0, 0, 0, 0); }
+  EventScope(const EventScope &) = delete;
+  EventScope &operator=(const EventScope &) = delete;
+
+private:
+  PetscLogEvent e_;
+};
 
 PetscErrorCode send_buffer(MPI_Comm comm, int dest, const std::vector<char> &buf) {
   PetscFunctionBeginUser;
@@ -89,31 +152,27 @@ void pack_rank(const SurfaceMesh &mesh, const Topology &topo, const std::vector<
   for (int b = 0; b < static_cast<int>(topo.boundary.size()); ++b)
     if (part[topo.boundary[b].t] == r) bnd.push_back(b);
 
-  // Local vertices: owned in global order, then ghosts in global order.
-  std::vector<int> needed;
-  for (int t : tris) needed.insert(needed.end(), mesh.tri[t].begin(), mesh.tri[t].end());
-  for (int h : hinges) needed.insert(needed.end(), topo.hinges[h].v.begin(), topo.hinges[h].v.end());
-  std::sort(needed.begin(), needed.end());
-  needed.erase(std::unique(needed.begin(), needed.end()), needed.end());
-  std::vector<int> owned, ghosts;
-  for (int v : needed) (vertex_owner[v] == r ? owned : ghosts).push_back(v);
+  // Local vertices: owned in global order, then ghosts in global order. local_of is dense over
+  // all vertices (-1: not needed here, -2: needed, >= 0: local id): O(1) lookups, where sorting
+  // and binary searches over every stencil vertex took seconds at 1e6 triangles.
+  std::vector<int> local_of(nv, -1), owned, ghosts;
+  auto need = [&](int v) {
+    if (local_of[v] != -1) return;
+    local_of[v] = -2;
+    (vertex_owner[v] == r ? owned : ghosts).push_back(v);
+  };
+  for (int t : tris)
+    for (int v : mesh.tri[t]) need(v);
+  for (int h : hinges)
+    for (int v : topo.hinges[h].v) need(v);
   auto by_global = [&](int a, int b) { return global_number[a] < global_number[b]; };
   std::sort(owned.begin(), owned.end(), by_global);
   std::sort(ghosts.begin(), ghosts.end(), by_global);
   std::vector<int> local_vertices(owned);
   local_vertices.insert(local_vertices.end(), ghosts.begin(), ghosts.end());
-  std::vector<int> local_of(0);
-  // Sparse map: vertex -> local id (binary search over needed).
-  std::vector<int> needed_local(needed.size());
-  for (std::size_t i = 0; i < local_vertices.size(); ++i) {
-    const auto it = std::lower_bound(needed.begin(), needed.end(), local_vertices[i]);
-    needed_local[it - needed.begin()] = static_cast<int>(i);
-  }
-  auto lid = [&](int v) {
-    const auto it = std::lower_bound(needed.begin(), needed.end(), v);
-    return (it != needed.end() && *it == v) ? needed_local[it - needed.begin()] : -1;
-  };
-  (void)nv;
+  for (std::size_t i = 0; i < local_vertices.size(); ++i)
+    local_of[local_vertices[i]] = static_cast<int>(i);
+  auto lid = [&](int v) { return local_of[v] >= 0 ? local_of[v] : -1; };
 
   std::vector<PetscInt> gnum;
   std::vector<std::array<double, 3>> x;
@@ -240,12 +299,19 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
   local.comm = comm;
   local.rank = rank;
   local.size = size;
+  const MeshEvents *ev;
+  PetscCall(mesh_events(&ev));
   GlobalInfo info{};
   std::vector<char> mine;
   std::string source;
+  std::vector<int> part;
+  if (rank == 0) {
+    EventScope scope(ev->partition);
+    part = partition_triangles(mesh, topo, size, method);
+  }
+  EventScope scope(ev->distribute);
   if (rank == 0) {
     source = mesh.source;
-    const std::vector<int> part = partition_triangles(mesh, topo, size, method);
     const int nv = mesh.num_vertices();
     // A vertex belongs to the rank of its first triangle.
     std::vector<int> vertex_owner(nv, -1);
@@ -267,6 +333,7 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
     info.counts[5] = cut;
     info.components = topo.num_components;
     info.reoriented = mesh.reoriented;
+    PetscCall(wait_for_rank_zero(comm));
     for (int r = size - 1; r >= 0; --r) {
       Packer pk;
       pack_rank(mesh, topo, part, vertex_owner, global_number, rank_begin, r, pk);
@@ -274,6 +341,7 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
       else PetscCall(send_buffer(comm, r, pk.buf));
     }
   } else {
+    PetscCall(wait_for_rank_zero(comm));
     PetscCall(recv_buffer(comm, mine));
   }
   PetscCallMPI(MPI_Bcast(&info, sizeof info, MPI_BYTE, 0, comm));
@@ -314,13 +382,21 @@ PetscErrorCode load_local_mesh(MPI_Comm comm, const std::string &path, const Mes
   SurfaceMesh mesh;
   Topology topo;
   std::string error;
+  const MeshEvents *ev;
+  PetscCall(mesh_events(&ev));
   if (rank == 0) {
     try {
-      load_surface(path, opts, mesh, topo);
+      {
+        EventScope scope(ev->read);
+        mesh = read_mesh(path, opts);
+      }
+      EventScope scope(ev->check);
+      check_mesh(mesh, topo);
     } catch (const std::exception &e) {
       error = e.what();
     }
   }
+  PetscCall(wait_for_rank_zero(comm));
   std::uint64_t n = error.size();
   PetscCallMPI(MPI_Bcast(&n, 1, MPI_UINT64_T, 0, comm));
   error.resize(n);

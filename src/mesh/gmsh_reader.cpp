@@ -133,7 +133,9 @@ SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts) {
     }
     gmsh::model::mesh::getNodes(node_tags, coords, param, -1, -1, false, false);
   } catch (...) {
-    throw MeshError("cannot read mesh '" + path + "': " + GmshSession::errors());
+    // gmsh says only "Error loading" for a .msh cut short; say what that usually means.
+    throw MeshError("cannot read mesh '" + path + "': " + GmshSession::errors() +
+                    (ext == ".msh" ? " (is the file truncated or corrupt?)" : ""));
   }
 
   // Surface elements must be 3-node triangles.
@@ -211,12 +213,17 @@ SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts) {
                         "' is used for groups of different dimensions; give each a unique name");
       g.name = name;
       g.dim = dim;
-      std::vector<std::size_t> nodes;
-      std::vector<double> c;
-      gmsh::model::mesh::getNodesForPhysicalGroup(dim, tag, nodes, c);
-      for (auto n : nodes) {
-        auto it = vertex_of.find(n);
-        if (it != vertex_of.end()) g.vertices.push_back(it->second);
+      if (dim == 0) {
+        // Curves and surfaces take their vertices from their elements below: gmsh's
+        // getNodesForPhysicalGroup goes through a std::set of node pointers, seconds for 1e6
+        // triangles.
+        std::vector<std::size_t> nodes;
+        std::vector<double> c;
+        gmsh::model::mesh::getNodesForPhysicalGroup(dim, tag, nodes, c);
+        for (auto n : nodes) {
+          auto it = vertex_of.find(n);
+          if (it != vertex_of.end()) g.vertices.push_back(it->second);
+        }
       }
       std::vector<int> ents;
       gmsh::model::getEntitiesForPhysicalGroup(dim, tag, ents);
@@ -229,13 +236,18 @@ SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts) {
           if (dim == 1 && ty[i] == 1) {
             for (std::size_t k = 0; k < et[i].size(); ++k) {
               auto a = vertex_of.find(en[i][2 * k]), b = vertex_of.find(en[i][2 * k + 1]);
+              if (a != vertex_of.end()) g.vertices.push_back(a->second);
+              if (b != vertex_of.end()) g.vertices.push_back(b->second);
               if (a != vertex_of.end() && b != vertex_of.end())
                 g.edges.push_back({std::min(a->second, b->second), std::max(a->second, b->second)});
             }
           } else if (dim == 2 && ty[i] == 2) {
             for (auto etag : et[i]) {
               auto it = tri_of.find(etag);
-              if (it != tri_of.end()) g.triangles.push_back(it->second);
+              if (it == tri_of.end()) continue;
+              g.triangles.push_back(it->second);
+              const auto &t = mesh.tri[it->second];
+              g.vertices.insert(g.vertices.end(), t.begin(), t.end());
             }
           }
         }

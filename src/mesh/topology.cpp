@@ -185,11 +185,15 @@ void build_hinges(const SurfaceMesh &mesh, Topology &topo) {
 } // namespace thinshell
 
 namespace thinshell {
-void load_surface(const std::string &path, const MeshReadOptions &opts, SurfaceMesh &mesh,
-                  Topology &topo) {
-  mesh = read_mesh(path, opts);
+void check_mesh(SurfaceMesh &mesh, Topology &topo) {
   check_triangle_areas(mesh);
   topo = build_topology(mesh);
   orient(mesh, topo);
+}
+
+void load_surface(const std::string &path, const MeshReadOptions &opts, SurfaceMesh &mesh,
+                  Topology &topo) {
+  mesh = read_mesh(path, opts);
+  check_mesh(mesh, topo);
 }
 } // namespace thinshell

@@ -97,7 +97,11 @@ void build_hinges(const SurfaceMesh &mesh, Topology &topo);
 } // namespace thinshell
 
 namespace thinshell {
-/// read_mesh, then the checks: triangle areas, manifold edges, orientation; hinges built.
+/// The checks after read_mesh: triangle areas, manifold edges, orientation; hinges built.
+/// Throws MeshError.
+void check_mesh(SurfaceMesh &mesh, Topology &topo);
+
+/// read_mesh, then check_mesh.
 void load_surface(const std::string &path, const MeshReadOptions &opts, SurfaceMesh &mesh,
                   Topology &topo);
 } // namespace thinshell

@@ -1,0 +1,5 @@
+# -mesh_view of the unit square: statistics only, no solve.
+mesh:
+  file: ../../../meshes/square.geo
+  size: 0.1
+  view: true
