@@ -13,6 +13,9 @@ PACKAGES=(
   petsc-dev libopenmpi-dev openmpi-bin libmetis-dev libeigen3-dev libhdf5-openmpi-dev
   libgmsh-dev gmsh libgtest-dev libgmock-dev libbenchmark-dev cmake g++ make pkg-config
   python3-h5py python3-numpy python3-matplotlib
+  # An optimized BLAS under PETSc's direct solvers (Debian's default is the reference BLAS:
+  # MUMPS factorizes about 4 times slower on it). Serial: MPI ranks already use the cores.
+  libopenblas0-serial
 )
 EXAMPLE=examples/plate_simply_supported.yaml
 
