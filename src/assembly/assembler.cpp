@@ -16,22 +16,29 @@ public:
           const std::vector<PetscInt> &global, int num_owned, PetscScalar *vd, PetscScalar *vo)
       : L_(layout), constrained_(constrained), global_(global), no_(num_owned), vd_(vd), vo_(vo) {}
 
-  void add(int n, const int *v, const double *H) override {
+  void add(int n, const int *v, const double *Hin) override {
     const int m = 3 * n;
-    buf_.assign(H, H + m * m);
-    for (int a = 0; a < n; ++a)
-      for (int c = 0; c < 3; ++c)
-        if (constrained_[3 * v[a] + c]) {
-          const int i = 3 * a + c;
-          for (int k = 0; k < m; ++k) buf_[i * m + k] = buf_[k * m + i] = 0.0;
-        }
+    const double *H = Hin;
+    bool any = false;
+    for (int a = 0; a < n && !any; ++a)
+      any = constrained_[3 * v[a]] || constrained_[3 * v[a] + 1] || constrained_[3 * v[a] + 2];
+    if (any) {
+      buf_.assign(Hin, Hin + m * m);
+      for (int a = 0; a < n; ++a)
+        for (int c = 0; c < 3; ++c)
+          if (constrained_[3 * v[a] + c]) {
+            const int i = 3 * a + c;
+            for (int k = 0; k < m; ++k) buf_[i * m + k] = buf_[k * m + i] = 0.0;
+          }
+      H = buf_.data();
+    }
     for (int a = 0; a < n; ++a) {
       if (v[a] >= no_) {
         for (int b = 0; b < n; ++b) {
           remote_idx_.push_back(global_[v[a]]);
           remote_idx_.push_back(global_[v[b]]);
           for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) remote_val_.push_back(buf_[(3 * a + i) * m + 3 * b + j]);
+            for (int j = 0; j < 3; ++j) remote_val_.push_back(H[(3 * a + i) * m + 3 * b + j]);
         }
         continue;
       }
@@ -46,7 +53,7 @@ public:
         const PetscInt p = static_cast<PetscInt>(std::lower_bound(row, end, col) - row);
         for (int i = 0; i < 3; ++i) {
           PetscScalar *dst = val + ia[r0 + i] + p;
-          const double *src = &buf_[(3 * a + i) * m + 3 * b];
+          const double *src = &H[(3 * a + i) * m + 3 * b];
           dst[0] += src[0];
           dst[1] += src[1];
           dst[2] += src[2];
