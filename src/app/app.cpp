@@ -56,11 +56,10 @@ PetscErrorCode report_reference(const Case &c, const SolveOutcome &out, SummaryI
     const double v = p.displacement[c.reference.component];
     const double err = (v - c.reference.value) / c.reference.value;
     const char comp = "xyz"[c.reference.component];
-    PetscCall(PetscPrintf(PETSC_COMM_WORLD,
-                          "probe %s: u_%c = %.8g, reference %.8g%s%s%s, relative error %+.3e\n",
-                          p.name.c_str(), comp, v, c.reference.value,
-                          c.reference.source.empty() ? "" : " (", c.reference.source.c_str(),
-                          c.reference.source.empty() ? "" : ")", err));
+    PetscCall(PetscPrintf(
+        PETSC_COMM_WORLD, "probe %s: u_%c = %.8g, reference %.8g%s%s%s, relative error %+.3e\n",
+        p.name.c_str(), comp, v, c.reference.value, c.reference.source.empty() ? "" : " (",
+        c.reference.source.c_str(), c.reference.source.empty() ? "" : ")", err));
     info.extra.emplace_back("reference_value", c.reference.value);
     info.extra.emplace_back("reference_computed", v);
     info.extra.emplace_back("reference_relative_error", err);
@@ -81,7 +80,8 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
   PetscCall(check_unused_options(comm, false));
   PetscCheck(!c.mesh.file.empty(), comm, PETSC_ERR_USER_INPUT,
              "no mesh: give -mesh_file FILE (.msh or .geo), or mesh: {file: FILE} in the case "
-             "file%s%s", case_file.empty() ? "" : " ", case_file.c_str());
+             "file%s%s",
+             case_file.empty() ? "" : " ", case_file.c_str());
 
   LocalMesh mesh;
   MeshReadOptions ropts;
@@ -122,7 +122,9 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
   info.timing.solve_s = out.solve_seconds;
   info.timing.total_s = MPI_Wtime() - t_start;
   PetscCall(writer.write_summary(info, out.steps));
-  PetscCall(PetscPrintf(comm, "results in %s (solution.xdmf, summary.json); setup %.3f s, solve %.3f s (assembly %.3f s), total %.3f s\n",
+  PetscCall(PetscPrintf(comm,
+                        "results in %s (solution.xdmf, summary.json); setup %.3f s, solve %.3f s "
+                        "(assembly %.3f s), total %.3f s\n",
                         writer.dir().c_str(), info.timing.setup_s, info.timing.solve_s,
                         info.timing.assembly_s, info.timing.total_s));
   if (!out.converged) {

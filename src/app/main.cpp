@@ -1,3 +1,5 @@
 #include "thinshell/app/app.hpp"
 
-int main(int argc, char **argv) { return thinshell::run(argc, argv); }
+int main(int argc, char **argv) {
+  return thinshell::run(argc, argv);
+}

@@ -28,7 +28,8 @@ public:
         for (int c = 0; c < 3; ++c)
           if (constrained_[3 * v[a] + c]) {
             const int i = 3 * a + c;
-            for (int k = 0; k < m; ++k) buf_[i * m + k] = buf_[k * m + i] = 0.0;
+            for (int k = 0; k < m; ++k)
+              buf_[i * m + k] = buf_[k * m + i] = 0.0;
           }
       H = buf_.data();
     }
@@ -38,7 +39,8 @@ public:
           remote_idx_.push_back(global_[v[a]]);
           remote_idx_.push_back(global_[v[b]]);
           for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) remote_val_.push_back(H[(3 * a + i) * m + 3 * b + j]);
+            for (int j = 0; j < 3; ++j)
+              remote_val_.push_back(H[(3 * a + i) * m + 3 * b + j]);
         }
         continue;
       }
@@ -117,14 +119,17 @@ PetscErrorCode Assembler::setup(const Model &model) {
   ulocal_.assign(3 * nl, 0.0);
   glocal_.assign(3 * nl, 0.0);
   constrained_.assign(3 * nl, 0);
-  for (int d : model.constrained_dofs()) constrained_[d] = 1;
+  for (int d : model.constrained_dofs())
+    constrained_[d] = 1;
 
   // Block sparsity: the columns of every block row, from every stencil on every rank.
   std::vector<std::vector<PetscInt>> cols(nl);
-  for (int v = 0; v < no; ++v) cols[v].push_back(m.global[v]);
+  for (int v = 0; v < no; ++v)
+    cols[v].push_back(m.global[v]);
   model.for_each_stencil([&](int n, const int *v) {
     for (int a = 0; a < n; ++a)
-      for (int b = 0; b < n; ++b) cols[v[a]].push_back(m.global[v[b]]);
+      for (int b = 0; b < n; ++b)
+        cols[v[a]].push_back(m.global[v[b]]);
   });
   for (auto &c : cols) {
     std::sort(c.begin(), c.end());
@@ -138,25 +143,29 @@ PetscErrorCode Assembler::setup(const Model &model) {
     std::vector<PetscInt> owned(size);
     const PetscInt mine = no;
     PetscCallMPI(MPI_Allgather(&mine, 1, MPIU_INT, owned.data(), 1, MPIU_INT, comm));
-    for (int r = 0; r < size; ++r) begin[r + 1] = begin[r] + owned[r];
+    for (int r = 0; r < size; ++r)
+      begin[r + 1] = begin[r] + owned[r];
   }
   std::vector<std::vector<PetscInt>> out(size); // (row, ncols, cols...) per destination
   for (int v = no; v < nl; ++v) {
     const PetscInt g = m.global[v];
-    const int r = static_cast<int>(std::upper_bound(begin.begin(), begin.end(), g) - begin.begin()) - 1;
+    const int r =
+        static_cast<int>(std::upper_bound(begin.begin(), begin.end(), g) - begin.begin()) - 1;
     out[r].push_back(g);
     out[r].push_back(static_cast<PetscInt>(cols[v].size()));
     out[r].insert(out[r].end(), cols[v].begin(), cols[v].end());
   }
   std::vector<int> scount(size), rcount(size), sdispl(size + 1, 0), rdispl(size + 1, 0);
-  for (int r = 0; r < size; ++r) scount[r] = static_cast<int>(out[r].size());
+  for (int r = 0; r < size; ++r)
+    scount[r] = static_cast<int>(out[r].size());
   PetscCallMPI(MPI_Alltoall(scount.data(), 1, MPI_INT, rcount.data(), 1, MPI_INT, comm));
   for (int r = 0; r < size; ++r) {
     sdispl[r + 1] = sdispl[r] + scount[r];
     rdispl[r + 1] = rdispl[r] + rcount[r];
   }
   std::vector<PetscInt> sbuf(sdispl[size]), rbuf(rdispl[size]);
-  for (int r = 0; r < size; ++r) std::copy(out[r].begin(), out[r].end(), sbuf.begin() + sdispl[r]);
+  for (int r = 0; r < size; ++r)
+    std::copy(out[r].begin(), out[r].end(), sbuf.begin() + sdispl[r]);
   PetscCallMPI(MPI_Alltoallv(sbuf.data(), scount.data(), sdispl.data(), MPIU_INT, rbuf.data(),
                              rcount.data(), rdispl.data(), MPIU_INT, comm));
   for (std::size_t k = 0; k < rbuf.size();) {
@@ -182,7 +191,8 @@ PetscErrorCode Assembler::setup(const Model &model) {
   PetscCall(MatSetLocalToGlobalMapping(J_, l2g_, l2g_));
   PetscCall(MatSetOption(J_, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
   PetscCall(MatSetOption(J_, MAT_SYMMETRIC, model.conservative() ? PETSC_TRUE : PETSC_FALSE));
-  PetscCall(MatSetOption(J_, MAT_SYMMETRY_ETERNAL, model.conservative() ? PETSC_TRUE : PETSC_FALSE));
+  PetscCall(
+      MatSetOption(J_, MAT_SYMMETRY_ETERNAL, model.conservative() ? PETSC_TRUE : PETSC_FALSE));
   cols.resize(no);
   PetscCall(insert_pattern(cols));
   cols.clear();

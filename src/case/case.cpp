@@ -62,8 +62,8 @@ PetscErrorCode opt_real(PetscOptionItems *PetscOptionsObject, MPI_Comm comm, con
   if (set) {
     double v;
     PetscCheck(parse_double(s, v), comm, PETSC_ERR_USER_INPUT,
-               "option %s: '%s' is not a number (expected a finite real such as 0.25 or 1e6)",
-               name, s.c_str());
+               "option %s: '%s' is not a number (expected a finite real such as 0.25 or 1e6)", name,
+               s.c_str());
     value = v;
   }
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -82,8 +82,8 @@ PetscErrorCode opt_int(PetscOptionItems *PetscOptionsObject, MPI_Comm comm, cons
     PetscCheck(!trim(s).empty() && end && *end == '\0' && errno == 0 && v >= min_value &&
                    v < 1000000000L,
                comm, PETSC_ERR_USER_INPUT,
-               "option %s: '%s' is not a valid value (expected an integer >= %d)", name,
-               s.c_str(), min_value);
+               "option %s: '%s' is not a valid value (expected an integer >= %d)", name, s.c_str(),
+               min_value);
     value = static_cast<int>(v);
   }
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -99,12 +99,33 @@ PetscErrorCode opt_vec3(PetscOptionItems *PetscOptionsObject, MPI_Comm comm, con
   if (set) {
     std::vector<std::string> parts = split_list(s);
     bool ok = parts.size() == 3;
-    for (int d = 0; ok && d < 3; ++d) ok = parse_double(parts[d], value[d]);
+    for (int d = 0; ok && d < 3; ++d)
+      ok = parse_double(parts[d], value[d]);
     PetscCheck(ok, comm, PETSC_ERR_USER_INPUT,
                "option %s: '%s' is not a vector (expected three comma-separated numbers x,y,z)",
                name, s.c_str());
   }
   if (was_set) *was_set = set;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// For each group G named by option `list` (e.g. -load_force), the required vector option
+// `list`_G (e.g. -load_force_G fx,fy,fz).
+PetscErrorCode opt_group_vec3(PetscOptionItems *PetscOptionsObject, MPI_Comm comm,
+                              const char *list, const std::vector<std::string> &groups,
+                              const char *help, const char *components,
+                              std::vector<std::pair<std::string, Vec3>> &out) {
+  PetscFunctionBeginUser;
+  out.clear();
+  for (const auto &g : groups) {
+    Vec3 v{0, 0, 0};
+    PetscBool set;
+    const std::string name = std::string(list) + "_" + g;
+    PetscCall(opt_vec3(PetscOptionsObject, comm, name.c_str(), help, v, &set));
+    PetscCheck(set, comm, PETSC_ERR_USER_INPUT, "option %s names group '%s' but %s %s is missing",
+               list, g.c_str(), name.c_str(), components);
+    out.emplace_back(g, v);
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -150,10 +171,12 @@ std::string dirname_of(const std::string &path) {
 }
 
 std::string stem_of(const std::string &path) {
-  std::string base = path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
+  std::string base =
+      path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
   for (const char *ext : {".yaml", ".yml"}) {
     const std::size_t n = std::strlen(ext);
-    if (base.size() > n && base.compare(base.size() - n, n, ext) == 0) return base.substr(0, base.size() - n);
+    if (base.size() > n && base.compare(base.size() - n, n, ext) == 0)
+      return base.substr(0, base.size() - n);
   }
   return base;
 }
@@ -169,8 +192,8 @@ std::string resolve(const std::string &path, const std::string &case_file, bool 
   return dirname_of(case_file) + "/" + path;
 }
 
-const char *const kPrefixes[] = {"mesh_", "model_", "material_", "bc_", "load_", "probe",
-                                 "output", "partition", "restart", "reference_"};
+const char *const kPrefixes[] = {"mesh_", "model_", "material_", "bc_",     "load_",
+                                 "probe", "output", "partition", "restart", "reference_"};
 
 } // namespace
 
@@ -179,22 +202,28 @@ bool Loads::any() const {
          !force.empty() || !moment.empty();
 }
 
-const char *to_string(BendingModel m) { return m == BendingModel::Hinge ? "hinge" : "none"; }
+const char *to_string(BendingModel m) {
+  return m == BendingModel::Hinge ? "hinge" : "none";
+}
 const char *to_string(HingeEnergyKind m) {
-  return m == HingeEnergyKind::Shells ? "shells" : m == HingeEnergyKind::Willmore ? "willmore" : "cloth";
+  return m == HingeEnergyKind::Shells     ? "shells"
+         : m == HingeEnergyKind::Willmore ? "willmore"
+                                          : "cloth";
 }
 const char *to_string(MembraneModel m) {
   return m == MembraneModel::StVK ? "stvk" : m == MembraneModel::Linear ? "linear" : "none";
 }
 
-PetscErrorCode insert_case_file(MPI_Comm comm, const std::string &case_file, int argc, char **argv) {
+PetscErrorCode insert_case_file(MPI_Comm comm, const std::string &case_file, int argc,
+                                char **argv) {
   PetscFunctionBeginUser;
   if (case_file.empty()) PetscFunctionReturn(PETSC_SUCCESS);
   {
     FILE *f = std::fopen(case_file.c_str(), "r");
     PetscCheck(f, comm, PETSC_ERR_USER_INPUT,
                "case file '%s' does not exist or cannot be read (usage: thinshell CASE.yaml "
-               "[options])", case_file.c_str());
+               "[options])",
+               case_file.c_str());
     std::fclose(f);
   }
   PetscCall(PetscOptionsInsertFileYAML(comm, nullptr, case_file.c_str(), PETSC_TRUE));
@@ -215,17 +244,16 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
   PetscOptionsBegin(comm, nullptr, "thinshell: mesh", "thinshell");
   PetscCall(opt_string(PetscOptionsObject, "-mesh_file",
                        "gmsh mesh: .msh (formats 2, 4) or .geo (meshed here); relative to the "
-                       "case file's folder", "", c.mesh.file, nullptr));
+                       "case file's folder",
+                       "", c.mesh.file, nullptr));
   PetscCall(opt_real(PetscOptionsObject, comm, "-mesh_size",
                      "target element size for a .geo (0: the sizes the .geo sets)", c.mesh.size));
   PetscCall(PetscOptionsBool("-mesh_view", "print mesh statistics and exit", "thinshell", view,
                              &view, nullptr));
   c.mesh.view = view;
-  PetscCall(opt_choice<PartitionMethod>(PetscOptionsObject, comm, "-partition",
-                                        "triangle partition",
-                                        {{"metis", PartitionMethod::Metis},
-                                         {"simple", PartitionMethod::Simple}},
-                                        c.mesh.partition));
+  PetscCall(opt_choice<PartitionMethod>(
+      PetscOptionsObject, comm, "-partition", "triangle partition",
+      {{"metis", PartitionMethod::Metis}, {"simple", PartitionMethod::Simple}}, c.mesh.partition));
   PetscOptionsEnd();
 
   PetscOptionsBegin(comm, nullptr, "thinshell: model and material", "thinshell");
@@ -238,8 +266,7 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
                                          {"willmore", HingeEnergyKind::Willmore},
                                          {"cloth", HingeEnergyKind::Cloth}},
                                         c.model.hinge_energy));
-  PetscCall(opt_choice<MembraneModel>(PetscOptionsObject, comm, "-model_membrane",
-                                      "membrane model",
+  PetscCall(opt_choice<MembraneModel>(PetscOptionsObject, comm, "-model_membrane", "membrane model",
                                       {{"stvk", MembraneModel::StVK},
                                        {"linear", MembraneModel::Linear},
                                        {"none", MembraneModel::None}},
@@ -248,7 +275,8 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
                              "one linear solve about the rest state (small deflection)",
                              "thinshell", linear, &linear, nullptr));
   c.model.linear = linear;
-  PetscCall(opt_real(PetscOptionsObject, comm, "-material_E", "Young's modulus (> 0)", c.material.E));
+  PetscCall(
+      opt_real(PetscOptionsObject, comm, "-material_E", "Young's modulus (> 0)", c.material.E));
   PetscCall(opt_real(PetscOptionsObject, comm, "-material_nu", "Poisson ratio, in (-1, 0.5)",
                      c.material.nu));
   PetscCall(opt_real(PetscOptionsObject, comm, "-material_thickness", "shell thickness (> 0)",
@@ -257,8 +285,8 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
 
   PetscOptionsBegin(comm, nullptr, "thinshell: supports (comma-separated physical groups)",
                     "thinshell");
-  PetscCall(opt_list(PetscOptionsObject, "-bc_clamped", "displacement and rotation fixed",
-                     c.bc.clamped));
+  PetscCall(
+      opt_list(PetscOptionsObject, "-bc_clamped", "displacement and rotation fixed", c.bc.clamped));
   PetscCall(opt_list(PetscOptionsObject, "-bc_pinned",
                      "displacement fixed, rotation free (simply supported)", c.bc.pinned));
   const char *axis[3] = {"x", "y", "z"};
@@ -273,18 +301,10 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
   }
   PetscCall(opt_list(PetscOptionsObject, "-bc_displace",
                      "prescribed displacement on groups G (each with -bc_displace_G ux,uy,uz), "
-                     "ramped with the load steps", displace));
-  c.bc.displace.clear();
-  for (const auto &g : displace) {
-    Vec3 u{0, 0, 0};
-    PetscBool set;
-    const std::string name = "-bc_displace_" + g;
-    PetscCall(opt_vec3(PetscOptionsObject, comm, name.c_str(), "displacement of the group", u, &set));
-    PetscCheck(set, comm, PETSC_ERR_USER_INPUT,
-               "option -bc_displace names group '%s' but %s ux,uy,uz is missing", g.c_str(),
-               name.c_str());
-    c.bc.displace.emplace_back(g, u);
-  }
+                     "ramped with the load steps",
+                     displace));
+  PetscCall(opt_group_vec3(PetscOptionsObject, comm, "-bc_displace", displace,
+                           "displacement of the group", "ux,uy,uz", c.bc.displace));
   PetscOptionsEnd();
 
   PetscOptionsBegin(comm, nullptr, "thinshell: loads (scaled by the load factor of each step)",
@@ -296,20 +316,12 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
   PetscCall(opt_list(PetscOptionsObject, "-load_force",
                      "groups G carrying a total dead force (each with -load_force_G fx,fy,fz)",
                      force));
-  c.load.force.clear();
-  for (const auto &g : force) {
-    Vec3 f{0, 0, 0};
-    PetscBool set;
-    const std::string name = "-load_force_" + g;
-    PetscCall(opt_vec3(PetscOptionsObject, comm, name.c_str(), "total force on the group", f, &set));
-    PetscCheck(set, comm, PETSC_ERR_USER_INPUT,
-               "option -load_force names group '%s' but %s fx,fy,fz is missing", g.c_str(),
-               name.c_str());
-    c.load.force.emplace_back(g, f);
-  }
+  PetscCall(opt_group_vec3(PetscOptionsObject, comm, "-load_force", force,
+                           "total force on the group", "fx,fy,fz", c.load.force));
   PetscCall(opt_list(PetscOptionsObject, "-load_moment",
                      "boundary curves G carrying a total bending moment about their tangent "
-                     "(each with -load_moment_G m)", moment));
+                     "(each with -load_moment_G m)",
+                     moment));
   c.load.moment.clear();
   for (const auto &g : moment) {
     double m = 0;
@@ -321,8 +333,8 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
     PetscCall(opt_real(PetscOptionsObject, comm, name.c_str(), "total moment on the curve", m));
     c.load.moment.emplace_back(g, m);
   }
-  PetscCall(opt_int(PetscOptionsObject, comm, "-load_steps", "number of load steps", c.steps.steps,
-                    1));
+  PetscCall(
+      opt_int(PetscOptionsObject, comm, "-load_steps", "number of load steps", c.steps.steps, 1));
   PetscCall(opt_int(PetscOptionsObject, comm, "-load_max_cutbacks",
                     "halvings of a failed load step before giving up", c.steps.max_cutbacks, 0));
   PetscOptionsEnd();
@@ -341,8 +353,8 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
     const std::string name = "-probe_" + p;
     PetscCall(opt_vec3(PetscOptionsObject, comm, name.c_str(), "rest point of the probe",
                        probe.point, &set));
-    PetscCheck(set, comm, PETSC_ERR_USER_INPUT,
-               "option -probe names '%s' but %s x,y,z is missing", p.c_str(), name.c_str());
+    PetscCheck(set, comm, PETSC_ERR_USER_INPUT, "option -probe names '%s' but %s x,y,z is missing",
+               p.c_str(), name.c_str());
     c.output.probes.push_back(probe);
   }
   PetscCall(opt_string(PetscOptionsObject, "-reference_probe",
@@ -367,11 +379,13 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
              "option -material_nu: the Poisson ratio must lie in (-1, 0.5), got %g", c.material.nu);
   PetscCheck(c.mesh.size >= 0, comm, PETSC_ERR_USER_INPUT,
              "option -mesh_size: the element size must be positive (or 0 for the .geo's own "
-             "sizes), got %g", c.mesh.size);
+             "sizes), got %g",
+             c.mesh.size);
 
   if (c.reference.active()) {
     bool known = false;
-    for (const auto &p : c.output.probes) known = known || p.name == c.reference.probe;
+    for (const auto &p : c.output.probes)
+      known = known || p.name == c.reference.probe;
     PetscCheck(known, comm, PETSC_ERR_USER_INPUT,
                "option -reference_probe: '%s' is not one of the probes (-probe)",
                c.reference.probe.c_str());
@@ -389,13 +403,15 @@ PetscErrorCode check_unused_options(MPI_Comm comm, bool all, const char *defer) 
   for (PetscInt i = 0; i < n; ++i) {
     const char *nm = names[i][0] == '-' ? names[i] + 1 : names[i];
     bool ours = all && !(defer && std::strncmp(nm, defer, std::strlen(defer)) == 0);
-    for (const char *p : kPrefixes) ours = ours || std::strncmp(nm, p, std::strlen(p)) == 0;
+    for (const char *p : kPrefixes)
+      ours = ours || std::strncmp(nm, p, std::strlen(p)) == 0;
     if (ours) bad += (bad.empty() ? "-" : ", -") + std::string(nm);
   }
   PetscCall(PetscOptionsLeftRestore(nullptr, &n, &names, &values));
   PetscCheck(bad.empty(), comm, PETSC_ERR_USER_INPUT,
              "unknown or unused option(s): %s; check the spelling (thinshell -help lists every "
-             "option)", bad.c_str());
+             "option)",
+             bad.c_str());
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -162,9 +162,11 @@ void pack_rank(const SurfaceMesh &mesh, const Topology &topo, const std::vector<
     (vertex_owner[v] == r ? owned : ghosts).push_back(v);
   };
   for (int t : tris)
-    for (int v : mesh.tri[t]) need(v);
+    for (int v : mesh.tri[t])
+      need(v);
   for (int h : hinges)
-    for (int v : topo.hinges[h].v) need(v);
+    for (int v : topo.hinges[h].v)
+      need(v);
   auto by_global = [&](int a, int b) { return global_number[a] < global_number[b]; };
   std::sort(owned.begin(), owned.end(), by_global);
   std::sort(ghosts.begin(), ghosts.end(), by_global);
@@ -271,13 +273,6 @@ void unpack_rank(Packer &pk, LocalMesh &local) {
 
 } // namespace
 
-std::string LocalMesh::group_names() const {
-  if (groups.empty()) return "(none: the mesh has no physical groups)";
-  std::string s;
-  for (const auto &g : groups) s += (s.empty() ? "" : ", ") + g.first;
-  return s;
-}
-
 PetscErrorCode LocalMesh::find_group(const std::string &name, const char *what,
                                      const LocalGroup **g) const {
   PetscFunctionBeginUser;
@@ -319,12 +314,16 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
       for (int v : mesh.tri[t])
         if (vertex_owner[v] < 0) vertex_owner[v] = part[t];
     std::vector<PetscInt> rank_begin(size + 1, 0);
-    for (int v = 0; v < nv; ++v) ++rank_begin[vertex_owner[v] + 1];
-    for (int r = 0; r < size; ++r) rank_begin[r + 1] += rank_begin[r];
+    for (int v = 0; v < nv; ++v)
+      ++rank_begin[vertex_owner[v] + 1];
+    for (int r = 0; r < size; ++r)
+      rank_begin[r + 1] += rank_begin[r];
     std::vector<PetscInt> next(rank_begin.begin(), rank_begin.end() - 1), global_number(nv);
-    for (int v = 0; v < nv; ++v) global_number[v] = next[vertex_owner[v]]++;
+    for (int v = 0; v < nv; ++v)
+      global_number[v] = next[vertex_owner[v]]++;
     PetscInt cut = 0;
-    for (const auto &h : topo.hinges) cut += part[h.t[0]] != part[h.t[1]];
+    for (const auto &h : topo.hinges)
+      cut += part[h.t[0]] != part[h.t[1]];
     info.counts[0] = nv;
     info.counts[1] = mesh.num_triangles();
     info.counts[2] = static_cast<PetscInt>(topo.hinges.size());
@@ -337,8 +336,10 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
     for (int r = size - 1; r >= 0; --r) {
       Packer pk;
       pack_rank(mesh, topo, part, vertex_owner, global_number, rank_begin, r, pk);
-      if (r == 0) mine.swap(pk.buf);
-      else PetscCall(send_buffer(comm, r, pk.buf));
+      if (r == 0)
+        mine.swap(pk.buf);
+      else
+        PetscCall(send_buffer(comm, r, pk.buf));
     }
   } else {
     PetscCall(wait_for_rank_zero(comm));
@@ -423,13 +424,12 @@ PetscErrorCode view_mesh(const LocalMesh &m, PetscViewer viewer) {
     PetscCall(PetscViewerASCIIPrintf(viewer, "    %-20s %-8s %" PetscInt_FMT " vertices\n",
                                      kv.first.c_str(), dim, kv.second.global_vertices));
   }
-  PetscCall(PetscViewerASCIIPrintf(viewer, "  partition over %d rank(s), edge cut %" PetscInt_FMT
-                                           "\n", m.size, m.edge_cut));
+  PetscCall(PetscViewerASCIIPrintf(
+      viewer, "  partition over %d rank(s), edge cut %" PetscInt_FMT "\n", m.size, m.edge_cut));
   for (int r = 0; r < m.size; ++r)
-    PetscCall(PetscViewerASCIIPrintf(viewer,
-                                     "    rank %d: %d triangles, %d owned vertices, %d ghosts\n", r,
-                                     m.triangles_per_rank[r], m.owned_per_rank[r],
-                                     m.ghosts_per_rank[r]));
+    PetscCall(PetscViewerASCIIPrintf(
+        viewer, "    rank %d: %d triangles, %d owned vertices, %d ghosts\n", r,
+        m.triangles_per_rank[r], m.owned_per_rank[r], m.ghosts_per_rank[r]));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -61,15 +61,16 @@ public:
   }
 };
 
-const char *dim_word(int dim) { return dim == 0 ? "point" : dim == 1 ? "curve" : "surface"; }
+const char *dim_word(int dim) {
+  return dim == 0 ? "point" : dim == 1 ? "curve" : "surface";
+}
 
 } // namespace
 
 SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts) {
   {
     std::ifstream f(path);
-    if (!f.good())
-      throw MeshError("mesh file '" + path + "' does not exist or cannot be read");
+    if (!f.good()) throw MeshError("mesh file '" + path + "' does not exist or cannot be read");
   }
   const std::string ext = extension(path);
   if (ext != ".msh" && ext != ".geo")
@@ -174,7 +175,8 @@ SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts) {
   // Vertices: the nodes triangles use, in increasing gmsh node tag order.
   std::unordered_map<std::size_t, std::size_t> coord_of;
   coord_of.reserve(node_tags.size());
-  for (std::size_t i = 0; i < node_tags.size(); ++i) coord_of[node_tags[i]] = i;
+  for (std::size_t i = 0; i < node_tags.size(); ++i)
+    coord_of[node_tags[i]] = i;
   std::vector<std::size_t> used(tri_nodes);
   std::sort(used.begin(), used.end());
   used.erase(std::unique(used.begin(), used.end()), used.end());
@@ -187,7 +189,8 @@ SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts) {
     if (it == coord_of.end())
       throw MeshError("mesh '" + path + "': triangles refer to node " + std::to_string(used[v]) +
                       ", which the file does not define");
-    for (int d = 0; d < 3; ++d) mesh.x[v][d] = coords[3 * it->second + d];
+    for (int d = 0; d < 3; ++d)
+      mesh.x[v][d] = coords[3 * it->second + d];
     vertex_of[used[v]] = static_cast<int>(v);
   }
   const std::size_t nt = mesh.tri_tag.size();
@@ -195,7 +198,8 @@ SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts) {
   std::unordered_map<std::size_t, int> tri_of;
   tri_of.reserve(nt);
   for (std::size_t t = 0; t < nt; ++t) {
-    for (int k = 0; k < 3; ++k) mesh.tri[t][k] = vertex_of[tri_nodes[3 * t + k]];
+    for (int k = 0; k < 3; ++k)
+      mesh.tri[t][k] = vertex_of[tri_nodes[3 * t + k]];
     tri_of[mesh.tri_tag[t]] = static_cast<int>(t);
   }
 

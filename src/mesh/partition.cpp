@@ -32,10 +32,12 @@ std::vector<int> partition_triangles(const SurfaceMesh &mesh, const Topology &to
   METIS_SetDefaultOptions(options);
   options[METIS_OPTION_SEED] = 1; // reproducible partitions
   std::vector<idx_t> p(nt);
-  const int status = METIS_PartGraphKway(&n, &ncon, xadj.data(), adjncy.data(), nullptr, nullptr,
-                                         nullptr, &np, nullptr, nullptr, options, &objval, p.data());
+  const int status =
+      METIS_PartGraphKway(&n, &ncon, xadj.data(), adjncy.data(), nullptr, nullptr, nullptr, &np,
+                          nullptr, nullptr, options, &objval, p.data());
   if (status != METIS_OK) throw std::runtime_error("METIS_PartGraphKway failed");
-  for (int t = 0; t < nt; ++t) part[t] = static_cast<int>(p[t]);
+  for (int t = 0; t < nt; ++t)
+    part[t] = static_cast<int>(p[t]);
   return part;
 }
 

@@ -11,7 +11,8 @@ namespace {
 
 std::string tag_list(const std::vector<std::size_t> &tags, std::size_t max_shown = 8) {
   std::ostringstream s;
-  for (std::size_t i = 0; i < tags.size() && i < max_shown; ++i) s << (i ? ", " : "") << tags[i];
+  for (std::size_t i = 0; i < tags.size() && i < max_shown; ++i)
+    s << (i ? ", " : "") << tags[i];
   if (tags.size() > max_shown) s << ", ... (" << tags.size() << " in all)";
   return s.str();
 }
@@ -24,13 +25,6 @@ int directed_position(const std::array<int, 3> &t, int a, int b) {
 }
 
 } // namespace
-
-std::string SurfaceMesh::group_names() const {
-  if (groups.empty()) return "(none: the mesh has no physical groups)";
-  std::string s;
-  for (const auto &g : groups) s += (s.empty() ? "" : ", ") + g.first;
-  return s;
-}
 
 int Topology::find_edge(int a, int b, const std::vector<std::vector<int>> *vertex_edges) const {
   if (a > b) std::swap(a, b);
@@ -88,24 +82,28 @@ Topology build_topology(const SurfaceMesh &mesh) {
   std::vector<std::string> nonmanifold;
   for (std::size_t i = 0; i < he.size();) {
     std::size_t j = i;
-    while (j < he.size() && he[j].a == he[i].a && he[j].b == he[i].b) ++j;
+    while (j < he.size() && he[j].a == he[i].a && he[j].b == he[i].b)
+      ++j;
     const int e = static_cast<int>(topo.edges.size());
     topo.edges.push_back({he[i].a, he[i].b});
     if (j - i > 2) {
       std::vector<std::size_t> tags;
-      for (std::size_t k = i; k < j; ++k) tags.push_back(mesh.tri_tag[he[k].t]);
+      for (std::size_t k = i; k < j; ++k)
+        tags.push_back(mesh.tri_tag[he[k].t]);
       nonmanifold.push_back("edge between nodes " + std::to_string(mesh.node_tag[he[i].a]) +
                             " and " + std::to_string(mesh.node_tag[he[i].b]) +
                             " is shared by triangles " + tag_list(tags));
     }
     topo.edge_tris.push_back({he[i].t, j - i > 1 ? he[i + 1].t : -1});
-    for (std::size_t k = i; k < j; ++k) topo.tri_edges[he[k].t][he[k].k] = e;
+    for (std::size_t k = i; k < j; ++k)
+      topo.tri_edges[he[k].t][he[k].k] = e;
     i = j;
   }
   if (!nonmanifold.empty()) {
     std::string msg = "mesh '" + mesh.source + "': " + std::to_string(nonmanifold.size()) +
                       " edge(s) shared by more than two triangles (a non-manifold surface): ";
-    for (std::size_t k = 0; k < nonmanifold.size() && k < 4; ++k) msg += (k ? "; " : "") + nonmanifold[k];
+    for (std::size_t k = 0; k < nonmanifold.size() && k < 4; ++k)
+      msg += (k ? "; " : "") + nonmanifold[k];
     msg += "; thinshell needs every edge on one or two triangles (split the surface or remove "
            "the extra triangles)";
     throw MeshError(msg);
@@ -145,7 +143,8 @@ void orient(SurfaceMesh &mesh, Topology &topo) {
         } else if (same_direction) {
           throw MeshError("mesh '" + mesh.source +
                           "': the surface cannot be oriented consistently (like a Moebius strip): "
-                          "triangles " + std::to_string(mesh.tri_tag[t]) + " and " +
+                          "triangles " +
+                          std::to_string(mesh.tri_tag[t]) + " and " +
                           std::to_string(mesh.tri_tag[s]) + " meet at the edge between nodes " +
                           std::to_string(mesh.node_tag[a]) + " and " +
                           std::to_string(mesh.node_tag[b]) +

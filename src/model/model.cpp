@@ -19,7 +19,9 @@ using kernels::Vec9;
 
 namespace {
 
-Eigen::Vector3d vec(const std::array<double, 3> &a) { return {a[0], a[1], a[2]}; }
+Eigen::Vector3d vec(const std::array<double, 3> &a) {
+  return {a[0], a[1], a[2]};
+}
 
 // Sign between the hinge angle against the flat continuation and the rotation of a boundary
 // triangle about its edge a -> b (right-hand rule).
@@ -33,7 +35,8 @@ double triangle_area(const Eigen::Vector3d &a, const Eigen::Vector3d &b, const E
 
 void Model::stencil_x(const std::array<int, 3> &v, const double *u, Vec9 &x) const {
   for (int k = 0; k < 3; ++k)
-    for (int d = 0; d < 3; ++d) x[3 * k + d] = mesh_->x[v[k]][d] + u[3 * v[k] + d];
+    for (int d = 0; d < 3; ++d)
+      x[3 * k + d] = mesh_->x[v[k]][d] + u[3 * v[k] + d];
 }
 
 PetscErrorCode Model::group_vertices(const std::string &name, const char *option,
@@ -53,14 +56,16 @@ std::vector<int> Model::boundary_edges_of(const LocalGroup &g) const {
   std::vector<int> out;
   if (g.dim == 1) {
     std::set<std::array<int, 2>> edges;
-    for (const auto &e : g.edges) edges.insert({std::min(e[0], e[1]), std::max(e[0], e[1])});
+    for (const auto &e : g.edges)
+      edges.insert({std::min(e[0], e[1]), std::max(e[0], e[1])});
     for (int b = 0; b < static_cast<int>(mesh_->boundary.size()); ++b) {
       const auto &be = mesh_->boundary[b];
       if (edges.count({std::min(be.a, be.b), std::max(be.a, be.b)})) out.push_back(b);
     }
   } else {
     std::vector<char> in(mesh_->num_local(), 0);
-    for (int v : g.vertices) in[v] = 1;
+    for (int v : g.vertices)
+      in[v] = 1;
     for (int b = 0; b < static_cast<int>(mesh_->boundary.size()); ++b)
       if (in[mesh_->boundary[b].a] && in[mesh_->boundary[b].b]) out.push_back(b);
   }
@@ -72,9 +77,10 @@ PetscErrorCode Model::setup(const Case &c, const LocalMesh &mesh) {
   mesh_ = &mesh;
   material_ = c.material;
   settings_ = c.model;
-  hinge_energy_ = c.model.hinge_energy == HingeEnergyKind::Shells   ? kernels::HingeEnergy::Shells
-                  : c.model.hinge_energy == HingeEnergyKind::Willmore ? kernels::HingeEnergy::Willmore
-                                                                      : kernels::HingeEnergy::Cloth;
+  hinge_energy_ = c.model.hinge_energy == HingeEnergyKind::Shells ? kernels::HingeEnergy::Shells
+                  : c.model.hinge_energy == HingeEnergyKind::Willmore
+                      ? kernels::HingeEnergy::Willmore
+                      : kernels::HingeEnergy::Cloth;
   membrane_.clear();
   hinges_.clear();
   wings_.clear();
@@ -83,7 +89,8 @@ PetscErrorCode Model::setup(const Case &c, const LocalMesh &mesh) {
     for (const auto &t : mesh.tri) {
       Vec9 X;
       for (int k = 0; k < 3; ++k)
-        for (int d = 0; d < 3; ++d) X[3 * k + d] = mesh.x[t[k]][d];
+        for (int d = 0; d < 3; ++d)
+          X[3 * k + d] = mesh.x[t[k]][d];
       membrane_.push_back({t, kernels::membrane_rest(X)});
     }
   }
@@ -93,7 +100,8 @@ PetscErrorCode Model::setup(const Case &c, const LocalMesh &mesh) {
     for (const auto &h : mesh.hinge) {
       Vec12 X;
       for (int k = 0; k < 4; ++k)
-        for (int d = 0; d < 3; ++d) X[3 * k + d] = mesh.x[h[k]][d];
+        for (int d = 0; d < 3; ++d)
+          X[3 * k + d] = mesh.x[h[k]][d];
       const Eigen::Vector3d x0 = X.segment<3>(0), x1 = X.segment<3>(3), x2 = X.segment<3>(6),
                             x3 = X.segment<3>(9);
       const double area = triangle_area(x0, x1, x2) + triangle_area(x3, x2, x1);
@@ -112,9 +120,11 @@ PetscErrorCode Model::add_supports(const Case &c) {
   const double D = kernels::plate_rigidity(material_.E, material_.nu, material_.thickness);
   const bool bending = c.model.bending != BendingModel::None;
   auto fix = [&](const std::vector<int> &verts, int comp, double value) {
-    for (int v : verts) fixed[3 * v + comp] = value;
+    for (int v : verts)
+      fixed[3 * v + comp] = value;
   };
-  auto boundary_stencil = [&](int b, Eigen::Vector3d &xc, Eigen::Vector3d &xa, Eigen::Vector3d &xb) {
+  auto boundary_stencil = [&](int b, Eigen::Vector3d &xc, Eigen::Vector3d &xa,
+                              Eigen::Vector3d &xb) {
     const auto &be = m.boundary[b];
     xc = vec(m.x[be.c]);
     xa = vec(m.x[be.a]);
@@ -125,7 +135,8 @@ PetscErrorCode Model::add_supports(const Case &c) {
   const LocalGroup *g;
   for (const auto &name : c.bc.clamped) {
     PetscCall(group_vertices(name, "option -bc_clamped", verts, &g));
-    for (int d = 0; d < 3; ++d) fix(verts, d, 0.0);
+    for (int d = 0; d < 3; ++d)
+      fix(verts, d, 0.0);
     if (!bending) continue;
     for (int b : boundary_edges_of(*g)) {
       Eigen::Vector3d xc, xa, xb;
@@ -144,7 +155,8 @@ PetscErrorCode Model::add_supports(const Case &c) {
   }
   for (const auto &name : c.bc.pinned) {
     PetscCall(group_vertices(name, "option -bc_pinned", verts, &g));
-    for (int d = 0; d < 3; ++d) fix(verts, d, 0.0);
+    for (int d = 0; d < 3; ++d)
+      fix(verts, d, 0.0);
   }
   const char *axis[3] = {"x", "y", "z"};
   for (int d = 0; d < 3; ++d) {
@@ -163,7 +175,8 @@ PetscErrorCode Model::add_supports(const Case &c) {
         hi = std::max(hi, m.x[v][d]);
       }
       for (const auto &x : m.x)
-        for (int k = 0; k < 3; ++k) ext = std::max(ext, std::abs(x[k]));
+        for (int k = 0; k < 3; ++k)
+          ext = std::max(ext, std::abs(x[k]));
       PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &lo, 1, MPI_DOUBLE, MPI_MIN, m.comm));
       PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &hi, 1, MPI_DOUBLE, MPI_MAX, m.comm));
       PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &ext, 1, MPI_DOUBLE, MPI_MAX, m.comm));
@@ -195,7 +208,8 @@ PetscErrorCode Model::add_supports(const Case &c) {
   for (const auto &gd : c.bc.displace) {
     const std::string opt = "option -bc_displace (group " + gd.first + ")";
     PetscCall(group_vertices(gd.first, opt.c_str(), verts, &g));
-    for (int d = 0; d < 3; ++d) fix(verts, d, gd.second[d]);
+    for (int d = 0; d < 3; ++d)
+      fix(verts, d, gd.second[d]);
   }
   fixed_dofs_.clear();
   fixed_values_.clear();
@@ -219,10 +233,12 @@ PetscErrorCode Model::setup_pressure(const Case &c) {
     for (const auto &t : m.tri) {
       Vec9 X, f;
       for (int k = 0; k < 3; ++k)
-        for (int d = 0; d < 3; ++d) X[3 * k + d] = m.x[t[k]][d];
+        for (int d = 0; d < 3; ++d)
+          X[3 * k + d] = m.x[t[k]][d];
       kernels::pressure_force(X, c.load.pressure, &f, nullptr);
       for (int k = 0; k < 3; ++k)
-        for (int d = 0; d < 3; ++d) dead_force_[3 * t[k] + d] += f[3 * k + d];
+        for (int d = 0; d < 3; ++d)
+          dead_force_[3 * t[k] + d] += f[3 * k + d];
     }
     PetscFunctionReturn(PETSC_SUCCESS);
   }
@@ -230,8 +246,10 @@ PetscErrorCode Model::setup_pressure(const Case &c) {
   std::vector<char> held(m.num_local(), 1);
   {
     std::vector<int> count(m.num_local(), 0);
-    for (int d : fixed_dofs_) ++count[d / 3];
-    for (int v = 0; v < m.num_local(); ++v) held[v] = count[v] == 3;
+    for (int d : fixed_dofs_)
+      ++count[d / 3];
+    for (int v = 0; v < m.num_local(); ++v)
+      held[v] = count[v] == 3;
   }
   std::set<std::array<int, 2>> mirror_edges;
   for (const auto &w : wings_)
@@ -262,7 +280,8 @@ PetscErrorCode Model::add_loads(const Case &c) {
     for (const auto &t : m.tri) {
       const double a = triangle_area(vec(m.x[t[0]]), vec(m.x[t[1]]), vec(m.x[t[2]]));
       for (int v : t)
-        for (int d = 0; d < 3; ++d) dead_force_[3 * v + d] += g[d] * a / 3.0;
+        for (int d = 0; d < 3; ++d)
+          dead_force_[3 * v + d] += g[d] * a / 3.0;
     }
   }
   for (const auto &gf : c.load.force) {
@@ -274,15 +293,18 @@ PetscErrorCode Model::add_loads(const Case &c) {
     if (grp->dim == 0) {
       for (int v : verts)
         if (v < m.num_owned)
-          for (int d = 0; d < 3; ++d) dead_force_[3 * v + d] += F[d] / grp->global_vertices;
+          for (int d = 0; d < 3; ++d)
+            dead_force_[3 * v + d] += F[d] / grp->global_vertices;
     } else if (grp->dim == 1) {
       double length = 0;
-      for (const auto &e : grp->edges) length += (vec(m.x[e[0]]) - vec(m.x[e[1]])).norm();
+      for (const auto &e : grp->edges)
+        length += (vec(m.x[e[0]]) - vec(m.x[e[1]])).norm();
       PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &length, 1, MPI_DOUBLE, MPI_SUM, m.comm));
       for (const auto &e : grp->edges) {
         const double share = (vec(m.x[e[0]]) - vec(m.x[e[1]])).norm() / length / 2.0;
         for (int v : e)
-          for (int d = 0; d < 3; ++d) dead_force_[3 * v + d] += F[d] * share;
+          for (int d = 0; d < 3; ++d)
+            dead_force_[3 * v + d] += F[d] * share;
       }
     } else {
       double area = 0;
@@ -296,7 +318,8 @@ PetscErrorCode Model::add_loads(const Case &c) {
         const double share =
             triangle_area(vec(m.x[tv[0]]), vec(m.x[tv[1]]), vec(m.x[tv[2]])) / area / 3.0;
         for (int v : tv)
-          for (int d = 0; d < 3; ++d) dead_force_[3 * v + d] += F[d] * share;
+          for (int d = 0; d < 3; ++d)
+            dead_force_[3 * v + d] += F[d] * share;
       }
     }
   }
@@ -311,12 +334,14 @@ PetscErrorCode Model::add_loads(const Case &c) {
     const std::vector<int> edges = boundary_edges_of(*grp);
     long missing = static_cast<long>(grp->edges.size()) - static_cast<long>(edges.size());
     double length = 0;
-    for (int b : edges) length += (vec(m.x[m.boundary[b].a]) - vec(m.x[m.boundary[b].b])).norm();
+    for (int b : edges)
+      length += (vec(m.x[m.boundary[b].a]) - vec(m.x[m.boundary[b].b])).norm();
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &missing, 1, MPI_LONG, MPI_SUM, m.comm));
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &length, 1, MPI_DOUBLE, MPI_SUM, m.comm));
     PetscCheck(missing == 0, m.comm, PETSC_ERR_USER_INPUT,
                "%s: %ld edge(s) of curve '%s' are not on the boundary of the surface; a moment "
-               "acts on a free boundary curve", opt.c_str(), missing, gm.first.c_str());
+               "acts on a free boundary curve",
+               opt.c_str(), missing, gm.first.c_str());
     for (int b : edges) {
       const auto &be = m.boundary[b];
       const Eigen::Vector3d xc = vec(m.x[be.c]), xa = vec(m.x[be.a]), xb = vec(m.x[be.b]);
@@ -335,7 +360,8 @@ PetscErrorCode Model::add_loads(const Case &c) {
 }
 
 void Model::apply_constraints(double *u, double lambda) const {
-  for (std::size_t i = 0; i < fixed_dofs_.size(); ++i) u[fixed_dofs_[i]] = lambda * fixed_values_[i];
+  for (std::size_t i = 0; i < fixed_dofs_.size(); ++i)
+    u[fixed_dofs_[i]] = lambda * fixed_values_[i];
 }
 
 // One boundary hinge: x3 is derived from (x0, x1, x2), so the 12-dof hinge reduces to 9 dofs
@@ -384,7 +410,8 @@ double Model::wing_term(const WingTerm &w, const double *u, double lambda, doubl
   if (grad) {
     const Vec9 g9 = J.transpose() * g12;
     for (int k = 0; k < 3; ++k)
-      for (int d = 0; d < 3; ++d) grad[3 * w.v[k] + d] += g9[3 * k + d];
+      for (int d = 0; d < 3; ++d)
+        grad[3 * w.v[k] + d] += g9[3 * k + d];
   }
   if (hess) {
     const Eigen::Matrix<double, 9, 9, Eigen::RowMajor> H9 = J.transpose() * H12 * J;
@@ -402,14 +429,16 @@ EnergyParts Model::evaluate(const double *u, double lambda, double *grad, Elemen
   Mat9 K9;
   for (const auto &m : membrane_) {
     for (int k = 0; k < 3; ++k)
-      for (int d = 0; d < 3; ++d) uu[3 * k + d] = u[3 * m.v[k] + d];
+      for (int d = 0; d < 3; ++d)
+        uu[3 * k + d] = u[3 * m.v[k] + d];
     Vec9 *gp = grad ? &g9 : nullptr;
     Mat9 *hp = hess ? &K9 : nullptr;
     parts.membrane += linear_membrane ? kernels::membrane_linear(m.rest, uu, E, nu, t, gp, hp)
                                       : kernels::membrane_stvk(m.rest, uu, E, nu, t, gp, hp);
     if (grad)
       for (int k = 0; k < 3; ++k)
-        for (int d = 0; d < 3; ++d) grad[3 * m.v[k] + d] += g9[3 * k + d];
+        for (int d = 0; d < 3; ++d)
+          grad[3 * m.v[k] + d] += g9[3 * k + d];
     if (hess) {
       H9 = K9;
       hess->add(3, m.v.data(), H9.data());
@@ -420,12 +449,14 @@ EnergyParts Model::evaluate(const double *u, double lambda, double *grad, Elemen
   Eigen::Matrix<double, 12, 12, Eigen::RowMajor> H12r;
   for (const auto &h : hinges_) {
     for (int k = 0; k < 4; ++k)
-      for (int d = 0; d < 3; ++d) x[3 * k + d] = mesh_->x[h.v[k]][d] + u[3 * h.v[k] + d];
+      for (int d = 0; d < 3; ++d)
+        x[3 * k + d] = mesh_->x[h.v[k]][d] + u[3 * h.v[k] + d];
     parts.bending += kernels::hinge_bending(hinge_energy_, x, h.theta_rest, h.kw,
                                             grad ? &g12 : nullptr, hess ? &H12 : nullptr);
     if (grad)
       for (int k = 0; k < 4; ++k)
-        for (int d = 0; d < 3; ++d) grad[3 * h.v[k] + d] += g12[3 * k + d];
+        for (int d = 0; d < 3; ++d)
+          grad[3 * h.v[k] + d] += g12[3 * k + d];
     if (hess) {
       H12r = H12;
       hess->add(4, h.v.data(), H12r.data());
@@ -456,7 +487,8 @@ EnergyParts Model::evaluate(const double *u, double lambda, double *grad, Elemen
       parts.loads -= lambda * pressure_ * (V - kernels::cone_volume(Xp, nullptr, nullptr));
       if (grad)
         for (int k = 0; k < 3; ++k)
-          for (int d = 0; d < 3; ++d) grad[3 * tv[k] + d] -= lambda * pressure_ * g9[3 * k + d];
+          for (int d = 0; d < 3; ++d)
+            grad[3 * tv[k] + d] -= lambda * pressure_ * g9[3 * k + d];
       if (hess) {
         H9 = -lambda * pressure_ * K9;
         hess->add(3, tv.data(), H9.data());
@@ -470,7 +502,8 @@ EnergyParts Model::evaluate(const double *u, double lambda, double *grad, Elemen
       kernels::pressure_force(xp, lambda * pressure_, &g9, hess ? &K9 : nullptr);
       if (grad)
         for (int k = 0; k < 3; ++k)
-          for (int d = 0; d < 3; ++d) grad[3 * tv[k] + d] -= g9[3 * k + d];
+          for (int d = 0; d < 3; ++d)
+            grad[3 * tv[k] + d] -= g9[3 * k + d];
       if (hess) {
         H9 = -K9;
         hess->add(3, tv.data(), H9.data());

@@ -62,7 +62,8 @@ PetscErrorCode StaticSolver::setup(const Case &c, Model &model, Assembler &assem
   // With a potential, backtracking on the energy; the residual norm is a poor merit function on
   // thin shells (membrane forces dwarf bending forces), so without one take full Newton steps
   // and rely on load-step cutbacks.
-  PetscCall(SNESLineSearchSetType(ls, model.conservative() ? SNESLINESEARCHBT : SNESLINESEARCHBASIC));
+  PetscCall(
+      SNESLineSearchSetType(ls, model.conservative() ? SNESLINESEARCHBT : SNESLINESEARCHBASIC));
   PetscCall(SNESGetKSP(snes_, &ksp));
   PetscCall(KSPSetType(ksp, KSPPREONLY));
   PetscCall(KSPGetPC(ksp, &pc));
@@ -134,8 +135,8 @@ PetscErrorCode StaticSolver::solve(ResultWriter *writer, SolveOutcome &out) {
         PetscCall(PetscPrintf(comm,
                               "step %d/%d  load factor %-10.6g  converged (%s) in %d Newton "
                               "iteration(s), |F| %.3e, energy %.10g\n",
-                              k, nsteps, lam, SNESConvergedReasons[reason],
-                              static_cast<int>(its), static_cast<double>(fnorm), rec.energy));
+                              k, nsteps, lam, SNESConvergedReasons[reason], static_cast<int>(its),
+                              static_cast<double>(fnorm), rec.energy));
         out.steps.push_back(rec);
         if (writer) PetscCall(writer->write_step(rec, u_));
         done = lam;

@@ -1,5 +1,5 @@
 # Assembly and solver tests (MPI, PETSc main), run on 1 and 2 ranks.
-add_executable(test_jacobian test_jacobian.cpp)
+add_executable(test_jacobian test_jacobian.cpp ${PROJECT_SOURCE_DIR}/tests/mpi/main.cpp)
 target_link_libraries(test_jacobian PRIVATE thinshell GTest::gtest)
 target_compile_definitions(test_jacobian PRIVATE THINSHELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 foreach(np 1 2)

@@ -52,7 +52,8 @@ void make_direction(Problem &p, bool free_only, Vec v) {
   VecGetArray(v, &a);
   for (int k = 0; k < p.mesh.num_owned; ++k) {
     const auto &x = p.mesh.x[k];
-    for (int d = 0; d < 3; ++d) a[3 * k + d] = std::cos(3.1 * x[0] - 1.7 * x[1] + 2.3 * x[2] + d);
+    for (int d = 0; d < 3; ++d)
+      a[3 * k + d] = std::cos(3.1 * x[0] - 1.7 * x[1] + 2.3 * x[2] + d);
   }
   if (free_only)
     for (int dof : p.model.constrained_dofs())
@@ -103,7 +104,8 @@ double jacobian_error(Problem &p, double lambda) {
   p.assembler.jacobian(u, lambda, J);
   MatMult(J, v, Jv);
   const double err = rel_diff(Jv, fd);
-  for (Vec *w : {&u, &v, &up, &um, &Fp, &Fm, &Jv, &fd}) VecDestroy(w);
+  for (Vec *w : {&u, &v, &up, &um, &Fp, &Fm, &Jv, &fd})
+    VecDestroy(w);
   return err;
 }
 
@@ -196,24 +198,8 @@ TEST_P(GradientTest, ResidualIsEnergyGradient) {
   VecDot(F, v, &Fv);
   const double fd = (Ep - Em) / (2 * h);
   EXPECT_NEAR(Fv, fd, 1e-6 * std::abs(fd));
-  for (Vec *w : {&u, &v, &up, &um, &F}) VecDestroy(w);
+  for (Vec *w : {&u, &v, &up, &um, &F})
+    VecDestroy(w);
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, GradientTest, ::testing::Values(kAllTerms, kHeldPressure));
-
-int main(int argc, char **argv) {
-  ::testing::InitGoogleTest(&argc, argv);
-  if (PetscInitialize(&argc, &argv, nullptr, nullptr)) return 1;
-  PetscMPIInt rank;
-  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-  if (rank != 0) {
-    auto &listeners = ::testing::UnitTest::GetInstance()->listeners();
-    delete listeners.Release(listeners.default_result_printer());
-  }
-  int result = RUN_ALL_TESTS();
-  // A failure on any rank fails the run.
-  MPI_Allreduce(MPI_IN_PLACE, &result, 1, MPI_INT, MPI_MAX, PETSC_COMM_WORLD);
-  PetscOptionsClear(nullptr);
-  PetscFinalize();
-  return result;
-}

@@ -42,8 +42,8 @@ public:
   /// The matrix layout seen from this rank: where each block of an owned block row lives in the
   /// local CSR arrays of the diagonal and off-diagonal parts. Public for the element sink.
   struct CsrLayout {
-    std::vector<PetscInt> ia_d, ja_d, ia_o, ja_o;  ///< CSR of the diagonal / off-diagonal parts
-    std::vector<PetscInt> bcol;  ///< per ghost vertex: compressed column of its x dof, or -1
+    std::vector<PetscInt> ia_d, ja_d, ia_o, ja_o; ///< CSR of the diagonal / off-diagonal parts
+    std::vector<PetscInt> bcol; ///< per ghost vertex: compressed column of its x dof, or -1
   };
 
 private:
@@ -52,11 +52,11 @@ private:
   PetscErrorCode build_layout();
 
   const Model *model_ = nullptr;
-  Vec work_ = nullptr;                 ///< ghosted work vector
+  Vec work_ = nullptr; ///< ghosted work vector
   Mat J_ = nullptr;
   ISLocalToGlobalMapping l2g_ = nullptr;
   std::vector<double> ulocal_, glocal_;
-  std::vector<char> constrained_;      ///< per local dof
+  std::vector<char> constrained_; ///< per local dof
   CsrLayout layout_;
   double assembly_seconds_ = 0.0;
 };

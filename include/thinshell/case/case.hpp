@@ -16,17 +16,17 @@ enum class HingeEnergyKind { Shells, Willmore, Cloth };
 enum class MembraneModel { StVK, Linear, None };
 
 struct MeshSettings {
-  std::string file;                 ///< -mesh_file, resolved against the case file's folder
-  double size = 0.0;                ///< -mesh_size (0: as the .geo says)
-  bool view = false;                ///< -mesh_view
-  PartitionMethod partition = PartitionMethod::Metis;  ///< -partition
+  std::string file;  ///< -mesh_file, resolved against the case file's folder
+  double size = 0.0; ///< -mesh_size (0: as the .geo says)
+  bool view = false; ///< -mesh_view
+  PartitionMethod partition = PartitionMethod::Metis; ///< -partition
 };
 
 struct ModelSettings {
   BendingModel bending = BendingModel::Hinge;
   HingeEnergyKind hinge_energy = HingeEnergyKind::Shells;
   MembraneModel membrane = MembraneModel::StVK;
-  bool linear = false;              ///< -model_linear: one linear solve about the rest state
+  bool linear = false; ///< -model_linear: one linear solve about the rest state
 };
 
 struct Material {
@@ -37,22 +37,22 @@ using Vec3 = std::array<double, 3>;
 
 struct Supports {
   std::vector<std::string> clamped, pinned;
-  std::vector<std::string> fix[3];       ///< -bc_fix_x, _y, _z
-  std::vector<std::string> symmetry[3];  ///< -bc_symmetry_x, _y, _z
-  std::vector<std::pair<std::string, Vec3>> displace;  ///< -bc_displace G, -bc_displace_G u
+  std::vector<std::string> fix[3];                    ///< -bc_fix_x, _y, _z
+  std::vector<std::string> symmetry[3];               ///< -bc_symmetry_x, _y, _z
+  std::vector<std::pair<std::string, Vec3>> displace; ///< -bc_displace G, -bc_displace_G u
 };
 
 struct Loads {
   double pressure = 0.0;
   Vec3 traction{0, 0, 0};
-  std::vector<std::pair<std::string, Vec3>> force;     ///< -load_force G, -load_force_G f
-  std::vector<std::pair<std::string, double>> moment;  ///< -load_moment G, -load_moment_G m
+  std::vector<std::pair<std::string, Vec3>> force;    ///< -load_force G, -load_force_G f
+  std::vector<std::pair<std::string, double>> moment; ///< -load_moment G, -load_moment_G m
   bool any() const;
 };
 
 struct StepSettings {
-  int steps = 1;          ///< -load_steps
-  int max_cutbacks = 8;   ///< -load_max_cutbacks
+  int steps = 1;        ///< -load_steps
+  int max_cutbacks = 8; ///< -load_max_cutbacks
 };
 
 struct Probe {
@@ -61,22 +61,22 @@ struct Probe {
 };
 
 struct OutputSettings {
-  std::string dir;        ///< -output (default results/<case name>)
+  std::string dir; ///< -output (default results/<case name>)
   std::vector<Probe> probes;
 };
 
 /// A reference value to compare one probe component with at the end of the run.
 struct Reference {
-  std::string probe;      ///< -reference_probe
-  int component = 2;      ///< -reference_component x|y|z
-  double value = 0.0;     ///< -reference_value
-  std::string source;     ///< -reference_source: where the value comes from (free text)
+  std::string probe;  ///< -reference_probe
+  int component = 2;  ///< -reference_component x|y|z
+  double value = 0.0; ///< -reference_value
+  std::string source; ///< -reference_source: where the value comes from (free text)
   bool active() const { return !probe.empty(); }
 };
 
 struct Case {
-  std::string file;       ///< the case YAML ("" when none)
-  std::string name;       ///< case file name without .yaml
+  std::string file; ///< the case YAML ("" when none)
+  std::string name; ///< case file name without .yaml
   MeshSettings mesh;
   ModelSettings model;
   Material material;

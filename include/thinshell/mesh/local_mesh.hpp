@@ -17,10 +17,10 @@ enum class PartitionMethod { Metis, Simple };
 struct LocalGroup {
   std::string name;
   int dim = 0;
-  std::vector<int> vertices;              ///< local vertex ids (owned and ghost) in the group
-  std::vector<std::array<int, 2>> edges;  ///< curves: edges this rank owns (local vertex ids)
-  std::vector<int> triangles;             ///< surfaces: local triangle ids
-  PetscInt global_vertices = 0;           ///< vertex count of the whole group
+  std::vector<int> vertices;             ///< local vertex ids (owned and ghost) in the group
+  std::vector<std::array<int, 2>> edges; ///< curves: edges this rank owns (local vertex ids)
+  std::vector<int> triangles;            ///< surfaces: local triangle ids
+  PetscInt global_vertices = 0;          ///< vertex count of the whole group
 };
 
 /// Boundary edge a -> b (counter-clockwise in its triangle t), opposite vertex c; local ids.
@@ -42,16 +42,16 @@ struct LocalMesh {
   // increasing order), then ghosts.
   PetscInt owned_begin = 0;
   int num_owned = 0;
-  std::vector<PetscInt> global;             ///< global number of each local vertex
-  std::vector<std::array<double, 3>> x;     ///< rest coordinates
-  std::vector<std::size_t> node_tag;        ///< gmsh node tag
-  std::vector<PetscInt> file_index;         ///< index in gmsh node order (increasing node tag) of
-                                            ///< the vertices triangles use: the output order
+  std::vector<PetscInt> global;         ///< global number of each local vertex
+  std::vector<std::array<double, 3>> x; ///< rest coordinates
+  std::vector<std::size_t> node_tag;    ///< gmsh node tag
+  std::vector<PetscInt> file_index;     ///< index in gmsh node order (increasing node tag) of
+                                        ///< the vertices triangles use: the output order
 
-  std::vector<std::array<int, 3>> tri;      ///< triangles this rank owns (local vertex ids)
-  std::vector<std::size_t> tri_tag;         ///< their gmsh element tags
-  std::vector<std::array<int, 4>> hinge;    ///< hinges this rank owns: x0, x1, x2, x3
-  std::vector<LocalBoundaryEdge> boundary;  ///< boundary edges this rank owns
+  std::vector<std::array<int, 3>> tri;     ///< triangles this rank owns (local vertex ids)
+  std::vector<std::size_t> tri_tag;        ///< their gmsh element tags
+  std::vector<std::array<int, 4>> hinge;   ///< hinges this rank owns: x0, x1, x2, x3
+  std::vector<LocalBoundaryEdge> boundary; ///< boundary edges this rank owns
   std::map<std::string, LocalGroup> groups;
 
   std::vector<int> owned_per_rank, ghosts_per_rank, triangles_per_rank; ///< on every rank
@@ -61,7 +61,7 @@ struct LocalMesh {
   /// The group called name, or a PETSc user error that names it (with `what`, e.g. the option)
   /// and lists the groups the mesh has.
   PetscErrorCode find_group(const std::string &name, const char *what, const LocalGroup **g) const;
-  std::string group_names() const;
+  std::string group_names() const { return join_group_names(groups); }
 };
 
 /// Owner rank of every triangle: METIS k-way on the triangle dual graph, or contiguous blocks.

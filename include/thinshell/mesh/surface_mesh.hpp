@@ -13,6 +13,15 @@
 
 namespace thinshell {
 
+/// "a, b, c": the names of a map of groups, for error messages.
+template <class Map> std::string join_group_names(const Map &groups) {
+  if (groups.empty()) return "(none: the mesh has no physical groups)";
+  std::string s;
+  for (const auto &g : groups)
+    s += (s.empty() ? "" : ", ") + g.first;
+  return s;
+}
+
 /// A user-facing input error of the mesh layer (bad file, bad mesh).
 class MeshError : public std::runtime_error {
 public:
@@ -22,33 +31,33 @@ public:
 /// A named gmsh physical group, restricted to the vertices that triangles use.
 struct MeshGroup {
   std::string name;
-  int dim = 0;                             ///< 0 point, 1 curve, 2 surface
-  std::vector<int> vertices;               ///< sorted vertex indices
-  std::vector<std::array<int, 2>> edges;   ///< curves only: mesh edges (vertex pairs)
-  std::vector<int> triangles;              ///< surfaces only: triangle indices
+  int dim = 0;                           ///< 0 point, 1 curve, 2 surface
+  std::vector<int> vertices;             ///< sorted vertex indices
+  std::vector<std::array<int, 2>> edges; ///< curves only: mesh edges (vertex pairs)
+  std::vector<int> triangles;            ///< surfaces only: triangle indices
 };
 
 /// Vertices, triangles and named groups, with vertices compacted to those triangles use.
 struct SurfaceMesh {
-  std::string source;                          ///< file the mesh came from
-  std::vector<std::array<double, 3>> x;        ///< rest coordinates
-  std::vector<std::size_t> node_tag;           ///< gmsh node tag of each vertex
-  std::vector<std::array<int, 3>> tri;         ///< vertex indices, consistently oriented
-  std::vector<std::size_t> tri_tag;            ///< gmsh element tag of each triangle
-  std::map<std::string, MeshGroup> groups;     ///< by physical name
-  int reoriented = 0;                          ///< triangles flipped by orient()
+  std::string source;                      ///< file the mesh came from
+  std::vector<std::array<double, 3>> x;    ///< rest coordinates
+  std::vector<std::size_t> node_tag;       ///< gmsh node tag of each vertex
+  std::vector<std::array<int, 3>> tri;     ///< vertex indices, consistently oriented
+  std::vector<std::size_t> tri_tag;        ///< gmsh element tag of each triangle
+  std::map<std::string, MeshGroup> groups; ///< by physical name
+  int reoriented = 0;                      ///< triangles flipped by orient()
 
   int num_vertices() const { return static_cast<int>(x.size()); }
   int num_triangles() const { return static_cast<int>(tri.size()); }
   /// "a, b, c" list of the group names, for error messages.
-  std::string group_names() const;
+  std::string group_names() const { return join_group_names(groups); }
 };
 
 /// Hinge stencil of HINGE_MATH.md: T = (x0, x1, x2) and T~ = (x3, x2, x1), hinge edge x1-x2.
 struct Hinge {
-  std::array<int, 4> v;  ///< x0, x1, x2, x3 (vertex indices)
-  std::array<int, 2> t;  ///< T, T~ (triangle indices)
-  int edge;              ///< edge index
+  std::array<int, 4> v; ///< x0, x1, x2, x3 (vertex indices)
+  std::array<int, 2> t; ///< T, T~ (triangle indices)
+  int edge;             ///< edge index
 };
 
 /// Boundary edge a -> b in the counter-clockwise order of its one triangle, opposite vertex c.
@@ -60,12 +69,12 @@ struct BoundaryEdge {
 
 /// Edges and adjacency of a consistently oriented triangle mesh.
 struct Topology {
-  std::vector<std::array<int, 2>> edges;       ///< vertex pairs, first < second
-  std::vector<std::array<int, 2>> edge_tris;   ///< the one or two triangles of an edge (-1: none)
-  std::vector<std::array<int, 3>> tri_edges;   ///< edge i of a triangle is opposite its vertex i
-  std::vector<Hinge> hinges;                   ///< interior edges
-  std::vector<BoundaryEdge> boundary;          ///< boundary edges
-  int num_components = 0;                      ///< connected components (through edges)
+  std::vector<std::array<int, 2>> edges;     ///< vertex pairs, first < second
+  std::vector<std::array<int, 2>> edge_tris; ///< the one or two triangles of an edge (-1: none)
+  std::vector<std::array<int, 3>> tri_edges; ///< edge i of a triangle is opposite its vertex i
+  std::vector<Hinge> hinges;                 ///< interior edges
+  std::vector<BoundaryEdge> boundary;        ///< boundary edges
+  int num_components = 0;                    ///< connected components (through edges)
 
   int num_edges() const { return static_cast<int>(edges.size()); }
   /// Index of edge (a, b), or -1.
@@ -74,7 +83,7 @@ struct Topology {
 
 /// Options for reading a mesh.
 struct MeshReadOptions {
-  double mesh_size = 0.0;  ///< target element size for .geo files (0: as in the .geo)
+  double mesh_size = 0.0; ///< target element size for .geo files (0: as in the .geo)
 };
 
 /// Read a .msh (formats 2 and 4, ASCII or binary) or a .geo (meshed in-process) through the gmsh

@@ -26,7 +26,7 @@ public:
 
 /// What one evaluation returns besides the arrays.
 struct EnergyParts {
-  double membrane = 0, bending = 0, loads = 0;  ///< loads: minus the work of the dead loads
+  double membrane = 0, bending = 0, loads = 0; ///< loads: minus the work of the dead loads
   double total() const { return membrane + bending + loads; }
 };
 
@@ -70,12 +70,12 @@ private:
   struct WingTerm {
     std::array<int, 3> v;
     WingKind kind;
-    std::array<double, 3> wing;  ///< Fixed: rest position; Follow: the offset d
-    int axis;                    ///< Mirror: the axis normal to the plane
-    double plane;                ///< Mirror: the plane's coordinate
-    double theta_rest, kw;       ///< bending term (kw = 0 for a pure moment)
-    double moment;               ///< Follow: moment at load factor 1
-    double angle_ref;            ///< Follow: unwrapped angle at the last accepted state
+    std::array<double, 3> wing; ///< Fixed: rest position; Follow: the offset d
+    int axis;                   ///< Mirror: the axis normal to the plane
+    double plane;               ///< Mirror: the plane's coordinate
+    double theta_rest, kw;      ///< bending term (kw = 0 for a pure moment)
+    double moment;              ///< Follow: moment at load factor 1
+    double angle_ref;           ///< Follow: unwrapped angle at the last accepted state
   };
   struct MembraneTerm {
     std::array<int, 3> v;
@@ -101,19 +101,23 @@ private:
   std::vector<WingTerm> wings_;
   // Dead loads: force per local dof at load factor 1 (only on rows this rank adds).
   std::vector<double> dead_force_;
-  double pressure_ = 0.0;           ///< follower pressure (0 when it became a dead load)
-  bool pressure_volume_ = false;    ///< pressure through its volume potential
+  double pressure_ = 0.0;        ///< follower pressure (0 when it became a dead load)
+  bool pressure_volume_ = false; ///< pressure through its volume potential
   std::array<double, 3> volume_origin_{0, 0, 0};
   std::vector<int> fixed_dofs_;
   std::vector<double> fixed_values_;
 };
 
 template <class F> void Model::for_each_stencil(F &&f) const {
-  for (const auto &m : membrane_) f(3, m.v.data());
-  for (const auto &h : hinges_) f(4, h.v.data());
-  for (const auto &w : wings_) f(3, w.v.data());
+  for (const auto &m : membrane_)
+    f(3, m.v.data());
+  for (const auto &h : hinges_)
+    f(4, h.v.data());
+  for (const auto &w : wings_)
+    f(3, w.v.data());
   if (pressure_ != 0.0)
-    for (const auto &t : mesh_->tri) f(3, t.data());
+    for (const auto &t : mesh_->tri)
+      f(3, t.data());
 }
 
 } // namespace thinshell

@@ -11,9 +11,9 @@ namespace thinshell {
 
 struct SolveOutcome {
   bool converged = false;
-  std::string message;               ///< what failed and what to try ("" on success)
-  std::vector<StepRecord> steps;     ///< every load step tried that converged, and the last failure
-  double solve_seconds = 0;          ///< wall time in SNESSolve (assembly included)
+  std::string message;           ///< what failed and what to try ("" on success)
+  std::vector<StepRecord> steps; ///< every load step tried that converged, and the last failure
+  double solve_seconds = 0;      ///< wall time in SNESSolve (assembly included)
 };
 
 class StaticSolver {
