@@ -38,6 +38,66 @@ PetscErrorCode StaticSolver::form_objective(SNES, Vec u, PetscReal *E, void *ctx
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+// Backtracking on the total potential energy (Armijo, quadratic interpolation), for loads with a
+// potential. Close to the solution the energy decrease of a Newton step (about |F|^2) falls below
+// the round-off of the energy itself; there the step is judged by the residual norm instead, so
+// that Newton's last, quadratic steps are not refused (PETSc's bt then reports a failed line
+// search at |F| ~ 1e-8 on large-rotation cases).
+PetscErrorCode StaticSolver::energy_line_search(SNESLineSearch ls, void *ctx) {
+  auto *s = static_cast<StaticSolver *>(ctx);
+  SNES snes;
+  Vec X, F, Y, W, G;
+  PetscReal fnorm, gnorm = 0;
+  PetscScalar FY;
+  PetscFunctionBeginUser;
+  PetscCall(SNESLineSearchGetSNES(ls, &snes));
+  PetscCall(SNESLineSearchGetVecs(ls, &X, &F, &Y, &W, &G));
+  PetscCall(SNESLineSearchGetNorms(ls, nullptr, &fnorm, nullptr));
+  double E0, E1;
+  PetscCall(s->assembler_->energy(X, s->lambda_, &E0));
+  PetscCall(VecDot(F, Y, &FY));
+  const double slope = -PetscRealPart(FY); // dE/dt along X - t Y at t = 0
+  const double eps = PETSC_MACHINE_EPSILON;
+  double t = 1.0;
+  bool accepted = false, have_g = false;
+  for (int it = 0; it < 30 && !accepted; ++it) {
+    PetscCall(VecWAXPY(W, -t, Y, X));
+    PetscCall(s->assembler_->energy(W, s->lambda_, &E1));
+    if (std::isfinite(E1)) {
+      const double noise = 1e3 * eps * std::max(std::abs(E0), std::abs(E1));
+      if (E1 <= E0 + 1e-4 * t * std::min(slope, 0.0) && E1 - E0 < -noise) {
+        accepted = true;
+      } else if (std::abs(E1 - E0) <= noise) {
+        // The energy cannot tell: accept if the residual drops.
+        PetscCall(SNESComputeFunction(snes, W, G));
+        PetscCall(VecNorm(G, NORM_2, &gnorm));
+        have_g = true;
+        accepted = std::isfinite(gnorm) && gnorm < fnorm;
+      }
+    }
+    if (accepted) break;
+    // Quadratic model E(t) = E0 + slope t + c t^2 through E1, clamped to [0.1 t, 0.5 t].
+    double tn = 0.5 * t;
+    if (std::isfinite(E1) && slope < 0) {
+      const double denom = 2.0 * (E1 - E0 - slope * t);
+      if (denom > 0) tn = std::min(0.5 * t, std::max(0.1 * t, -slope * t * t / denom));
+    }
+    t = tn;
+    have_g = false;
+    if (t < 1e-10) break;
+  }
+  if (!accepted) {
+    PetscCall(SNESLineSearchSetReason(ls, SNES_LINESEARCH_FAILED_REDUCT));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  PetscCall(VecCopy(W, X));
+  if (have_g) PetscCall(VecCopy(G, F));
+  else PetscCall(SNESComputeFunction(snes, X, F));
+  PetscCall(SNESLineSearchSetLambda(ls, t));
+  PetscCall(SNESLineSearchComputeNorms(ls));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode StaticSolver::setup(const Case &c, Model &model, Assembler &assembler) {
   KSP ksp;
   PC pc;
@@ -58,18 +118,25 @@ PetscErrorCode StaticSolver::setup(const Case &c, Model &model, Assembler &assem
   // (about eps E t |grad u|); rtol 1e-9 sits above it down to t/a = 1e-5, and stol ends the
   // iteration once Newton's update is negligible against the displacement.
   PetscCall(SNESSetTolerances(snes_, 1e-50, 1e-9, 1e-10, 50, 10000));
-  PetscCall(SNESGetLineSearch(snes_, &ls));
-  // With a potential, backtracking on the energy; the residual norm is a poor merit function on
-  // thin shells (membrane forces dwarf bending forces), so without one take full Newton steps
-  // and rely on load-step cutbacks.
-  PetscCall(
-      SNESLineSearchSetType(ls, model.conservative() ? SNESLINESEARCHBT : SNESLINESEARCHBASIC));
   PetscCall(SNESGetKSP(snes_, &ksp));
   PetscCall(KSPSetType(ksp, KSPPREONLY));
   PetscCall(KSPGetPC(ksp, &pc));
   PetscCall(PCSetType(pc, PCLU));
   PetscCall(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
   PetscCall(SNESSetFromOptions(snes_));
+  // With a potential, backtracking on the energy; the residual norm is a poor merit function on
+  // thin shells (membrane forces dwarf bending forces), so without one take full Newton steps
+  // and rely on load-step cutbacks. Set after SNESSetFromOptions (which installs its own
+  // default), unless the user chose one with -snes_linesearch_type.
+  PetscBool user_ls;
+  PetscCall(PetscOptionsHasName(nullptr, nullptr, "-snes_linesearch_type", &user_ls));
+  PetscCall(SNESGetLineSearch(snes_, &ls));
+  if (!user_ls && model.conservative()) {
+    PetscCall(SNESLineSearchSetType(ls, SNESLINESEARCHSHELL));
+    PetscCall(SNESLineSearchShellSetUserFunc(ls, energy_line_search, this));
+  } else if (!user_ls) {
+    PetscCall(SNESLineSearchSetType(ls, SNESLINESEARCHBASIC));
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -56,3 +56,15 @@ if(THINSHELL_PYTHON)
   set_tests_properties(thin_plate_1e-5_reference PROPERTIES TIMEOUT 60 LABELS solver
                        FIXTURES_REQUIRED thin_plate_1e-5)
 endif()
+
+# Large rotations under a moment load: a quarter of the roll-up, against the elastica (3 %).
+add_test(NAME rollup_quarter
+         COMMAND $<TARGET_FILE:thinshell_exe> ${CMAKE_CURRENT_SOURCE_DIR}/cases/rollup_quarter.yaml
+                 -output ${RUN}/rollup_quarter)
+set_tests_properties(rollup_quarter PROPERTIES TIMEOUT 300 LABELS solver
+                     FIXTURES_SETUP rollup_quarter)
+if(THINSHELL_PYTHON)
+  add_test(NAME rollup_quarter_reference COMMAND ${CHECK_REF} ${RUN}/rollup_quarter 0.03)
+  set_tests_properties(rollup_quarter_reference PROPERTIES TIMEOUT 60 LABELS solver
+                       FIXTURES_REQUIRED rollup_quarter)
+endif()

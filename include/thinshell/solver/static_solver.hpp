@@ -31,6 +31,7 @@ private:
   static PetscErrorCode form_function(SNES, Vec u, Vec F, void *ctx);
   static PetscErrorCode form_jacobian(SNES, Vec u, Mat J, Mat P, void *ctx);
   static PetscErrorCode form_objective(SNES, Vec u, PetscReal *E, void *ctx);
+  static PetscErrorCode energy_line_search(SNESLineSearch ls, void *ctx);
   PetscErrorCode record_step(double lambda, int iterations, bool converged, StepRecord &rec);
 
   const Case *case_ = nullptr;
