@@ -21,7 +21,7 @@ const char kHelp[] =
     "The case file is a YAML file of PETSc options (nested keys join with '_'); options on the\n"
     "command line override it. Every thinshell option is listed below with its default.\n"
     "Solver defaults (each a PETSc option that the command line or the case overrides):\n"
-    "  -snes_type newtonls -snes_linesearch_type bt (basic for loads without a potential)\n"
+    "  -snes_type newtonls, line search on the energy (basic for loads without a potential)\n"
     "  -snes_rtol 1e-9 -snes_stol 1e-10 -snes_max_it 50\n"
     "  -ksp_type preonly -pc_type lu -pc_factor_mat_solver_type mumps\n";
 
