@@ -68,3 +68,43 @@ if(THINSHELL_PYTHON)
   set_tests_properties(rollup_quarter_reference PROPERTIES TIMEOUT 60 LABELS solver
                        FIXTURES_REQUIRED rollup_quarter)
 endif()
+
+# Shell and large-deflection references with the hinge model, at the tolerance it reaches on the
+# stated mesh (the hinge model's effective Poisson ratio -1/3 limits the others: see
+# docs/VERIFICATION.md). Pinched cylinder (octant, three symmetry planes), h = 5: 2 %.
+# Cantilever under end shear, h = 0.25, tip deflection at P L^2/EI = 4: 2 %.
+foreach(case pinched_cylinder cantilever_shear)
+  add_test(NAME ${case}
+           COMMAND $<TARGET_FILE:thinshell_exe> ${PROJECT_SOURCE_DIR}/examples/${case}.yaml
+                   -output ${RUN}/${case})
+  set_tests_properties(${case} PROPERTIES TIMEOUT 300 LABELS "solver;examples"
+                       FIXTURES_SETUP ${case})
+  if(THINSHELL_PYTHON)
+    add_test(NAME ${case}_reference COMMAND ${CHECK_REF} ${RUN}/${case} 0.02)
+    set_tests_properties(${case}_reference PROPERTIES TIMEOUT 60 LABELS "solver;examples"
+                         FIXTURES_REQUIRED ${case})
+  endif()
+endforeach()
+
+# Symmetry supports: the Scordelis-Lo quarter model (two symmetry planes) and the full roof on
+# its own mesh give the same vertical free-edge deflection (1e-3; the meshes differ, and the full
+# roof's unstructured mesh is not symmetric, so its u_y at midspan is not exactly zero).
+add_test(NAME scordelis_lo_quarter
+         COMMAND $<TARGET_FILE:thinshell_exe> ${PROJECT_SOURCE_DIR}/examples/scordelis_lo.yaml
+                 -mesh_size 1 -output ${RUN}/scordelis_lo_quarter)
+add_test(NAME scordelis_lo_full
+         COMMAND $<TARGET_FILE:thinshell_exe> ${PROJECT_SOURCE_DIR}/examples/scordelis_lo.yaml
+                 -mesh_file ${PROJECT_SOURCE_DIR}/meshes/scordelis_lo_full.geo -mesh_size 1
+                 -bc_fix_x diaphragm,diaphragm2 -bc_fix_z diaphragm,diaphragm2
+                 -bc_symmetry_x "" -bc_symmetry_y "" -output ${RUN}/scordelis_lo_full)
+set_tests_properties(scordelis_lo_quarter PROPERTIES TIMEOUT 300 LABELS solver
+                     FIXTURES_SETUP scordelis_lo_quarter)
+set_tests_properties(scordelis_lo_full PROPERTIES TIMEOUT 300 LABELS solver
+                     FIXTURES_SETUP scordelis_lo_full)
+if(THINSHELL_PYTHON)
+  add_test(NAME scordelis_lo_symmetry
+           COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_probe.py
+                   ${RUN}/scordelis_lo_quarter ${RUN}/scordelis_lo_full free_mid z 1e-3)
+  set_tests_properties(scordelis_lo_symmetry PROPERTIES TIMEOUT 60 LABELS solver
+                       FIXTURES_REQUIRED "scordelis_lo_quarter;scordelis_lo_full")
+endif()
