@@ -30,7 +30,18 @@ public:
     gmsh::initialize(0, nullptr, false);
     gmsh::option::setNumber("General.Terminal", 0);
     gmsh::option::setNumber("General.Verbosity", 1);
+    // gmsh's errors must not throw: a throw from inside its OpenMP meshing loops cannot be
+    // caught and aborts the process. They are logged instead and checked after each call.
+    gmsh::option::setNumber("General.AbortOnError", 0);
+    gmsh::option::setNumber("General.NumThreads", 1);
     gmsh::logger::start();
+  }
+  // Throw (as a plain exception, turned into a MeshError by the caller) if gmsh logged an error.
+  static void check() {
+    std::vector<std::string> log;
+    gmsh::logger::get(log);
+    for (const auto &l : log)
+      if (l.rfind("Error", 0) == 0) throw std::runtime_error(l);
   }
   ~GmshSession() {
     try {
@@ -99,6 +110,7 @@ SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts) {
   gmsh::vectorpair physicals;
   try {
     gmsh::open(path);
+    GmshSession::check();
     if (ext == ".geo") {
       if (opts.mesh_size > 0) {
         gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
@@ -106,6 +118,7 @@ SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts) {
         gmsh::option::setNumber("Mesh.MeshSizeMin", 0);
       }
       gmsh::model::mesh::generate(2);
+      GmshSession::check();
     }
     gmsh::model::getPhysicalGroups(physicals);
     // With physical surfaces, they are the domain (as gmsh saves it); otherwise every surface.

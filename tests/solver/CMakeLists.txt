@@ -108,3 +108,14 @@ if(THINSHELL_PYTHON)
   set_tests_properties(scordelis_lo_symmetry PROPERTIES TIMEOUT 60 LABELS solver
                        FIXTURES_REQUIRED "scordelis_lo_quarter;scordelis_lo_full")
 endif()
+
+# Roll-up to a full circle under an end moment (u_y held: see the example): the tip returns to
+# the clamp within 3 % of the strip length.
+add_test(NAME rollup COMMAND $<TARGET_FILE:thinshell_exe> ${PROJECT_SOURCE_DIR}/examples/rollup.yaml
+                             -output ${RUN}/rollup)
+set_tests_properties(rollup PROPERTIES TIMEOUT 300 LABELS "solver;examples" FIXTURES_SETUP rollup)
+if(THINSHELL_PYTHON)
+  add_test(NAME rollup_reference COMMAND ${CHECK_REF} ${RUN}/rollup 0.03)
+  set_tests_properties(rollup_reference PROPERTIES TIMEOUT 60 LABELS "solver;examples"
+                       FIXTURES_REQUIRED rollup)
+endif()

@@ -1,0 +1,40 @@
+// Slit annular plate (BENCHMARKS.md section 3): inner radius 6, outer radius 10, in z = 0, cut
+// along the positive x axis. Two half annuli (upper: angles 0..180, lower: 180..360) share the
+// segment at 180 degrees; the two sides of the slit are distinct curves on coincident points
+// (Geometry.AutoCoherence = 0 keeps them apart): "clamped" (the side at angle 0) and "loaded"
+// (the side at angle 360). "A" is the inner and "B" the outer end of the loaded side.
+Geometry.AutoCoherence = 0;
+ri = 6;
+ro = 10;
+h = 0.5;
+Point(1) = {0, 0, 0, h};
+Point(2) = {ri, 0, 0, h};    // clamped side, inner
+Point(3) = {ro, 0, 0, h};    // clamped side, outer
+Point(4) = {0, ro, 0, h};
+Point(5) = {-ro, 0, 0, h};
+Point(6) = {0, ri, 0, h};
+Point(7) = {-ri, 0, 0, h};
+Point(8) = {0, -ro, 0, h};
+Point(9) = {0, -ri, 0, h};
+Point(10) = {ro, 0, 0, h};   // B: loaded side, outer
+Point(11) = {ri, 0, 0, h};   // A: loaded side, inner
+Line(1) = {2, 3};            // clamped side
+Circle(2) = {3, 1, 4};
+Circle(3) = {4, 1, 5};
+Line(4) = {5, 7};            // shared segment at 180 degrees
+Circle(5) = {7, 1, 6};
+Circle(6) = {6, 1, 2};
+Circle(7) = {5, 1, 8};
+Circle(8) = {8, 1, 10};
+Line(9) = {10, 11};          // loaded side
+Circle(10) = {11, 1, 9};
+Circle(11) = {9, 1, 7};
+Curve Loop(1) = {1, 2, 3, 4, 5, 6};
+Plane Surface(1) = {1};
+Curve Loop(2) = {-4, 7, 8, 9, 10, 11};
+Plane Surface(2) = {2};
+Physical Curve("clamped") = {1};
+Physical Curve("loaded") = {9};
+Physical Point("A") = {11};
+Physical Point("B") = {10};
+Physical Surface("plate") = {1, 2};
