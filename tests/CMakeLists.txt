@@ -58,3 +58,16 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/solver/CMakeLists.txt)
   add_subdirectory(solver)
 endif()
+
+# Verification against published answers and stability at the extremes (tests/verification).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/verification/CMakeLists.txt)
+  add_subdirectory(verification)
+endif()
+
+# Reliability (issue 6): the corpus of bad inputs, failed solves, interrupted and restarted runs.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/CMakeLists.txt)
+  add_subdirectory(bad_inputs)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/reliability/CMakeLists.txt)
+  add_subdirectory(reliability)
+endif()

@@ -3,11 +3,14 @@
 #include "thinshell/case/case.hpp"
 #include "thinshell/io/output.hpp"
 #include "thinshell/mesh/local_mesh.hpp"
+#include "thinshell/solver/interrupt.hpp"
 #include "thinshell/solver/static_solver.hpp"
 
 #include <petscviewer.h>
 
 #include <cstring>
+#include <filesystem>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -28,6 +31,18 @@ const char kHelp[] =
 // User input errors print one line from rank 0; anything else gets PETSc's traceback.
 PetscErrorCode error_handler(MPI_Comm comm, int line, const char *fun, const char *file,
                              PetscErrorCode n, PetscErrorType p, const char *mess, void *ctx) {
+  if (n == PETSC_ERR_MEM && p == PETSC_ERROR_INITIAL) {
+    // Any rank may run out; the others may be waiting in a collective: run() aborts the job.
+    PetscMPIInt rank = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    std::fprintf(stderr,
+                 "thinshell: error: out of memory on rank %d (%s); try a coarser mesh, more ranks "
+                 "on more machines, or an iterative solver (-ksp_type cg -pc_type hypre)\n",
+                 rank, mess);
+    std::fflush(stderr);
+    return n;
+  }
+  if (n == PETSC_ERR_MEM) return n;
   if (n == PETSC_ERR_USER_INPUT) {
     if (p == PETSC_ERROR_INITIAL) {
       PetscMPIInt rank = 0;
@@ -49,7 +64,7 @@ bool is_case_file(const char *arg) {
 
 PetscErrorCode report_reference(const Case &c, const SolveOutcome &out, SummaryInfo &info) {
   PetscFunctionBeginUser;
-  if (!c.reference.active() || out.steps.empty() || !out.steps.back().converged)
+  if (!c.reference.active() || !out.converged || out.steps.empty() || !out.steps.back().converged)
     PetscFunctionReturn(PETSC_SUCCESS);
   for (const auto &p : out.steps.back().probes) {
     if (p.name != c.reference.probe) continue;
@@ -67,8 +82,20 @@ PetscErrorCode report_reference(const Case &c, const SolveOutcome &out, SummaryI
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/// The restart folder must not be the output folder: opening the output starts it afresh.
+PetscErrorCode check_restart_folder(MPI_Comm comm, const Case &c) {
+  PetscFunctionBeginUser;
+  std::error_code ec;
+  const bool same = std::filesystem::equivalent(c.run.restart, c.output.dir, ec);
+  PetscCheck(!same, comm, PETSC_ERR_USER_INPUT,
+             "-restart %s is also the output folder (-output %s); write the continued run into "
+             "another folder (it receives the earlier steps too)",
+             c.run.restart.c_str(), c.output.dir.c_str());
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, char **argv,
-                        bool &solve_failed) {
+                        int &status) {
   PetscFunctionBeginUser;
   const double t_start = MPI_Wtime();
   PetscCall(insert_case_file(comm, case_file, argc, argv));
@@ -98,6 +125,14 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
   PetscCall(assembler.setup(model));
   StaticSolver solver;
   PetscCall(solver.setup(c, model, assembler));
+  // Everything that can be checked before solving is, before the output folder is touched.
+  PetscCall(check_probes(mesh, c.output.probes));
+  PetscCall(solver.check_memory());
+  RestartReader restart;
+  if (!c.run.restart.empty()) {
+    PetscCall(check_restart_folder(comm, c));
+    PetscCall(restart.open(mesh, c.run.restart));
+  }
   // PETSc reads some options only inside the first solve (-snes_test_jacobian, -mat_mumps_*,
   // -ksp_view, ...): the solver checks for unused options right after it.
   ResultWriter writer;
@@ -105,7 +140,7 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
   const double t_setup = MPI_Wtime() - t_start;
 
   SolveOutcome out;
-  PetscCall(solver.solve(&writer, out));
+  PetscCall(solver.solve(&writer, out, c.run.restart.empty() ? nullptr : &restart));
 
   SummaryInfo info;
   info.case_name = c.name;
@@ -116,6 +151,8 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
   info.unknowns = assembler.global_dofs();
   info.converged = out.converged;
   info.message = out.message;
+  info.interrupted = out.interrupted != 0;
+  info.restarted_from = c.run.restart;
   PetscCall(report_reference(c, out, info));
   info.timing.setup_s = t_setup;
   info.timing.assembly_s = assembler.assembly_seconds();
@@ -127,9 +164,12 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
                         "(assembly %.3f s), total %.3f s\n",
                         writer.dir().c_str(), info.timing.setup_s, info.timing.solve_s,
                         info.timing.assembly_s, info.timing.total_s));
-  if (!out.converged) {
+  if (out.interrupted) {
+    PetscCall(PetscPrintf(comm, "thinshell: %s\n", out.message.c_str()));
+    status = 128 + out.interrupted; // as a shell reports a process killed by the signal
+  } else if (!out.converged) {
     PetscCall(PetscPrintf(comm, "thinshell: error: %s\n", out.message.c_str()));
-    solve_failed = true;
+    status = 1;
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -153,15 +193,35 @@ int run(int argc, char **argv) {
   char **pargv = args.data();
   if (PetscInitialize(&pargc, &pargv, nullptr, kHelp)) return 1;
   PetscPushErrorHandler(error_handler, nullptr);
-  bool solve_failed = false;
-  const PetscErrorCode ierr = run_case(PETSC_COMM_WORLD, case_file, pargc, pargv, solve_failed);
+  install_interrupt_handlers();
+  int status = 0;
+  PetscErrorCode ierr;
+  try {
+    ierr = run_case(PETSC_COMM_WORLD, case_file, pargc, pargv, status);
+  } catch (const std::bad_alloc &) {
+    // Possibly on one rank only, with the others in a collective: abort the job.
+    PetscMPIInt rank = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    std::fprintf(stderr,
+                 "thinshell: error: out of memory on rank %d (std::bad_alloc) during setup; try a "
+                 "coarser mesh, more ranks on more machines, or an iterative solver (-ksp_type cg "
+                 "-pc_type hypre)\n",
+                 rank);
+    std::fflush(stderr);
+    MPI_Abort(MPI_COMM_WORLD, 1);
+    return 1;
+  }
   PetscPopErrorHandler();
+  if (ierr == PETSC_ERR_MEM) {
+    MPI_Abort(MPI_COMM_WORLD, 1);
+    return 1;
+  }
   if (ierr) {
     // Unused-option warnings at finalize would only repeat the error.
     PetscOptionsSetValue(nullptr, "-options_left", "0");
   }
   PetscFinalize();
-  if (ierr == 0) return solve_failed ? 1 : 0;
+  if (ierr == 0) return status;
   return ierr == PETSC_ERR_USER_INPUT ? 2 : 1;
 }
 

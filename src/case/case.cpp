@@ -111,9 +111,9 @@ PetscErrorCode opt_vec3(PetscOptionItems *PetscOptionsObject, MPI_Comm comm, con
 
 // For each group G named by option `list` (e.g. -load_force), the required vector option
 // `list`_G (e.g. -load_force_G fx,fy,fz).
-PetscErrorCode opt_group_vec3(PetscOptionItems *PetscOptionsObject, MPI_Comm comm,
-                              const char *list, const std::vector<std::string> &groups,
-                              const char *help, const char *components,
+PetscErrorCode opt_group_vec3(PetscOptionItems *PetscOptionsObject, MPI_Comm comm, const char *list,
+                              const std::vector<std::string> &groups, const char *help,
+                              const char *components,
                               std::vector<std::pair<std::string, Vec3>> &out) {
   PetscFunctionBeginUser;
   out.clear();
@@ -192,8 +192,9 @@ std::string resolve(const std::string &path, const std::string &case_file, bool 
   return dirname_of(case_file) + "/" + path;
 }
 
-const char *const kPrefixes[] = {"mesh_", "model_", "material_", "bc_",     "load_",
-                                 "probe", "output", "partition", "restart", "reference_"};
+const char *const kPrefixes[] = {"mesh_",   "model_",     "material_", "bc_",
+                                 "load_",   "probe",      "output",    "partition",
+                                 "restart", "reference_", "memory_"};
 
 } // namespace
 
@@ -369,14 +370,26 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
                        "where the reference value comes from", "", c.reference.source, nullptr));
   PetscOptionsEnd();
 
+  PetscOptionsBegin(comm, nullptr, "thinshell: run", "thinshell");
+  PetscCall(opt_string(PetscOptionsObject, "-restart",
+                       "continue from the last converged step of an earlier run's output folder "
+                       "(same mesh)",
+                       "", c.run.restart, nullptr));
+  PetscCall(opt_real(PetscOptionsObject, comm, "-memory_limit",
+                     "memory the run may use per machine, in GB (0: MemAvailable)",
+                     c.run.memory_limit));
+  PetscOptionsEnd();
+
   // Validation with ranges.
   PetscCheck(c.material.E > 0, comm, PETSC_ERR_USER_INPUT,
-             "option -material_E: Young's modulus must be positive, got %g", c.material.E);
+             "option -material_E: Young's modulus must be positive, got %s",
+             fmt(c.material.E).c_str());
   PetscCheck(c.material.thickness > 0, comm, PETSC_ERR_USER_INPUT,
-             "option -material_thickness: the thickness must be positive, got %g",
-             c.material.thickness);
+             "option -material_thickness: the thickness must be positive, got %s",
+             fmt(c.material.thickness).c_str());
   PetscCheck(c.material.nu > -1 && c.material.nu < 0.5, comm, PETSC_ERR_USER_INPUT,
-             "option -material_nu: the Poisson ratio must lie in (-1, 0.5), got %g", c.material.nu);
+             "option -material_nu: the Poisson ratio must lie in (-1, 0.5), got %s",
+             fmt(c.material.nu).c_str());
   PetscCheck(c.mesh.size >= 0, comm, PETSC_ERR_USER_INPUT,
              "option -mesh_size: the element size must be positive (or 0 for the .geo's own "
              "sizes), got %g",
@@ -390,7 +403,12 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
                "option -reference_probe: '%s' is not one of the probes (-probe)",
                c.reference.probe.c_str());
   }
+  PetscCheck(c.run.memory_limit >= 0, comm, PETSC_ERR_USER_INPUT,
+             "option -memory_limit: the memory limit must be positive (GB per machine; 0: what "
+             "the machine has available), got %s",
+             fmt(c.run.memory_limit).c_str());
   c.mesh.file = resolve(c.mesh.file, case_file, on_command_line(argc, argv, "-mesh_file"));
+  c.run.restart = resolve(c.run.restart, case_file, on_command_line(argc, argv, "-restart"));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -265,6 +265,8 @@ void append_step_h5(const std::string &path, int k, const StepRecord &step,
     h5_attribute(group, "load_factor", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &step.load_factor);
     h5_attribute(group, "newton_iterations", H5T_STD_I64LE, H5T_NATIVE_INT64, &its);
     h5_attribute(group, "energy", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &step.energy);
+    if (std::isfinite(step.increment))
+      h5_attribute(group, "load_increment", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &step.increment);
     h5_attribute(file, "num_steps", H5T_STD_I64LE, H5T_NATIVE_INT64, &steps);
   }
   file.close("cannot close the file");
@@ -381,6 +383,8 @@ std::string summary_json(const SummaryInfo &info, const std::vector<StepRecord> 
   j += steps.empty() ? "],\n" : "\n  ],\n";
   j += "  \"converged\": " + json_bool(info.converged) + ",\n";
   j += "  \"message\": " + json_string(info.message) + ",\n";
+  j += "  \"interrupted\": " + json_bool(info.interrupted) + ",\n";
+  j += "  \"restarted_from\": " + json_string(info.restarted_from) + ",\n";
   j += "  \"timing\": {\"setup_s\": " + json_number(info.timing.setup_s) +
        ", \"assembly_s\": " + json_number(info.timing.assembly_s) +
        ", \"solve_s\": " + json_number(info.timing.solve_s) +
@@ -675,6 +679,154 @@ PetscErrorCode ResultWriter::write_summary(const SummaryInfo &info,
   if (mesh_->rank == 0)
     err = write_text_atomic(join(dir_, kSummaryName), summary_json(info, steps, steps_written_));
   PetscCall(raise_from_root(mesh_->comm, err, PETSC_ERR_FILE_WRITE));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+} // namespace thinshell
+
+namespace thinshell {
+
+namespace {
+
+template <class T> void h5_read_attribute(hid_t loc, const char *name, hid_t mem_type, T &value) {
+  H5Id attr(H5Aopen(loc, name, H5P_DEFAULT), H5Aclose, std::string("no attribute ") + name);
+  h5_check(H5Aread(attr, mem_type, &value), std::string("cannot read attribute ") + name);
+}
+
+/// Rank 0: the dataset `name` as rows x cols values of mem_type (cols 0: 1-d).
+template <class T>
+void h5_read_dataset(hid_t file, const std::string &name, hid_t mem_type, std::vector<T> &out,
+                     hsize_t &rows, hsize_t &cols) {
+  H5Id set(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose, "no dataset " + name);
+  H5Id space(H5Dget_space(set), H5Sclose, "cannot read the shape of " + name);
+  hsize_t dims[2] = {0, 0};
+  const int nd = H5Sget_simple_extent_ndims(space);
+  if (nd < 1 || nd > 2) throw H5Failure(name + " has " + std::to_string(nd) + " dimensions");
+  H5Sget_simple_extent_dims(space, dims, nullptr);
+  rows = dims[0];
+  cols = nd == 2 ? dims[1] : 0;
+  out.resize(static_cast<std::size_t>(rows * (cols ? cols : 1)));
+  if (!out.empty())
+    h5_check(H5Dread(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()),
+             "cannot read " + name);
+}
+
+} // namespace
+
+PetscErrorCode RestartReader::open(const LocalMesh &mesh, const std::string &dir) {
+  const MPI_Comm comm = mesh.comm;
+  PetscFunctionBeginUser;
+  mesh_ = nullptr;
+  dir_ = dir;
+  path_ = join(dir, kH5Name);
+  steps_.clear();
+  // The mesh's node tags in gmsh order, on rank 0.
+  const int no = mesh.num_owned;
+  std::vector<PetscInt> index(mesh.file_index.begin(), mesh.file_index.begin() + no), all_index;
+  std::vector<std::uint64_t> ntag(mesh.node_tag.begin(), mesh.node_tag.begin() + no), all_ntag;
+  PetscCall(gather_to_root(comm, index, 1, MPIU_INT, all_index));
+  PetscCall(gather_to_root(comm, ntag, 1, MPI_UINT64_T, all_ntag));
+
+  std::string err;
+  std::vector<double> flat; // load_factor, newton_iterations, energy, increment per step
+  if (mesh.rank == 0) {
+    const std::string head = "-restart " + dir + ": ";
+    std::vector<std::uint64_t> tags(all_ntag.size(), 0);
+    for (std::size_t i = 0; i < all_index.size(); ++i)
+      tags[all_index[i]] = all_ntag[i];
+    std::error_code ec;
+    if (!fs::exists(path_, ec)) {
+      err = head + "there is no '" + path_ +
+            "' (give the output folder of an earlier run, which holds solution.h5)";
+    } else {
+      H5Quiet quiet;
+      try {
+        H5Id file(H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
+                  "cannot open the file");
+        std::vector<std::uint64_t> file_tags;
+        hsize_t rows = 0, cols = 0;
+        h5_read_dataset(file, "/geometry/node_tags", H5T_NATIVE_UINT64, file_tags, rows, cols);
+        if (file_tags.size() != tags.size()) {
+          err = head + "its solution.h5 has " + std::to_string(file_tags.size()) +
+                " vertices, this mesh has " + std::to_string(tags.size()) +
+                "; restart with the mesh (and -mesh_size) of that run";
+        } else {
+          for (std::size_t i = 0; i < tags.size() && err.empty(); ++i)
+            if (tags[i] != file_tags[i])
+              err = head + "its solution.h5 belongs to another mesh (vertex " + std::to_string(i) +
+                    " has gmsh node tag " + std::to_string(file_tags[i]) + " there, " +
+                    std::to_string(tags[i]) +
+                    " here); restart with the mesh (and -mesh_size) of that run";
+        }
+        std::int64_t nsteps = 0;
+        if (err.empty()) h5_read_attribute(file, "num_steps", H5T_NATIVE_INT64, nsteps);
+        for (std::int64_t k = 0; err.empty() && k < nsteps; ++k) {
+          const std::string g = "/steps/" + std::to_string(k);
+          H5Id group(H5Gopen2(file, g.c_str(), H5P_DEFAULT), H5Gclose, "no group " + g);
+          double lf = 0, e = 0;
+          std::int64_t its = 0;
+          h5_read_attribute(group, "load_factor", H5T_NATIVE_DOUBLE, lf);
+          h5_read_attribute(group, "newton_iterations", H5T_NATIVE_INT64, its);
+          h5_read_attribute(group, "energy", H5T_NATIVE_DOUBLE, e);
+          double inc = std::nan("");
+          if (H5Aexists(group, "load_increment") > 0)
+            h5_read_attribute(group, "load_increment", H5T_NATIVE_DOUBLE, inc);
+          flat.insert(flat.end(), {lf, static_cast<double>(its), e, inc});
+        }
+        if (err.empty() && nsteps == 0)
+          err = head + "its solution.h5 holds no converged step to restart from; run from the "
+                       "start instead";
+      } catch (const H5Failure &f) {
+        err = head + "cannot read '" + path_ + "': " + f.what();
+      }
+    }
+  }
+  PetscCall(raise_from_root(comm, err, PETSC_ERR_USER_INPUT));
+  int n = static_cast<int>(flat.size());
+  PetscCallMPI(MPI_Bcast(&n, 1, MPI_INT, 0, comm));
+  flat.resize(static_cast<std::size_t>(n));
+  PetscCallMPI(MPI_Bcast(flat.data(), n, MPI_DOUBLE, 0, comm));
+  for (int i = 0; i + 3 < n; i += 4)
+    steps_.push_back({flat[i], static_cast<int>(flat[i + 1]), flat[i + 2], flat[i + 3]});
+  mesh_ = &mesh;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode RestartReader::read_step(int k, Vec u) const {
+  PetscFunctionBeginUser;
+  PetscCheck(mesh_ && k >= 0 && k < static_cast<int>(steps_.size()), PETSC_COMM_SELF,
+             PETSC_ERR_ARG_OUTOFRANGE, "RestartReader::read_step: no step %d", k);
+  const MPI_Comm comm = mesh_->comm;
+  std::string err;
+  std::vector<double> all(3 * static_cast<std::size_t>(mesh_->global_vertices));
+  if (mesh_->rank == 0) {
+    H5Quiet quiet;
+    try {
+      H5Id file(H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
+                "cannot open the file");
+      std::vector<double> d;
+      hsize_t rows = 0, cols = 0;
+      const std::string name = "/steps/" + std::to_string(k) + "/displacement";
+      h5_read_dataset(file, name, H5T_NATIVE_DOUBLE, d, rows, cols);
+      if (d.size() != all.size() || cols != 3)
+        throw H5Failure(name + " is not " + std::to_string(mesh_->global_vertices) + " x 3");
+      all = std::move(d);
+    } catch (const H5Failure &f) {
+      err = "-restart " + dir_ + ": cannot read '" + path_ + "': " + f.what();
+    }
+  }
+  PetscCall(raise_from_root(comm, err, PETSC_ERR_USER_INPUT));
+  PetscCallMPI(MPI_Bcast(all.data(), static_cast<int>(all.size()), MPI_DOUBLE, 0, comm));
+  PetscScalar *a;
+  PetscInt n;
+  PetscCall(VecGetLocalSize(u, &n));
+  PetscCheck(n == 3 * mesh_->num_owned, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ,
+             "RestartReader::read_step: the Vec does not hold 3 values per owned vertex");
+  PetscCall(VecGetArray(u, &a));
+  for (int v = 0; v < mesh_->num_owned; ++v)
+    for (int d = 0; d < 3; ++d)
+      a[3 * v + d] = all[3 * static_cast<std::size_t>(mesh_->file_index[v]) + d];
+  PetscCall(VecRestoreArray(u, &a));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -2,9 +2,11 @@
 #include "thinshell/io/closest_point.hpp"
 #include "thinshell/io/output.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <sstream>
 
 namespace thinshell {
 
@@ -64,6 +66,54 @@ PetscErrorCode probe_displacement(const LocalMesh &mesh, const double *u_local, 
   for (int d = 0; d < 3; ++d)
     disp[d] = out[d];
   if (distance) *distance = std::sqrt(global_d2);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode check_probes(const LocalMesh &mesh, const std::vector<Probe> &probes) {
+  PetscFunctionBeginUser;
+  if (probes.empty()) PetscFunctionReturn(PETSC_SUCCESS);
+  // Bounding box and longest edge of the rest mesh.
+  double lo[3], hi[3], hmax = 0;
+  for (int d = 0; d < 3; ++d) {
+    lo[d] = std::numeric_limits<double>::infinity();
+    hi[d] = -lo[d];
+  }
+  for (const auto &x : mesh.x)
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], x[d]);
+      hi[d] = std::max(hi[d], x[d]);
+    }
+  for (const auto &t : mesh.tri)
+    for (int k = 0; k < 3; ++k) {
+      const auto &a = mesh.x[t[k]], &b = mesh.x[t[(k + 1) % 3]];
+      hmax =
+          std::max(hmax, std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                                   (a[2] - b[2]) * (a[2] - b[2])));
+    }
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, lo, 3, MPI_DOUBLE, MPI_MIN, mesh.comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, hi, 3, MPI_DOUBLE, MPI_MAX, mesh.comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &hmax, 1, MPI_DOUBLE, MPI_MAX, mesh.comm));
+  const double diag =
+      std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  const double tol = std::max(1e-6 * diag, 0.5 * hmax);
+  // Interpolating the rest coordinates gives the nearest surface point.
+  std::vector<double> xl(3 * mesh.x.size());
+  for (std::size_t v = 0; v < mesh.x.size(); ++v)
+    for (int d = 0; d < 3; ++d)
+      xl[3 * v + d] = mesh.x[v][d];
+  for (const auto &p : probes) {
+    Vec3 near;
+    double dist = 0;
+    PetscCall(probe_displacement(mesh, xl.data(), p.point, near, &dist));
+    std::ostringstream msg;
+    msg.precision(6);
+    msg << "probe '" << p.name << "' at (" << p.point[0] << ", " << p.point[1] << ", " << p.point[2]
+        << ") is " << dist << " from the surface of mesh '" << mesh.source
+        << "' (nearest surface point (" << near[0] << ", " << near[1] << ", " << near[2]
+        << "); allowed: " << tol << "); give -probe_" << p.name << " a rest point on the surface";
+    PetscCheck(dist <= tol, mesh.comm, PETSC_ERR_USER_INPUT, "%s", msg.str().c_str());
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

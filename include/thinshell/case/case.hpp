@@ -74,6 +74,12 @@ struct Reference {
   bool active() const { return !probe.empty(); }
 };
 
+/// How the run starts and what it may use.
+struct RunSettings {
+  std::string restart;       ///< -restart DIR: continue from the last converged step saved there
+  double memory_limit = 0.0; ///< -memory_limit GB per machine (0: MemAvailable of /proc/meminfo)
+};
+
 struct Case {
   std::string file; ///< the case YAML ("" when none)
   std::string name; ///< case file name without .yaml
@@ -85,6 +91,7 @@ struct Case {
   StepSettings steps;
   OutputSettings output;
   Reference reference;
+  RunSettings run;
 };
 
 /// Insert the case file (YAML) into the options database, below the command line: options on the

@@ -27,6 +27,8 @@ struct StepRecord {
   bool converged = false;
   int newton_iterations = 0;
   double energy = 0; ///< total potential energy (NaN when not defined)
+  double increment = std::numeric_limits<double>::quiet_NaN(); ///< load factor step that led
+                                                               ///< here (after cutbacks)
   std::vector<ProbeResult> probes;
 };
 
@@ -40,7 +42,9 @@ struct SummaryInfo {
   int ranks = 1;
   PetscInt vertices = 0, triangles = 0, hinges = 0, unknowns = 0;
   bool converged = false;
-  std::string message; ///< why a run failed ("" when it converged)
+  std::string message;        ///< why a run failed ("" when it converged)
+  bool interrupted = false;   ///< stopped by SIGINT or SIGTERM (message says which)
+  std::string restarted_from; ///< -restart folder ("" when none)
   Timing timing;
   std::vector<std::pair<std::string, double>> extra; ///< further numbers, e.g. reference values
 };
@@ -55,7 +59,8 @@ struct SummaryInfo {
 ///                                              in increasing gmsh element tag order
 ///   /topology/triangle_tags    nt     uint64   gmsh element tag of each triangle
 ///   /steps/<k>/displacement    nv x 3 float64  converged step k = 0, 1, ... (decimal, no padding)
-///   /steps/<k> attributes      load_factor (float64), newton_iterations (int64), energy (float64)
+///   /steps/<k> attributes      load_factor (float64), newton_iterations (int64), energy (float64),
+///                              load_increment (float64: the load step taken, after cutbacks)
 ///   / attributes               format = "thinshell", format_version = 1, mesh_source, num_steps
 /// solution.xdmf (XDMF 3): a temporal collection, one Uniform grid per converged step with
 /// <Time Value=load_factor>, the triangles, the coordinates and a node Vector "displacement"
@@ -78,8 +83,9 @@ public:
   ///   {"case", "ranks", "mesh": {"vertices", "triangles", "hinges", "unknowns"},
   ///    "steps": [{"load_factor", "converged", "newton_iterations", "energy",
   ///               "probes": {NAME: {"point": [x,y,z], "displacement": [ux,uy,uz]}}}],
-  ///    "converged", "message", "timing": {"setup_s", "assembly_s", "solve_s", "total_s"},
-  ///    "extra": {NAME: number}, "solution": {"h5", "xdmf", "steps_written"}}
+  ///    "converged", "message", "interrupted", "restarted_from", "timing": {"setup_s",
+  ///    "assembly_s", "solve_s", "total_s"}, "extra": {NAME: number}, "solution": {"h5", "xdmf",
+  ///    "steps_written"}}
   /// Numbers round-trip exactly (shortest of %.15g..%.17g that reads back the same); NaN and
   /// infinities are written as null. Collective; may be called before open() has written any
   /// step, but needs open() to have succeeded.
@@ -100,6 +106,41 @@ private:
   std::vector<int> counts_, displs_;
   std::vector<PetscInt> gathered_index_;
 };
+
+/// One converged step of an earlier run, as its solution.h5 records it.
+struct SavedStep {
+  double load_factor = 0;
+  int newton_iterations = 0;
+  double energy = 0;
+  double increment = std::numeric_limits<double>::quiet_NaN(); ///< NaN: not recorded
+};
+
+/// Reads the converged steps of an earlier run (DIR/solution.h5, written by ResultWriter) for
+/// -restart. Collective on the mesh's communicator; rank 0 reads the file.
+class RestartReader {
+public:
+  /// Open DIR/solution.h5 and check that it belongs to this mesh (same vertex count and gmsh
+  /// node tags) and holds at least one step. A missing or unreadable file, another mesh or no
+  /// steps is a PETSc user error (PETSC_ERR_USER_INPUT) naming DIR and what differs.
+  PetscErrorCode open(const LocalMesh &mesh, const std::string &dir);
+  const std::vector<SavedStep> &steps() const { return steps_; }
+  const std::string &dir() const { return dir_; }
+  /// Load the displacement of step k into u (block size 3, owned vertices in local order, as
+  /// ResultWriter::write_step takes it).
+  PetscErrorCode read_step(int k, Vec u) const;
+
+private:
+  const LocalMesh *mesh_ = nullptr;
+  std::string dir_, path_;
+  std::vector<SavedStep> steps_;
+};
+
+/// Check that every probe lies on the rest surface: its distance to the nearest triangle must
+/// not exceed max(1e-6 times the bounding-box diagonal, half the longest mesh edge), which
+/// allows for the chordal error of a curved shell meshed with flat triangles. A probe farther
+/// away is a PETSc user error naming the probe, its point, its distance and the nearest surface
+/// point. Collective.
+PetscErrorCode check_probes(const LocalMesh &mesh, const std::vector<Probe> &probes);
 
 /// Interpolate the displacement at a rest point: the nearest triangle over all ranks (distance
 /// from the point to the triangle), linear interpolation with the closest point's barycentric

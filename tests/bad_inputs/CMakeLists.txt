@@ -1,0 +1,64 @@
+# The corpus of bad inputs (issue 6): each case file under cases/ breaks the good case one way.
+# Each must exit non-zero with exactly one "thinshell: error:" line from rank 0 (on 1 and 2
+# ranks) whose text names what is wrong, no PETSc traceback, no core dump, no hang (TIMEOUT),
+# and leave the output folder untouched.
+
+set(BAD_CASES ${CMAKE_CURRENT_SOURCE_DIR}/cases)
+set(BAD_RUN ${CMAKE_CURRENT_BINARY_DIR}/runs)
+set(BAD_NOISE "PETSC ERROR|[Cc]ore dumped|WARNING! There are options you set|Segmentation")
+
+# thinshell_bad(NAME EXIT_CODE rc MATCH regex [CASE file stem (default NAME)] [NO_OUTPUT_ARG]
+#               [ALLOW_OUTPUT] [ARGS extra...])
+function(thinshell_bad name)
+  cmake_parse_arguments(B "NO_OUTPUT_ARG;ALLOW_OUTPUT" "EXIT_CODE;MATCH;CASE" "ARGS" ${ARGN})
+  if(NOT B_CASE)
+    set(B_CASE ${name})
+  endif()
+  foreach(np 1 2)
+    set(out ${BAD_RUN}/${name}_np${np})
+    set(args ${BAD_CASES}/${B_CASE}.yaml ${B_ARGS})
+    if(NOT B_NO_OUTPUT_ARG)
+      list(APPEND args -output ${out})
+    endif()
+    set(cmd ${THINSHELL_MPIEXEC} -n ${np} $<TARGET_FILE:thinshell_exe> ${args})
+    string(REPLACE ";" "|" cmd "${cmd}")
+    set(defs -DCMD=${cmd} -DEXIT_CODE=${B_EXIT_CODE} -DWORKDIR=${CMAKE_BINARY_DIR}
+             "-DMATCH=thinshell: error: [^\n]*${B_MATCH}" "-DREJECT=${BAD_NOISE}"
+             "-DCOUNT_REGEX=thinshell: error:" -DCOUNT=1)
+    if(NOT B_NO_OUTPUT_ARG)
+      list(APPEND defs -DOUTDIR=${out})
+    endif()
+    if(B_ALLOW_OUTPUT)
+      list(APPEND defs -DALLOW_OUTPUT=1)
+    endif()
+    add_test(NAME bad_${name}_np${np}
+             COMMAND ${CMAKE_COMMAND} ${defs} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_bad.cmake)
+    set_tests_properties(bad_${name}_np${np} PROPERTIES LABELS "bad_inputs;e2e" PROCESSORS ${np}
+                         TIMEOUT 60)
+  endforeach()
+endfunction()
+
+thinshell_bad(missing_mesh EXIT_CODE 2 MATCH "mesh file '[^']*no_such_mesh.msh' does not exist")
+thinshell_bad(not_a_mesh EXIT_CODE 2 MATCH "not_a_mesh.msh' is not a gmsh mesh")
+thinshell_bad(truncated EXIT_CODE 2 MATCH "truncated.msh'.*truncated or corrupt")
+thinshell_bad(quads EXIT_CODE 2 MATCH "not 3-node triangles: 2 Quadrilateral.*Recombine")
+thinshell_bad(zero_area EXIT_CODE 2 MATCH "zero-area triangle.*element tag")
+thinshell_bad(three_on_edge EXIT_CODE 2 MATCH "shared by more than two triangles.*non-manifold")
+thinshell_bad(moebius EXIT_CODE 2 MATCH "cannot be oriented.*Moebius")
+thinshell_bad(no_triangles EXIT_CODE 2 MATCH "lines_only.msh' has no triangles")
+thinshell_bad(unknown_group EXIT_CODE 2
+  MATCH "option -bc_clamped: [^\n]*no physical group 'boundry'; its groups are: bottom, boundary, center, left, plate, right, top")
+thinshell_bad(zero_thickness EXIT_CODE 2 MATCH "-material_thickness: the thickness must be positive, got 0")
+thinshell_bad(negative_E EXIT_CODE 2 MATCH "-material_E: Young's modulus must be positive, got -1.092e")
+thinshell_bad(nu_half EXIT_CODE 2 MATCH "-material_nu: the Poisson ratio must lie in \\(-1, 0.5\\), got 0.5")
+thinshell_bad(nu_below EXIT_CODE 2 MATCH "-material_nu: [^\n]*got -1.2")
+thinshell_bad(unknown_model EXIT_CODE 2 MATCH "option -model_bending: unknown value 'kirchhoff'; known: hinge, none")
+thinshell_bad(misspelled EXIT_CODE 2 MATCH "unknown or unused option\\(s\\): -load_presure")
+thinshell_bad(malformed_number EXIT_CODE 2 MATCH "option -load_pressure: '1.0e-4.5' is not a number")
+thinshell_bad(unwritable_output EXIT_CODE 2 NO_OUTPUT_ARG
+  MATCH "output folder '/dev/null/thinshell' cannot be written")
+thinshell_bad(probe_off_surface EXIT_CODE 2
+  MATCH "probe 'center' at \\(0.5, 0.5, 0.3\\) is 0.3 from the surface [^\n]*nearest surface point \\(0.5, 0.5, 0\\)")
+# Not enough memory for the direct solver: stops before assembly, says what to try.
+thinshell_bad(memory_limit CASE good EXIT_CODE 2 ARGS -memory_limit 0.001
+  MATCH "not enough memory: the run would need about [0-9.e+-]+ GB [^\n]*0.001 GB is the limit \\(-memory_limit\\); try a coarser mesh[^\n]*-ksp_type cg -pc_type hypre")

@@ -1,0 +1,7 @@
+# bad input: a misspelled option (load: presure)
+mesh: {file: ../../../meshes/square.geo, size: 0.25}
+material: {E: 1.092e6, nu: 0.3, thickness: 0.01}
+bc: {clamped: boundary}
+load: {presure: 1.0e-4}
+probe: center
+probe_center: 0.5,0.5,0

@@ -1,0 +1,74 @@
+#!/bin/sh
+# The one command that reruns every verification study and regenerates docs/VERIFICATION.md
+# (tables, CSVs and plots in docs/verification/). Runs in about 7 minutes on 2 cores.
+#   tools/verify.sh            # all studies, then the document
+#   tools/verify.sh --doc-only # only regenerate the document from results/study/
+# Needs build/thinshell (./run_tests.sh or cmake --build build) and Debian's python3
+# (numpy, matplotlib). Study folders go to results/study/<label> (not committed).
+set -e
+cd "$(dirname "$0")/.."
+PY=/usr/bin/python3
+[ -x "$PY" ] || PY=python3
+# Run a private copy of the executable, so that a rebuild of build/ during the studies (it
+# relinks build/thinshell) cannot fail runs half-way; THINSHELL_EXE overrides build/thinshell.
+EXE=${THINSHELL_EXE:-build/thinshell}
+if [ "$1" != "--doc-only" ]; then
+  for i in $(seq 60); do [ -x "$EXE" ] && break; sleep 2; done
+  [ -x "$EXE" ] || { echo "verify.sh: $EXE is missing (build first: ./run_tests.sh)" >&2; exit 2; }
+  TMPD=$(mktemp -d); trap 'rm -rf "$TMPD"' EXIT
+  cp "$EXE" "$TMPD/thinshell"
+fi
+S="$PY tools/study.py --exe ${TMPD:-.}/thinshell"
+OUT=results/study
+SQ="0.0625,0.03125,0.015625,0.0078125"
+FAIL=0
+run() { "$@" || FAIL=1; }   # a failed run is kept in its table as FAILED; go on with the rest
+
+if [ "$1" != "--doc-only" ]; then
+  rm -rf "$OUT"
+  # Section 1 plates, unstructured (Frontal-Delaunay) meshes: the model variants.
+  for c in plate_simply_supported plate_clamped; do
+    run $S examples/$c.yaml --sizes $SQ --out $OUT/$c --label $c \
+      --variant hinge_stvk:model_membrane=stvk \
+      --variant hinge_linear_membrane:model_membrane=linear \
+      --variant model_linear:model_linear
+  done
+  for c in plate_ss_point plate_clamped_point; do
+    run $S examples/$c.yaml --sizes $SQ --out $OUT/$c --label $c \
+      --variant hinge_stvk:model_membrane=stvk --variant model_linear:model_linear
+  done
+  for c in disk_clamped disk_clamped_point; do
+    run $S examples/$c.yaml --sizes 0.125,$SQ --out $OUT/$c --label $c \
+      --variant hinge_stvk:model_membrane=stvk --variant model_linear:model_linear
+  done
+  # 2 ranks: the same answers, and what the second core buys.
+  run $S examples/plate_clamped.yaml --sizes 0.015625,0.0078125,0.00390625 --ranks 2 \
+    --out $OUT/plate_clamped_2ranks --label plate_clamped_2ranks \
+    --variant hinge_stvk_np2:model_membrane=stvk
+  # Structured square (meshes/square_structured.geo, right triangles; n = 1/h per side).
+  for c in plate_simply_supported plate_clamped; do
+    for p in 0 1 2; do
+      run $S examples/$c.yaml --sizes 0.0625,0.03125,0.015625,0.0078125 \
+        --set mesh_file=meshes/square_structured.geo --geo-number "n=round(1/h);pattern=$p" \
+        --out $OUT/${c}_structured_p$p --label ${c}_structured_p$p
+    done
+  done
+  # Sliver triangles along the left edge (meshes/square_sliver.geo).
+  for c in plate_simply_supported plate_clamped; do
+    run $S examples/$c.yaml --sizes 0.03125,0.015625,0.0078125 \
+      --set mesh_file=meshes/square_sliver.geo --out $OUT/${c}_sliver --label ${c}_sliver
+  done
+  # Section 2: linear shells (hinge model, -model_linear as in the examples).
+  run $S examples/scordelis_lo.yaml --sizes 2,1,0.5,0.25 --out $OUT/scordelis_lo --label scordelis_lo
+  run $S examples/pinched_cylinder.yaml --sizes 20,10,5,2.5 --out $OUT/pinched_cylinder \
+    --label pinched_cylinder
+  run $S examples/pinched_hemisphere.yaml --sizes 1,0.5,0.25 --out $OUT/pinched_hemisphere \
+    --label pinched_hemisphere
+  # Section 3: large deflection (load steps as in the examples).
+  run $S examples/cantilever_shear.yaml --sizes 0.5,0.25,0.125 --out $OUT/cantilever_shear \
+    --label cantilever_shear
+  run $S examples/rollup.yaml --sizes 0.5,0.25,0.125 --out $OUT/rollup --label rollup
+  run $S examples/slit_annulus.yaml --sizes 1,0.5 --out $OUT/slit_annulus --label slit_annulus
+fi
+$PY tools/make_verification_doc.py "$OUT" docs
+exit $FAIL
