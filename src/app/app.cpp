@@ -139,25 +139,38 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
   PetscCall(writer.open(mesh, c.output.dir));
   const double t_setup = MPI_Wtime() - t_start;
 
+  auto summary = [&](const SolveOutcome &out, SummaryInfo &info) {
+    info = SummaryInfo();
+    info.case_name = c.name;
+    info.ranks = mesh.size;
+    info.vertices = mesh.global_vertices;
+    info.triangles = mesh.global_triangles;
+    info.hinges = mesh.global_hinges;
+    info.unknowns = assembler.global_dofs();
+    info.converged = out.converged;
+    info.message = out.message;
+    info.interrupted = out.interrupted != 0;
+    info.restarted_from = c.run.restart;
+    info.timing.setup_s = t_setup;
+    info.timing.assembly_s = assembler.assembly_seconds();
+    info.timing.solve_s = out.solve_seconds;
+    info.timing.total_s = MPI_Wtime() - t_start;
+  };
+  // summary.json is rewritten after every saved step (a killed run keeps it), then at the end.
+  auto on_step = [&](const SolveOutcome &partial) -> PetscErrorCode {
+    SummaryInfo info;
+    PetscFunctionBeginUser;
+    summary(partial, info);
+    info.message = "running: " + std::to_string(partial.steps.size()) + " step(s) saved";
+    PetscCall(writer.write_summary(info, partial.steps));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  };
   SolveOutcome out;
-  PetscCall(solver.solve(&writer, out, c.run.restart.empty() ? nullptr : &restart));
+  PetscCall(solver.solve(&writer, out, c.run.restart.empty() ? nullptr : &restart, on_step));
 
   SummaryInfo info;
-  info.case_name = c.name;
-  info.ranks = mesh.size;
-  info.vertices = mesh.global_vertices;
-  info.triangles = mesh.global_triangles;
-  info.hinges = mesh.global_hinges;
-  info.unknowns = assembler.global_dofs();
-  info.converged = out.converged;
-  info.message = out.message;
-  info.interrupted = out.interrupted != 0;
-  info.restarted_from = c.run.restart;
+  summary(out, info);
   PetscCall(report_reference(c, out, info));
-  info.timing.setup_s = t_setup;
-  info.timing.assembly_s = assembler.assembly_seconds();
-  info.timing.solve_s = out.solve_seconds;
-  info.timing.total_s = MPI_Wtime() - t_start;
   PetscCall(writer.write_summary(info, out.steps));
   PetscCall(PetscPrintf(comm,
                         "results in %s (solution.xdmf, summary.json); setup %.3f s, solve %.3f s "

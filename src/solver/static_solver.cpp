@@ -301,8 +301,9 @@ PetscErrorCode StaticSolver::take_over(const RestartReader &restart, ResultWrite
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode StaticSolver::solve(ResultWriter *writer, SolveOutcome &out,
-                                   const RestartReader *restart) {
+PetscErrorCode
+StaticSolver::solve(ResultWriter *writer, SolveOutcome &out, const RestartReader *restart,
+                    const std::function<PetscErrorCode(const SolveOutcome &)> &on_step) {
   MPI_Comm comm = model_->mesh().comm;
   Vec u_prev;
   PetscFunctionBeginUser;
@@ -391,6 +392,7 @@ PetscErrorCode StaticSolver::solve(ResultWriter *writer, SolveOutcome &out,
                               static_cast<double>(fnorm), rec.energy));
         out.steps.push_back(rec);
         if (writer) PetscCall(writer->write_step(rec, u_));
+        if (on_step) PetscCall(on_step(out));
         done = lam;
         PetscCall(stop_if_interrupted(&stopped));
         if (stopped) break;

@@ -7,6 +7,8 @@
 
 #include <petscsnes.h>
 
+#include <functional>
+
 namespace thinshell {
 
 struct SolveOutcome {
@@ -42,9 +44,11 @@ public:
   /// null) and appended to out.steps. Collective.
   /// With restart (may be null), first take over its steps (each rewritten through writer) and
   /// continue the load schedule from its last load factor. Stops after the current step when a
-  /// SIGINT or SIGTERM arrives (out.interrupted; a step in progress is abandoned).
+  /// SIGINT or SIGTERM arrives (out.interrupted; a step in progress is abandoned). on_step (may
+  /// be empty) runs after each converged step is saved: the driver rewrites summary.json there.
   PetscErrorCode solve(ResultWriter *writer, SolveOutcome &out,
-                       const RestartReader *restart = nullptr);
+                       const RestartReader *restart = nullptr,
+                       const std::function<PetscErrorCode(const SolveOutcome &)> &on_step = {});
   Vec solution() const { return u_; }
 
 private:
