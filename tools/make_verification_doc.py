@@ -159,26 +159,6 @@ def main():
       "ranks (plate_clamped_2ranks) the same answers are reproduced to round-off; the "
       "speed-up on this 2-core machine is modest.\n")
 
-    w("## 1. Kirchhoff plates, small deflection\n")
-    order = ["plate_simply_supported", "plate_clamped", "plate_ss_point", "plate_clamped_point",
-             "disk_clamped", "disk_clamped_point", "plate_clamped_2ranks",
-             "plate_simply_supported_structured_p0", "plate_simply_supported_structured_p1",
-             "plate_simply_supported_structured_p2", "plate_clamped_structured_p0",
-             "plate_clamped_structured_p1", "plate_clamped_structured_p2",
-             "plate_simply_supported_sliver", "plate_clamped_sliver"]
-    later = {"scordelis_lo", "pinched_cylinder", "pinched_hemisphere", "cantilever_shear",
-             "rollup", "slit_annulus"}
-    order += [k for k in st if k not in order and k not in later]
-    for label in order:
-        if label not in st:
-            w(f"### {label}\n\nTODO: study missing (tools/verify.sh did not produce it).\n")
-            continue
-        w(f"### {label}\n")
-        with open(os.path.join(vdir, f"{label}.md")) as f:
-            w(f.read())
-        w(f"![{label}](verification/{label}.png)  CSV: "
-          f"[verification/{label}.csv](verification/{label}.csv)\n")
-
     def tables(labels):
         for label in labels:
             if label not in st:
@@ -189,6 +169,18 @@ def main():
                 w(f.read())
             w(f"![{label}](verification/{label}.png)  CSV: "
               f"[verification/{label}.csv](verification/{label}.csv)\n")
+
+    w("## 1. Kirchhoff plates, small deflection\n")
+    order = ["plate_simply_supported", "plate_clamped", "plate_ss_point", "plate_clamped_point",
+             "disk_clamped", "disk_clamped_point", "plate_clamped_2ranks",
+             "plate_simply_supported_structured_p0", "plate_simply_supported_structured_p1",
+             "plate_simply_supported_structured_p2", "plate_clamped_structured_p0",
+             "plate_clamped_structured_p1", "plate_clamped_structured_p2",
+             "plate_simply_supported_sliver", "plate_clamped_sliver"]
+    later = {"scordelis_lo", "pinched_cylinder", "pinched_hemisphere", "cantilever_shear",
+             "rollup", "slit_annulus"}
+    order += [k for k in st if k not in order and k not in later]
+    tables(order)
 
     w("## 2. Linear shells (Scordelis-Lo, pinched cylinder, pinched hemisphere)\n")
     w("Hinge model, `-model_linear`, unstructured meshes, symmetry supports as in the "

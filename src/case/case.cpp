@@ -338,6 +338,10 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
       opt_int(PetscOptionsObject, comm, "-load_steps", "number of load steps", c.steps.steps, 1));
   PetscCall(opt_int(PetscOptionsObject, comm, "-load_max_cutbacks",
                     "halvings of a failed load step before giving up", c.steps.max_cutbacks, 0));
+  PetscCall(opt_choice<bool>(PetscOptionsObject, comm, "-load_predictor",
+                             "first guess of a load step: secant extrapolation of the last two "
+                             "converged states, or the last state",
+                             {{"secant", true}, {"none", false}}, c.steps.secant_predictor));
   PetscOptionsEnd();
 
   PetscOptionsBegin(comm, nullptr, "thinshell: output", "thinshell");

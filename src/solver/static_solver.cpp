@@ -13,6 +13,7 @@ namespace thinshell {
 StaticSolver::~StaticSolver() {
   SNESDestroy(&snes_);
   VecDestroy(&u_);
+  VecDestroy(&u_last_);
   VecDestroy(&r_);
 }
 
@@ -295,6 +296,16 @@ PetscErrorCode StaticSolver::take_over(const RestartReader &restart, ResultWrite
     out.steps.push_back(rec);
     if (writer) PetscCall(writer->write_step(rec, u_));
   }
+  // The secant predictor's previous state, as the interrupted run had it (the rest state before
+  // the first step).
+  if (saved.size() >= 2) {
+    PetscCall(restart.read_step(static_cast<int>(saved.size()) - 2, u_last_));
+    lambda_last_ = saved[saved.size() - 2].load_factor;
+    PetscCall(restart.read_step(static_cast<int>(saved.size()) - 1, u_));
+  } else {
+    PetscCall(VecZeroEntries(u_last_));
+    lambda_last_ = 0.0;
+  }
   out.restarted_steps = static_cast<int>(saved.size());
   PetscCall(PetscPrintf(comm, "restart from %s: %d converged step(s), load factor %.10g\n",
                         restart.dir().c_str(), out.restarted_steps, saved.back().load_factor));
@@ -309,6 +320,9 @@ StaticSolver::solve(ResultWriter *writer, SolveOutcome &out, const RestartReader
   PetscFunctionBeginUser;
   out = SolveOutcome();
   PetscCall(VecDuplicate(u_, &u_prev));
+  if (!u_last_) PetscCall(VecDuplicate(u_, &u_last_));
+  PetscCall(VecZeroEntries(u_last_));
+  lambda_last_ = -1;
   const int nsteps = case_->steps.steps;
   double done = 0.0;
   bool first_solve = true;
@@ -356,6 +370,13 @@ StaticSolver::solve(ResultWriter *writer, SolveOutcome &out, const RestartReader
       lambda_ = lam;
       abandoned_ = false;
       PetscCall(VecCopy(u_, u_prev));
+      // Secant predictor: extrapolate the last two converged states to lam. Along a smooth load
+      // path (large rotations) this lands much closer than the last state, whose Newton step
+      // overshoots into the stiff membrane directions.
+      if (case_->steps.secant_predictor && lambda_last_ >= 0 && from > lambda_last_ + 1e-14) {
+        const double s = (lam - from) / (from - lambda_last_);
+        PetscCall(VecAXPBYPCZ(u_, s, -s, 1.0, u_prev, u_last_));
+      }
       PetscCall(assembler_->impose_constraints(u_, lam));
       const double t0 = MPI_Wtime();
       PetscCall(SNESSolve(snes_, nullptr, u_));
@@ -393,6 +414,8 @@ StaticSolver::solve(ResultWriter *writer, SolveOutcome &out, const RestartReader
         out.steps.push_back(rec);
         if (writer) PetscCall(writer->write_step(rec, u_));
         if (on_step) PetscCall(on_step(out));
+        PetscCall(VecCopy(u_prev, u_last_));
+        lambda_last_ = from;
         done = lam;
         PetscCall(stop_if_interrupted(&stopped));
         if (stopped) break;

@@ -119,3 +119,16 @@ if(THINSHELL_PYTHON)
   set_tests_properties(rollup_reference PROPERTIES TIMEOUT 60 LABELS "solver;examples"
                        FIXTURES_REQUIRED rollup)
 endif()
+
+# Slit annular plate under a lifting line force, h = 0.5: w_B at the full load within 4 % of the
+# published value (the hinge model reaches -2.9 % there; see docs/VERIFICATION.md).
+add_test(NAME slit_annulus
+         COMMAND $<TARGET_FILE:thinshell_exe> ${PROJECT_SOURCE_DIR}/examples/slit_annulus.yaml
+                 -output ${RUN}/slit_annulus)
+set_tests_properties(slit_annulus PROPERTIES TIMEOUT 600 LABELS "solver;examples"
+                     FIXTURES_SETUP slit_annulus)
+if(THINSHELL_PYTHON)
+  add_test(NAME slit_annulus_reference COMMAND ${CHECK_REF} ${RUN}/slit_annulus 0.04)
+  set_tests_properties(slit_annulus_reference PROPERTIES TIMEOUT 60 LABELS "solver;examples"
+                       FIXTURES_REQUIRED slit_annulus)
+endif()

@@ -51,8 +51,9 @@ struct Loads {
 };
 
 struct StepSettings {
-  int steps = 1;        ///< -load_steps
-  int max_cutbacks = 8; ///< -load_max_cutbacks
+  int steps = 1;                ///< -load_steps
+  int max_cutbacks = 8;         ///< -load_max_cutbacks
+  bool secant_predictor = true; ///< -load_predictor secant|none
 };
 
 struct Probe {

@@ -66,6 +66,8 @@ private:
   Assembler *assembler_ = nullptr;
   SNES snes_ = nullptr;
   Vec u_ = nullptr, r_ = nullptr;
+  Vec u_last_ = nullptr;    ///< the converged state before the current one (secant predictor)
+  double lambda_last_ = -1; ///< its load factor (< 0: none)
   double lambda_ = 0.0;
   bool abandoned_ = false; ///< the current SNESSolve was stopped by a signal
 };

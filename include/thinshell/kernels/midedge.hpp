@@ -1,0 +1,290 @@
+// Averaged mid-edge ("midedge") bending energy of one triangle and its three flaps: energy,
+// gradient (18) and Hessian (18 x 18) in closed form, built on the hinge-angle kernel.
+//
+// Notation and derivation: ../shared/MIDEDGE_MATH.md (Grinspun et al. 2006; Weischedel 2012;
+// Chen et al. 2018 / libshell's averaged "MidedgeAngleSin" formulation). Pure functions: no
+// PETSc, no MPI, no mesh, no globals.
+#pragma once
+
+#include <array>
+#include <cmath>
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+
+#include "thinshell/kernels/common.hpp"
+#include "thinshell/kernels/hinge_angle.hpp"
+
+namespace thinshell::kernels {
+
+using Vec18 = Eigen::Matrix<double, 18, 1>;
+using Mat18 = Eigen::Matrix<double, 18, 18>;
+
+// Kind of each of the triangle's three edges.
+//   Interior: a real neighbour across the edge; alpha_i = theta_i / 2 (averaged director).
+//   Free:     no neighbour, zero moment (free or pinned / simply supported edge): m_i = n, so
+//             II_i = 0; the flap f_i is ignored and its dofs get zero derivatives.
+//   Fixed:    clamped edge: f_i is a ghost wing held at its given (clamp) position; alpha_i =
+//             theta_i (the whole angle to the clamp director, NOT halved); f_i's derivatives are
+//             dropped (zero rows/columns), the other dofs see the full chain rule.
+// Symmetry (mirror) edges are NOT implemented here: the mirror ghost moves with q_i, which the
+// caller can express by placing f_i = reflection of q_i and chaining d f_i / d q_i itself, or
+// a later kernel can add it.
+enum class EdgeKind { Interior, Free, Fixed };
+
+// Rest data of one triangle, computed once from its rest stencil.
+struct MidedgeRest {
+  Eigen::Matrix2d a_inv;  // inverse of the rest first fundamental form in the edge basis
+  Eigen::Matrix2d b_rest; // rest second fundamental form (same model and edge kinds)
+  double area;            // rest area A_rest
+};
+
+// DOF ordering: x = [q0; q1; q2; f0; f1; f2] (18 doubles). (q0, q1, q2) is the triangle,
+// counter-clockwise about its normal N = (q1-q0) x (q2-q0); edge i = (q_{i+1}, q_{i+2}) is
+// opposite q_i (indices mod 3) and f_i is the opposite vertex of the neighbour across it.
+//
+// Mathematics (MIDEDGE_MATH "second fundamental form", "models", "energy", "derivatives"):
+//
+//   Edge i as a hinge stencil of hinge_angle: x0 = q_i, x1 = q_{i+1}, x2 = q_{i+2}, x3 = f_i
+//   (T = the triangle itself, T~ = (f_i, q_{i+2}, q_{i+1}) the neighbour), theta_i its angle
+//   (> 0 mountain seen from the side n points to).
+//   h_i = |N| / l_i, l_i = |q_{i+2} - q_{i+1}|, the altitude of the triangle from q_i.
+//   II_i = 2 (mid_i - q_i) . m_i = 2 h_i sin(alpha_i),   alpha_i = c_i theta_i,
+//          c_i = 1/2 (Interior), 1 (Fixed); II_i = 0 (Free).
+//   In the edge basis e1 = q1 - q0, e2 = q2 - q0:
+//     b = [[II_0 + II_1, II_0], [II_0, II_0 + II_2]] = sum_i II_i B_i,
+//         B_0 = [[1,1],[1,1]], B_1 = [[1,0],[0,0]], B_2 = [[0,0],[0,1]],
+//     a = [[e1.e1, e1.e2], [e1.e2, e2.e2]].
+//   Sign convention (checked by the patch test in tests/kernels/midedge_test.cpp): for the
+//   triangle and its point-symmetric flaps on z = p^T H p / 2 with n pointing to +z,
+//   b = -E^T H E + O(h^3 |H|^2), E = [e1 e2] (b is negative on a surface curving toward n).
+//   Energy:  W = k [ (lambda/2) tr(M)^2 + mu tr(M^2) ],  M = a_rest^-1 (b - b_rest),
+//            k = t^3 A_rest / 12, lambda = E nu / (1 - nu^2), mu = E / (2 (1 + nu)).
+//   W depends on x only through the three II_i, and is quadratic in them:
+//     g_i  = dW/dII_i = k [ lambda tr(M) tr(C_i) + 2 mu <a^-1 D a^-1, B_i> ],
+//     G_ij = d2W/dII_i dII_j = k [ lambda tr(C_i) tr(C_j) + 2 mu tr(C_i C_j) ],
+//     C_i = a_rest^-1 B_i, D = b - b_rest, <,> the Frobenius product.
+//     grad W = sum_i g_i grad II_i,  Hess W = sum_ij G_ij grad II_i grad II_j^T
+//                                              + sum_i g_i Hess II_i.
+//   Per edge (12 local dofs of its hinge stencil, da = c dtheta, d2a = c d2theta):
+//     d II  = 2 sin(a) dh + 2 h cos(a) da
+//     d2 II = 2 sin(a) d2h + 2 cos(a) (dh da^T + da dh^T) + 2 h cos(a) d2a - 2 h sin(a) da da^T
+//   with dtheta, d2theta the hinge kernel's closed forms. The altitude h = |N| w, w = 1/l:
+//     d|N| = n . dN, dN = sum_j e_j x dx_j (triangle's ccw edges e_0 = x2-x1, e_1 = x0-x2,
+//       e_2 = x1-x0 opposite x_j), so grad_j |N| = n x e_j;
+//     d2|N| = J_N^T (I - n n^T) J_N / |N| + n . d2N, with J_N's block j = [e_j]_x and
+//       n . d2N[dx, dx] = 2 n . ((dx1-dx0) x (dx2-dx0)), i.e. blocks (j, j+1) = S,
+//       (j+1, j) = -S, S = -[n]_x, diagonal blocks 0;
+//     grad l = (0, -t, t), Hess l = (I - t t^T)/l on the (x1, x2) blocks with signs (+ -; - +),
+//       t = (x2 - x1)/l; grad w = -grad l / l^2, Hess w = -Hess l / l^2 + 2 grad l grad l^T / l^3;
+//     grad h = w grad|N| + |N| grad w,
+//     Hess h = w Hess|N| + |N| Hess w + grad|N| grad w^T + grad w grad|N|^T.
+//   On a Fixed edge the f_i rows/columns of grad II_i, Hess II_i are dropped when scattering.
+//
+// II_i is smooth in theta_i except at theta_i = +-pi (fully folded hinge), where hinge_angle jumps
+// by 2 pi and sin(theta/2) changes sign: a folded flap is outside the model's range. Degenerate
+// input (zero area or zero-length edge) returns inf/NaN, it does not crash.
+namespace detail {
+
+inline Mat3 midedge_skew(const Vec3 &v) {
+  Mat3 S;
+  S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return S;
+}
+
+// Global vertex blocks of edge i's hinge stencil (x0, x1, x2, x3) = (q_i, q_{i+1}, q_{i+2}, f_i).
+inline std::array<int, 4> midedge_blocks(int i) {
+  return {i, (i + 1) % 3, (i + 2) % 3, 3 + i};
+}
+
+// Altitude h = |N| / |x2 - x1| of the triangle (x0, x1, x2) from x0, with its gradient and Hessian
+// over the 9 dofs [x0; x1; x2] (either may be null).
+inline double midedge_altitude(const Vec3 &x0, const Vec3 &x1, const Vec3 &x2, Vec9 *grad,
+                               Mat9 *hess) {
+  const Vec3 e0 = x2 - x1, e1 = x0 - x2, e2 = x1 - x0;
+  const Vec3 N = e2.cross(e0);
+  const double A = N.norm(), l = e0.norm();
+  const double w = 1.0 / l, h = A * w;
+  if (!grad && !hess) return h;
+  const Vec3 n = N / A, t = e0 * w;
+  Vec9 gA, gl, gw;
+  gA << n.cross(e0), n.cross(e1), n.cross(e2);
+  gl << Vec3::Zero(), -t, t;
+  gw = -(w * w) * gl;
+  if (grad) *grad = w * gA + A * gw;
+  if (!hess) return h;
+  const Mat3 Se[3] = {midedge_skew(e0), midedge_skew(e1), midedge_skew(e2)};
+  const Mat3 P = Mat3::Identity() - n * n.transpose();
+  const Mat3 S = -midedge_skew(n);
+  Mat9 HA;
+  for (int a = 0; a < 3; ++a) {
+    const Mat3 SaP = Se[a].transpose() * P;
+    for (int b = a; b < 3; ++b) {
+      HA.block<3, 3>(3 * a, 3 * b) = SaP * Se[b] / A;
+      if (b != a) HA.block<3, 3>(3 * b, 3 * a) = HA.block<3, 3>(3 * a, 3 * b).transpose();
+    }
+  }
+  for (int j = 0; j < 3; ++j) {
+    const int k = (j + 1) % 3;
+    HA.block<3, 3>(3 * j, 3 * k) += S;
+    HA.block<3, 3>(3 * k, 3 * j) -= S;
+  }
+  const Mat3 Q = (Mat3::Identity() - t * t.transpose()) * w;
+  Mat9 Hw = (2.0 * w * w * w) * (gl * gl.transpose());
+  Hw.block<3, 3>(3, 3) -= w * w * Q;
+  Hw.block<3, 3>(6, 6) -= w * w * Q;
+  Hw.block<3, 3>(3, 6) += w * w * Q;
+  Hw.block<3, 3>(6, 3) += w * w * Q;
+  *hess = w * HA + A * Hw + gA * gw.transpose() + gw * gA.transpose();
+  return h;
+}
+
+inline Vec12 midedge_stencil(const Vec18 &x, int i) {
+  const std::array<int, 4> m = midedge_blocks(i);
+  Vec12 s;
+  for (int a = 0; a < 4; ++a)
+    s.segment<3>(3 * a) = x.segment<3>(3 * m[a]);
+  return s;
+}
+
+// II_i of one edge and, if asked, its local (12-dof stencil) gradient and Hessian.
+inline double midedge_edge_II(const Vec18 &x, int i, EdgeKind kind, Vec12 *grad, Mat12 *hess) {
+  if (kind == EdgeKind::Free) {
+    if (grad) grad->setZero();
+    if (hess) hess->setZero();
+    return 0.0;
+  }
+  const double c = kind == EdgeKind::Interior ? 0.5 : 1.0;
+  const Vec12 s = midedge_stencil(x, i);
+  Vec12 gth;
+  Mat12 Hth;
+  Vec9 gh;
+  Mat9 Hh;
+  const bool need = grad || hess;
+  const double theta = hinge_angle(s, need ? &gth : nullptr, hess ? &Hth : nullptr);
+  const double h = midedge_altitude(s.segment<3>(0), s.segment<3>(3), s.segment<3>(6),
+                                    need ? &gh : nullptr, hess ? &Hh : nullptr);
+  const double a = c * theta, sa = std::sin(a), ca = std::cos(a);
+  if (!need) return 2.0 * h * sa;
+  Vec12 dh;
+  dh << gh, Vec3::Zero();
+  const Vec12 da = c * gth;
+  if (grad) *grad = (2.0 * sa) * dh + (2.0 * h * ca) * da;
+  if (hess) {
+    Mat12 &H = *hess;
+    H = (2.0 * h * ca * c) * Hth;
+    H.noalias() -= (2.0 * h * sa) * (da * da.transpose());
+    H.noalias() += (2.0 * ca) * (dh * da.transpose() + da * dh.transpose());
+    H.topLeftCorner<9, 9>() += (2.0 * sa) * Hh;
+  }
+  return 2.0 * h * sa;
+}
+
+inline Eigen::Matrix2d midedge_b_of(const double II[3]) {
+  Eigen::Matrix2d b;
+  b << II[0] + II[1], II[0], II[0], II[0] + II[2];
+  return b;
+}
+
+} // namespace detail
+
+// The averaged mid-edge second fundamental form b of the stencil x (edge basis, see above).
+inline Eigen::Matrix2d midedge_second_form(const Vec18 &x, const std::array<EdgeKind, 3> &kinds) {
+  double II[3];
+  for (int i = 0; i < 3; ++i)
+    II[i] = detail::midedge_edge_II(x, i, kinds[i], nullptr, nullptr);
+  return detail::midedge_b_of(II);
+}
+
+// Rest data from the rest stencil X_rest (same ordering and edge kinds as the energy; the rest
+// positions of Fixed ghosts define the clamp's rest angle, Free flaps are ignored).
+inline MidedgeRest midedge_rest(const Vec18 &X_rest, const std::array<EdgeKind, 3> &kinds) {
+  const Vec3 e1 = X_rest.segment<3>(3) - X_rest.segment<3>(0);
+  const Vec3 e2 = X_rest.segment<3>(6) - X_rest.segment<3>(0);
+  Eigen::Matrix2d a;
+  a << e1.dot(e1), e1.dot(e2), e1.dot(e2), e2.dot(e2);
+  MidedgeRest r;
+  r.a_inv = a.inverse();
+  r.b_rest = midedge_second_form(X_rest, kinds);
+  r.area = 0.5 * e1.cross(e2).norm();
+  return r;
+}
+
+// Bending energy W of one triangle (formula above), gradient (18) and Hessian (18 x 18,
+// symmetric); either output may be null and that work is skipped. E Young's modulus, nu Poisson
+// ratio, t thickness. Rows/columns of Free and Fixed flaps are exactly zero.
+inline double midedge_bending(const Vec18 &x, const MidedgeRest &r,
+                              const std::array<EdgeKind, 3> &kinds, double E, double nu, double t,
+                              Vec18 *grad, Mat18 *hess) {
+  const bool need = grad || hess;
+  double II[3];
+  Vec12 gl[3];
+  Mat12 Hl[3];
+  for (int i = 0; i < 3; ++i)
+    II[i] = detail::midedge_edge_II(x, i, kinds[i], need ? &gl[i] : nullptr,
+                                    hess ? &Hl[i] : nullptr);
+  const double lambda = E * nu / (1.0 - nu * nu), mu = E / (2.0 * (1.0 + nu));
+  const double k = t * t * t * r.area / 12.0;
+  const Eigen::Matrix2d &Ai = r.a_inv;
+  const Eigen::Matrix2d D = detail::midedge_b_of(II) - r.b_rest;
+  const Eigen::Matrix2d M = Ai * D;
+  const double trM = M.trace();
+  const double W = k * (0.5 * lambda * trM * trM + mu * (M * M).trace());
+  if (!need) return W;
+
+  // C_i = a^-1 B_i: B_0 = ones, B_1 = e_00, B_2 = e_11.
+  Eigen::Matrix2d C[3];
+  C[0].col(0) = Ai.col(0) + Ai.col(1);
+  C[0].col(1) = C[0].col(0);
+  C[1].setZero();
+  C[1].col(0) = Ai.col(0);
+  C[2].setZero();
+  C[2].col(1) = Ai.col(1);
+  const Eigen::Matrix2d G = M * Ai; // a^-1 D a^-1 (symmetric)
+  const double GB[3] = {G.sum(), G(0, 0), G(1, 1)};
+  double g[3], trC[3];
+  for (int i = 0; i < 3; ++i) {
+    trC[i] = C[i].trace();
+    g[i] = k * (lambda * trM * trC[i] + 2.0 * mu * GB[i]);
+  }
+
+  // Scatter the local gradients to 18 dofs (dropping the ghost of a Fixed edge).
+  Vec18 dII[3];
+  for (int i = 0; i < 3; ++i) {
+    dII[i].setZero();
+    if (kinds[i] == EdgeKind::Free) continue;
+    const std::array<int, 4> m = detail::midedge_blocks(i);
+    const int nb = kinds[i] == EdgeKind::Fixed ? 3 : 4;
+    for (int a = 0; a < nb; ++a)
+      dII[i].segment<3>(3 * m[a]) = gl[i].segment<3>(3 * a);
+  }
+  if (grad) *grad = g[0] * dII[0] + g[1] * dII[1] + g[2] * dII[2];
+  if (!hess) return W;
+
+  // Gauss-Newton part U Gm U^T, U = [grad II_0, grad II_1, grad II_2] (18 x 3).
+  Eigen::Matrix<double, 18, 3> U;
+  Eigen::Matrix3d Gm;
+  for (int i = 0; i < 3; ++i) {
+    U.col(i) = dII[i];
+    for (int j = 0; j < 3; ++j)
+      Gm(i, j) = k * (lambda * trC[i] * trC[j] + 2.0 * mu * (C[i] * C[j]).trace());
+  }
+  const Eigen::Matrix<double, 18, 3> UG = U * Gm;
+  Mat18 &H = *hess;
+  H.noalias() = UG * U.transpose();
+  for (int i = 0; i < 3; ++i) {
+    if (kinds[i] == EdgeKind::Free) continue;
+    const std::array<int, 4> m = detail::midedge_blocks(i);
+    const int nb = kinds[i] == EdgeKind::Fixed ? 3 : 4;
+    for (int a = 0; a < nb; ++a)
+      for (int b = 0; b < nb; ++b)
+        H.block<3, 3>(3 * m[a], 3 * m[b]) += g[i] * Hl[i].block<3, 3>(3 * a, 3 * b);
+  }
+  // Exact symmetry (the altitude Hessian's diagonal blocks are symmetric only to round-off).
+  for (int c = 0; c < 18; ++c)
+    for (int rr = c + 1; rr < 18; ++rr)
+      H(rr, c) = H(c, rr);
+  return W;
+}
+
+} // namespace thinshell::kernels
