@@ -216,9 +216,9 @@ def main():
       "strip twist sideways once the end has turned by about 150 degrees, and Newton fails "
       "there. The slit annular plate (nu = 0, bending and twisting) reaches the full lifting "
       f"load with {e(st, 'slit_annulus', 'default', 0.5)} on w_B at h = 0.5 (w_A -3.8 %); "
-      "Newton needs 20-50 iterations per step and several cutbacks on this thin (t = 0.03) "
-      "plate: the cost of large rotations with Newton from the previous step's state (no "
-      "predictor yet).\n")
+      "on this thin (t = 0.03) plate Newton needs about 13 iterations per step with the "
+      "secant predictor between load steps (-load_predictor secant, the default; 27 per step "
+      "and 3 times the wall time without it), and still cuts back a few steps.\n")
     tables(["cantilever_shear", "rollup", "slit_annulus"])
 
     w("## 4. Stability at the extremes (ctest, label `verification`)\n")
