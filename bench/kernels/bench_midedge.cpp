@@ -1,0 +1,103 @@
+// Benchmarks of the averaged mid-edge bending kernel (midedge.hpp), one triangle with its three
+// flaps (18 dofs) per iteration over 1024 precomputed random stencils; items/s is triangles per
+// second. Measures only, never passes or fails.
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <random>
+#include <vector>
+
+#include "../../tests/kernels/kernel_reference.hpp"
+#include "thinshell/kernels/midedge.hpp"
+
+namespace tsk = thinshell::kernels;
+
+namespace {
+
+constexpr int kMidedgeCount = 1024;
+const std::array<tsk::EdgeKind, 3> kInterior = {tsk::EdgeKind::Interior, tsk::EdgeKind::Interior,
+                                                tsk::EdgeKind::Interior};
+
+struct MidedgeCase {
+  tsk::Vec18 x;
+  tsk::MidedgeRest r;
+};
+
+// Generic triangle (0,0,0), (1,0,0), (~0.5, ~0.9, 0) with flaps folded by up to +-1 rad; the rest
+// stencil is the flat layout.
+tsk::Vec18 midedge_stencil(std::mt19937_64 &rng, double amax) {
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const tsk::Vec3 q[3] = {tsk::Vec3(0, 0, 0), tsk::Vec3(1, 0, 0),
+                          tsk::Vec3(0.5 + 0.3 * U(rng), 0.85 + 0.2 * U(rng), 0)};
+  tsk::Vec18 x;
+  for (int i = 0; i < 3; ++i)
+    x.segment<3>(3 * i) = q[i];
+  for (int i = 0; i < 3; ++i) {
+    const tsk::Vec3 a = q[(i + 1) % 3], b = q[(i + 2) % 3];
+    tsk::Vec3 w = tsk::Vec3(0, 0, 1).cross(b - a);
+    if (w.dot(q[i] - a) > 0) w = -w;
+    const double phi = amax * U(rng);
+    x.segment<3>(9 + 3 * i) = 0.5 * (a + b) + std::cos(phi) * w + std::sin(phi) * tsk::Vec3(0, 0, 1);
+  }
+  return x;
+}
+
+const std::vector<MidedgeCase> &midedge_cases() {
+  static const std::vector<MidedgeCase> v = [] {
+    std::mt19937_64 rng(777);
+    std::vector<MidedgeCase> c(kMidedgeCount);
+    for (auto &m : c) {
+      m.r = tsk::midedge_rest(midedge_stencil(rng, 0.0), kInterior);
+      m.x = midedge_stencil(rng, 1.0);
+    }
+    return c;
+  }();
+  return v;
+}
+
+void BM_Midedge_Energy(benchmark::State &state) {
+  const auto &c = midedge_cases();
+  size_t i = 0;
+  for (auto _ : state) {
+    double W = tsk::midedge_bending(c[i].x, c[i].r, kInterior, 1e5, 0.3, 0.01, nullptr, nullptr);
+    benchmark::DoNotOptimize(W);
+    i = (i + 1) & (kMidedgeCount - 1);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_Midedge_Gradient(benchmark::State &state) {
+  const auto &c = midedge_cases();
+  size_t i = 0;
+  tsk::Vec18 g;
+  for (auto _ : state) {
+    double W = tsk::midedge_bending(c[i].x, c[i].r, kInterior, 1e5, 0.3, 0.01, &g, nullptr);
+    benchmark::DoNotOptimize(W);
+    benchmark::DoNotOptimize(g.data());
+    benchmark::ClobberMemory();
+    i = (i + 1) & (kMidedgeCount - 1);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_Midedge_Hessian(benchmark::State &state) {
+  const auto &c = midedge_cases();
+  size_t i = 0;
+  tsk::Vec18 g;
+  tsk::Mat18 H;
+  for (auto _ : state) {
+    double W = tsk::midedge_bending(c[i].x, c[i].r, kInterior, 1e5, 0.3, 0.01, &g, &H);
+    benchmark::DoNotOptimize(W);
+    benchmark::DoNotOptimize(g.data());
+    benchmark::DoNotOptimize(H.data());
+    benchmark::ClobberMemory();
+    i = (i + 1) & (kMidedgeCount - 1);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+} // namespace
+
+BENCHMARK(BM_Midedge_Energy);
+BENCHMARK(BM_Midedge_Gradient);
+BENCHMARK(BM_Midedge_Hessian);
