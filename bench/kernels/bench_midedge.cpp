@@ -37,7 +37,8 @@ tsk::Vec18 midedge_stencil(std::mt19937_64 &rng, double amax) {
     tsk::Vec3 w = tsk::Vec3(0, 0, 1).cross(b - a);
     if (w.dot(q[i] - a) > 0) w = -w;
     const double phi = amax * U(rng);
-    x.segment<3>(9 + 3 * i) = 0.5 * (a + b) + std::cos(phi) * w + std::sin(phi) * tsk::Vec3(0, 0, 1);
+    x.segment<3>(9 + 3 * i) =
+        0.5 * (a + b) + std::cos(phi) * w + std::sin(phi) * tsk::Vec3(0, 0, 1);
   }
   return x;
 }

@@ -50,8 +50,7 @@ std::string kinds_name(const Kinds &k) {
 // Reference energy on any scalar type: theta by the determinant form of kernel_reference.hpp,
 // h = |N| / l, II = 2 h sin(c theta), b, M, W literally as in MIDEDGE_MATH.
 template <class T>
-T ref_midedge(const T *x, const MidedgeRest &r, const Kinds &kinds, double E, double nu,
-              double t) {
+T ref_midedge(const T *x, const MidedgeRest &r, const Kinds &kinds, double E, double nu, double t) {
   T II[3];
   for (int i = 0; i < 3; ++i) {
     if (kinds[i] == EdgeKind::Free) {
@@ -96,7 +95,8 @@ Vec18 dof_mask(const Kinds &k) {
 Vec18 random_stencil(std::mt19937_64 &rng, double scale, double amax, bool flat = false) {
   std::uniform_real_distribution<double> U(0.0, 1.0);
   auto u = [&](double a, double b) { return a + (b - a) * U(rng); };
-  Vec3 q[3] = {Vec3(0, 0, 0), Vec3(u(0.8, 1.2), u(-0.2, 0.2), 0), Vec3(u(-0.2, 1.0), u(0.5, 1.2), 0)};
+  Vec3 q[3] = {Vec3(0, 0, 0), Vec3(u(0.8, 1.2), u(-0.2, 0.2), 0),
+               Vec3(u(-0.2, 1.0), u(0.5, 1.2), 0)};
   const Vec3 n(0, 0, 1);
   Vec18 x;
   for (int i = 0; i < 3; ++i)
@@ -109,7 +109,8 @@ Vec18 random_stencil(std::mt19937_64 &rng, double scale, double amax, bool flat 
     double phi = u(-amax, amax);
     if (flat) phi = (U(rng) < 0.5 ? -1 : 1) * std::pow(10.0, -u(4.0, 12.0));
     const double d = u(0.5, 1.2) * (b - a).norm();
-    x.segment<3>(9 + 3 * i) = a + u(0.1, 0.9) * (b - a) + d * (std::cos(phi) * w + std::sin(phi) * n);
+    x.segment<3>(9 + 3 * i) =
+        a + u(0.1, 0.9) * (b - a) + d * (std::cos(phi) * w + std::sin(phi) * n);
   }
   const Mat3 R = random_rotation(rng);
   const Vec3 tr(u(-1, 1), u(-1, 1), u(-1, 1));
@@ -206,7 +207,8 @@ TEST(Midedge, MatchesQuadFiniteDifferences) {
       const QArr<18> xq = to_quad<18>(c.x);
       const Vec18 m = dof_mask(k);
       const Vec18 gf = fd_grad<18>(f, xq, quad(1e-10) * c.scale, false).cwiseProduct(m);
-      const Mat18 Hf = fd_hess<18>(f, xq, quad(1e-8) * c.scale, false).cwiseProduct(m * m.transpose());
+      const Mat18 Hf =
+          fd_hess<18>(f, xq, quad(1e-8) * c.scale, false).cwiseProduct(m * m.transpose());
       const double eg = rel_err(g, gf), eh = rel_err(H, Hf);
       worst_g = std::max(worst_g, eg);
       worst_h = std::max(worst_h, eh);
@@ -377,7 +379,8 @@ TEST(Midedge, PlateLimitCarriesPoissonRatio) {
       for (double phi : {0.0, 0.7, 2.0}) {
         const Eigen::Vector2d d(std::cos(phi), std::sin(phi));
         const Eigen::Matrix2d Hc = kappa * d * d.transpose();
-        const double w = midedge_bending(patch(s, psi, Hc), r, k, E, nu, t, nullptr, nullptr) / r.area;
+        const double w =
+            midedge_bending(patch(s, psi, Hc), r, k, E, nu, t, nullptr, nullptr) / r.area;
         const double ex = 0.5 * D * kappa * kappa;
         EXPECT_NEAR(w / ex, 1.0, 0.02) << "cylinder nu " << nu << " psi " << psi << " phi " << phi;
         if (psi == 0.3 && phi == 0.7)
@@ -385,7 +388,8 @@ TEST(Midedge, PlateLimitCarriesPoissonRatio) {
                       w / ex - 1);
       }
       const Eigen::Matrix2d Hs = kappa * Eigen::Matrix2d::Identity();
-      const double w = midedge_bending(patch(s, psi, Hs), r, k, E, nu, t, nullptr, nullptr) / r.area;
+      const double w =
+          midedge_bending(patch(s, psi, Hs), r, k, E, nu, t, nullptr, nullptr) / r.area;
       const double ex = D * kappa * kappa * (1 + nu);
       EXPECT_NEAR(w / ex, 1.0, 0.02) << "sphere nu " << nu << " psi " << psi;
       if (psi == 0.3)

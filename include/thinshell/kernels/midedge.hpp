@@ -221,8 +221,8 @@ inline double midedge_bending(const Vec18 &x, const MidedgeRest &r,
   Vec12 gl[3];
   Mat12 Hl[3];
   for (int i = 0; i < 3; ++i)
-    II[i] = detail::midedge_edge_II(x, i, kinds[i], need ? &gl[i] : nullptr,
-                                    hess ? &Hl[i] : nullptr);
+    II[i] =
+        detail::midedge_edge_II(x, i, kinds[i], need ? &gl[i] : nullptr, hess ? &Hl[i] : nullptr);
   const double lambda = E * nu / (1.0 - nu * nu), mu = E / (2.0 * (1.0 + nu));
   const double k = t * t * t * r.area / 12.0;
   const Eigen::Matrix2d &Ai = r.a_inv;
