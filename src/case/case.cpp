@@ -204,7 +204,7 @@ bool Loads::any() const {
 }
 
 const char *to_string(BendingModel m) {
-  return m == BendingModel::Hinge ? "hinge" : "none";
+  return m == BendingModel::Hinge ? "hinge" : m == BendingModel::Midedge ? "midedge" : "none";
 }
 const char *to_string(HingeEnergyKind m) {
   return m == HingeEnergyKind::Shells     ? "shells"
@@ -259,7 +259,9 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
 
   PetscOptionsBegin(comm, nullptr, "thinshell: model and material", "thinshell");
   PetscCall(opt_choice<BendingModel>(PetscOptionsObject, comm, "-model_bending", "bending model",
-                                     {{"hinge", BendingModel::Hinge}, {"none", BendingModel::None}},
+                                     {{"hinge", BendingModel::Hinge},
+                                      {"midedge", BendingModel::Midedge},
+                                      {"none", BendingModel::None}},
                                      c.model.bending));
   PetscCall(opt_choice<HingeEnergyKind>(PetscOptionsObject, comm, "-model_hinge_energy",
                                         "energy per hinge of the hinge model",

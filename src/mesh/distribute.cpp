@@ -142,7 +142,7 @@ struct GlobalInfo {
 // Build the package of rank r. vertex_owner and global_number are over all vertices.
 void pack_rank(const SurfaceMesh &mesh, const Topology &topo, const std::vector<int> &part,
                const std::vector<int> &vertex_owner, const std::vector<PetscInt> &global_number,
-               const std::vector<PetscInt> &rank_begin, int r, Packer &pk) {
+               const std::vector<PetscInt> &rank_begin, int r, bool flaps, Packer &pk) {
   const int nv = mesh.num_vertices();
   std::vector<int> tris, hinges, bnd;
   for (int t = 0; t < mesh.num_triangles(); ++t)
@@ -167,6 +167,20 @@ void pack_rank(const SurfaceMesh &mesh, const Topology &topo, const std::vector<
   for (int h : hinges)
     for (int v : topo.hinges[h].v)
       need(v);
+  // Flaps: the vertex across each edge of a local triangle (stencils of triangle-based bending).
+  std::vector<std::array<int, 3>> flap(tris.size(), {-1, -1, -1});
+  if (flaps)
+    for (std::size_t i = 0; i < tris.size(); ++i) {
+      const int t = tris[i];
+      for (int k = 0; k < 3; ++k) {
+        const auto &et = topo.edge_tris[topo.tri_edges[t][k]];
+        const int other = et[0] == t ? et[1] : et[0];
+        if (other < 0) continue;
+        for (int v : mesh.tri[other])
+          if (v != mesh.tri[t][(k + 1) % 3] && v != mesh.tri[t][(k + 2) % 3]) flap[i][k] = v;
+        need(flap[i][k]);
+      }
+    }
   auto by_global = [&](int a, int b) { return global_number[a] < global_number[b]; };
   std::sort(owned.begin(), owned.end(), by_global);
   std::sort(ghosts.begin(), ghosts.end(), by_global);
@@ -193,6 +207,10 @@ void pack_rank(const SurfaceMesh &mesh, const Topology &topo, const std::vector<
     ltri.push_back({lid(mesh.tri[t][0]), lid(mesh.tri[t][1]), lid(mesh.tri[t][2])});
     ltag.push_back(mesh.tri_tag[t]);
   }
+  std::vector<std::array<int, 3>> lflap;
+  for (const auto &f : flap)
+    lflap.push_back(
+        {f[0] < 0 ? -1 : lid(f[0]), f[1] < 0 ? -1 : lid(f[1]), f[2] < 0 ? -1 : lid(f[2])});
   std::vector<std::array<int, 4>> lh;
   for (int h : hinges) {
     const auto &v = topo.hinges[h].v;
@@ -211,6 +229,7 @@ void pack_rank(const SurfaceMesh &mesh, const Topology &topo, const std::vector<
   pk.put(findex);
   pk.put(ltri);
   pk.put(ltag);
+  pk.put(lflap);
   pk.put(lh);
   pk.put(lb);
 
@@ -252,6 +271,7 @@ void unpack_rank(Packer &pk, LocalMesh &local) {
   pk.get(local.file_index);
   pk.get(local.tri);
   pk.get(local.tri_tag);
+  pk.get(local.tri_flap);
   pk.get(local.hinge);
   pk.get(local.boundary);
   std::vector<std::uint64_t> ng;
@@ -285,7 +305,7 @@ PetscErrorCode LocalMesh::find_group(const std::string &name, const char *what,
 }
 
 PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Topology &topo,
-                               PartitionMethod method, LocalMesh &local) {
+                               PartitionMethod method, LocalMesh &local, bool flaps) {
   PetscFunctionBeginUser;
   PetscMPIInt rank, size;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
@@ -335,7 +355,7 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
     PetscCall(wait_for_rank_zero(comm));
     for (int r = size - 1; r >= 0; --r) {
       Packer pk;
-      pack_rank(mesh, topo, part, vertex_owner, global_number, rank_begin, r, pk);
+      pack_rank(mesh, topo, part, vertex_owner, global_number, rank_begin, r, flaps, pk);
       if (r == 0)
         mine.swap(pk.buf);
       else
@@ -376,7 +396,7 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
 }
 
 PetscErrorCode load_local_mesh(MPI_Comm comm, const std::string &path, const MeshReadOptions &opts,
-                               PartitionMethod method, LocalMesh &local) {
+                               PartitionMethod method, LocalMesh &local, bool flaps) {
   PetscFunctionBeginUser;
   PetscMPIInt rank;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
@@ -403,7 +423,7 @@ PetscErrorCode load_local_mesh(MPI_Comm comm, const std::string &path, const Mes
   error.resize(n);
   PetscCallMPI(MPI_Bcast(error.data(), static_cast<int>(n), MPI_CHAR, 0, comm));
   PetscCheck(error.empty(), comm, PETSC_ERR_USER_INPUT, "%s", error.c_str());
-  PetscCall(distribute_mesh(comm, mesh, topo, method, local));
+  PetscCall(distribute_mesh(comm, mesh, topo, method, local, flaps));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -110,6 +110,8 @@ PetscErrorCode Model::setup(const Case &c, const LocalMesh &mesh) {
     }
   }
   PetscCall(add_supports(c));
+  midedge_.clear();
+  if (c.model.bending == BendingModel::Midedge) PetscCall(add_midedge(c));
   PetscCall(add_loads(c));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -118,7 +120,9 @@ PetscErrorCode Model::add_supports(const Case &c) {
   const LocalMesh &m = *mesh_;
   std::map<int, double> fixed; // local dof -> prescribed value at lambda = 1
   const double D = kernels::plate_rigidity(material_.E, material_.nu, material_.thickness);
-  const bool bending = c.model.bending != BendingModel::None;
+  // The hinge model's clamps and symmetry planes are boundary hinges; the mid-edge model handles
+  // its clamped edges in its own triangle terms (add_midedge).
+  const bool bending = c.model.bending == BendingModel::Hinge;
   auto fix = [&](const std::vector<int> &verts, int comp, double value) {
     for (int v : verts)
       fixed[3 * v + comp] = value;
@@ -359,6 +363,99 @@ PetscErrorCode Model::add_loads(const Case &c) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode Model::add_midedge(const Case &c) {
+  const LocalMesh &m = *mesh_;
+  PetscFunctionBeginUser;
+  for (int d = 0; d < 3; ++d)
+    PetscCheck(c.bc.symmetry[d].empty(), m.comm, PETSC_ERR_USER_INPUT,
+               "option -bc_symmetry_%c: symmetry planes are not yet supported with "
+               "-model_bending midedge (use -model_bending hinge, or model the whole shell)",
+               "xyz"[d]);
+  PetscCheck(m.tri_flap.size() == m.tri.size(), m.comm, PETSC_ERR_PLIB,
+             "the mesh was distributed without flaps");
+  // Clamped boundary edges: (triangle, local edge) pairs.
+  std::set<std::pair<int, int>> clamped;
+  for (const auto &name : c.bc.clamped) {
+    const LocalGroup *g;
+    PetscCall(m.find_group(name, "option -bc_clamped", &g));
+    for (int b : boundary_edges_of(*g)) {
+      const auto &be = m.boundary[b];
+      for (int k = 0; k < 3; ++k)
+        if (m.tri[be.t][k] == be.c) clamped.insert({be.t, k});
+    }
+  }
+  midedge_.reserve(m.tri.size());
+  for (int t = 0; t < static_cast<int>(m.tri.size()); ++t) {
+    MidedgeTerm term{};
+    kernels::Vec18 X;
+    for (int k = 0; k < 3; ++k) {
+      term.v[k] = m.tri[t][k];
+      for (int d = 0; d < 3; ++d)
+        X[3 * k + d] = m.x[m.tri[t][k]][d];
+    }
+    for (int k = 0; k < 3; ++k) {
+      const int f = m.tri_flap[t][k];
+      const Eigen::Vector3d qk = vec(m.x[m.tri[t][k]]), a = vec(m.x[m.tri[t][(k + 1) % 3]]),
+                            b = vec(m.x[m.tri[t][(k + 2) % 3]]);
+      Eigen::Vector3d pos = qk;
+      if (f >= 0) {
+        term.kinds[k] = kernels::EdgeKind::Interior;
+        term.v[3 + k] = f;
+        pos = vec(m.x[f]);
+      } else if (clamped.count({t, k})) {
+        // The clamp's director: a fixed ghost wing, the point reflection of q_k through the
+        // edge midpoint (the flat continuation of the rest triangle).
+        term.kinds[k] = kernels::EdgeKind::Fixed;
+        term.v[3 + k] = -1;
+        pos = a + b - qk;
+      } else {
+        term.kinds[k] = kernels::EdgeKind::Free;
+        term.v[3 + k] = -1;
+      }
+      term.ghost[k] = {pos[0], pos[1], pos[2]};
+      X.segment<3>(9 + 3 * k) = pos;
+    }
+    term.rest = kernels::midedge_rest(X, term.kinds);
+    midedge_.push_back(term);
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+double Model::midedge_term(const MidedgeTerm &m, const double *u, double *grad,
+                           ElementSink *hess) const {
+  kernels::Vec18 x, g;
+  kernels::Mat18 H;
+  for (int k = 0; k < 6; ++k) {
+    const int v = m.v[k];
+    for (int d = 0; d < 3; ++d)
+      x[3 * k + d] = v >= 0 ? mesh_->x[v][d] + u[3 * v + d] : m.ghost[k - 3][d];
+  }
+  const double e =
+      kernels::midedge_bending(x, m.rest, m.kinds, material_.E, material_.nu, material_.thickness,
+                               grad ? &g : nullptr, hess ? &H : nullptr);
+  int idx[6], verts[6], n = 0;
+  for (int k = 0; k < 6; ++k)
+    if (m.v[k] >= 0) {
+      idx[n] = k;
+      verts[n++] = m.v[k];
+    }
+  if (grad)
+    for (int a = 0; a < n; ++a)
+      for (int d = 0; d < 3; ++d)
+        grad[3 * verts[a] + d] += g[3 * idx[a] + d];
+  if (hess) {
+    double buf[18 * 18];
+    const int w = 3 * n;
+    for (int a = 0; a < n; ++a)
+      for (int i = 0; i < 3; ++i)
+        for (int b = 0; b < n; ++b)
+          for (int j = 0; j < 3; ++j)
+            buf[(3 * a + i) * w + 3 * b + j] = H(3 * idx[a] + i, 3 * idx[b] + j);
+    hess->add(n, verts, buf);
+  }
+  return e;
+}
+
 void Model::apply_constraints(double *u, double lambda) const {
   for (std::size_t i = 0; i < fixed_dofs_.size(); ++i)
     u[fixed_dofs_[i]] = lambda * fixed_values_[i];
@@ -462,6 +559,8 @@ EnergyParts Model::evaluate(const double *u, double lambda, double *grad, Elemen
       hess->add(4, h.v.data(), H12r.data());
     }
   }
+  for (const auto &m : midedge_)
+    parts.bending += midedge_term(m, u, grad, hess);
   for (const auto &w : wings_) {
     const double e = wing_term(w, u, lambda, grad, hess);
     (w.kind == WingKind::Follow ? parts.loads : parts.bending) += e;

@@ -32,7 +32,8 @@ endforeach()
 
 # SIGTERM after the second saved step, restart, compare with an uninterrupted run to 1e-10.
 # The roll-up (moment load: the restart rebuilds the unwrapped end rotation by replaying the
-# saved steps), 40 steps on a finer mesh so that the run lasts a few seconds.
+# saved steps), 100 steps on a finer mesh so that the run lasts a few seconds (with the secant
+# predictor a step takes about 4 Newton iterations).
 if(THINSHELL_PYTHON)
   string(REPLACE ";" " " mpiexec_str "${THINSHELL_MPIEXEC}")
   foreach(np 1 2)
@@ -41,7 +42,7 @@ if(THINSHELL_PYTHON)
                      --thinshell $<TARGET_FILE:thinshell_exe> --mpiexec "${mpiexec_str}"
                      --np ${np} --check ${PROJECT_SOURCE_DIR}/tools/check_output.py
                      --workdir ${REL_RUN}/interrupt_np${np} ${ROLLUP}
-                     -load_steps 40 -mesh_size 0.2)
+                     -load_steps 100 -mesh_size 0.15)
     set_tests_properties(interrupt_restart_np${np} PROPERTIES LABELS reliability
                          PROCESSORS ${np} TIMEOUT 600 FIXTURES_SETUP interrupt_np${np})
   endforeach()

@@ -8,16 +8,18 @@ foreach(np 1 2)
 endforeach()
 
 # The plate examples as verification tests: within 1 % of the analytic center deflection
-# (mesh size 1/64 as in the examples), through the nonlinear path and through -model_linear,
-# and the same answer on 1 and 2 ranks.
+# (mesh size 1/64 as in the examples), through the nonlinear path, through -model_linear and
+# with the mid-edge bending model, and the same answer on 1 and 2 ranks.
 set(RUN ${CMAKE_CURRENT_BINARY_DIR}/runs)
 set(CHECK_REF ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_reference.py)
 set(CHECK_OUT ${THINSHELL_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_output.py)
 foreach(plate plate_simply_supported plate_clamped)
-  foreach(variant nonlinear linear)
+  foreach(variant nonlinear linear midedge)
     set(extra_args "")
     if(variant STREQUAL linear)
       set(extra_args -model_linear)
+    elseif(variant STREQUAL midedge)
+      set(extra_args -model_bending midedge)
     endif()
     foreach(np 1 2)
       set(name ${plate}_${variant}_np${np})
@@ -131,4 +133,21 @@ if(THINSHELL_PYTHON)
   add_test(NAME slit_annulus_reference COMMAND ${CHECK_REF} ${RUN}/slit_annulus 0.04)
   set_tests_properties(slit_annulus_reference PROPERTIES TIMEOUT 60 LABELS "solver;examples"
                        FIXTURES_REQUIRED slit_annulus)
+endif()
+
+# The Scordelis-Lo roof with the mid-edge model (the full roof: symmetry planes are not yet
+# supported by it), h = 1: within 3 % of 0.3006 (the hinge model stalls about 10 % stiff).
+add_test(NAME scordelis_lo_full_midedge
+         COMMAND $<TARGET_FILE:thinshell_exe> ${PROJECT_SOURCE_DIR}/examples/scordelis_lo.yaml
+                 -mesh_file ${PROJECT_SOURCE_DIR}/meshes/scordelis_lo_full.geo -mesh_size 1
+                 -model_bending midedge -bc_fix_x diaphragm,diaphragm2
+                 -bc_fix_z diaphragm,diaphragm2 -bc_symmetry_x "" -bc_symmetry_y ""
+                 -output ${RUN}/scordelis_lo_full_midedge)
+set_tests_properties(scordelis_lo_full_midedge PROPERTIES TIMEOUT 300 LABELS solver
+                     FIXTURES_SETUP scordelis_lo_full_midedge)
+if(THINSHELL_PYTHON)
+  add_test(NAME scordelis_lo_full_midedge_reference
+           COMMAND ${CHECK_REF} ${RUN}/scordelis_lo_full_midedge 0.03)
+  set_tests_properties(scordelis_lo_full_midedge_reference PROPERTIES TIMEOUT 60 LABELS solver
+                       FIXTURES_REQUIRED scordelis_lo_full_midedge)
 endif()

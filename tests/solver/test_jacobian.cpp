@@ -26,7 +26,8 @@ void build(Problem &p, const std::string &options) {
   ASSERT_EQ(PetscOptionsInsertString(nullptr, options.c_str()), 0);
   ASSERT_EQ(read_case(PETSC_COMM_WORLD, "", 0, nullptr, p.c), 0);
   ASSERT_EQ(load_local_mesh(PETSC_COMM_WORLD, p.c.mesh.file, {p.c.mesh.size},
-                            PartitionMethod::Metis, p.mesh),
+                            PartitionMethod::Metis, p.mesh,
+                            p.c.model.bending == BendingModel::Midedge),
             0);
   ASSERT_EQ(p.model.setup(p.c, p.mesh), 0);
   ASSERT_EQ(p.assembler.setup(p.model), 0);
@@ -132,6 +133,20 @@ TEST(Jacobian, AllTermsCloth) {
   EXPECT_LT(jacobian_error(p, 1.0), 1e-6);
 }
 
+// The mid-edge model (triangle + flaps, clamped and free edges): no symmetry planes yet.
+const std::string kMidedge =
+    kMesh + "-material_E 1e4 -material_nu 0.3 -material_thickness 0.05 -model_bending midedge "
+            "-bc_clamped arc0 -bc_displace arc1 -bc_displace_arc1 0.01,0.02,-0.03 "
+            "-load_traction 0.1,0.2,-1 -load_force crown -load_force_crown 0,0,-1 ";
+
+TEST(Jacobian, MidedgeBending) {
+  Problem p;
+  build(p, kMidedge + "-load_pressure 5");
+  const double err = jacobian_error(p, 0.7);
+  PetscPrintf(PETSC_COMM_WORLD, "    midedge: relative error of J v: %.2e\n", err);
+  EXPECT_LT(err, 1e-6);
+}
+
 TEST(Jacobian, ExactPreallocationNoMallocs) {
   Problem p;
   build(p, kAllTerms + "-load_pressure 5");
@@ -202,4 +217,5 @@ TEST_P(GradientTest, ResidualIsEnergyGradient) {
     VecDestroy(w);
 }
 
-INSTANTIATE_TEST_SUITE_P(Cases, GradientTest, ::testing::Values(kAllTerms, kHeldPressure));
+INSTANTIATE_TEST_SUITE_P(Cases, GradientTest,
+                         ::testing::Values(kAllTerms, kHeldPressure, kMidedge));

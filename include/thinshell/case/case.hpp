@@ -11,7 +11,7 @@
 
 namespace thinshell {
 
-enum class BendingModel { Hinge, None };
+enum class BendingModel { Hinge, Midedge, None };
 enum class HingeEnergyKind { Shells, Willmore, Cloth };
 enum class MembraneModel { StVK, Linear, None };
 

@@ -48,8 +48,11 @@ struct LocalMesh {
   std::vector<PetscInt> file_index;     ///< index in gmsh node order (increasing node tag) of
                                         ///< the vertices triangles use: the output order
 
-  std::vector<std::array<int, 3>> tri;     ///< triangles this rank owns (local vertex ids)
-  std::vector<std::size_t> tri_tag;        ///< their gmsh element tags
+  std::vector<std::array<int, 3>> tri; ///< triangles this rank owns (local vertex ids)
+  std::vector<std::size_t> tri_tag;    ///< their gmsh element tags
+  /// With flaps: per local triangle, the vertex across its edge k (the edge opposite vertex k),
+  /// or -1 on the boundary; all -1 when the mesh was distributed without flaps.
+  std::vector<std::array<int, 3>> tri_flap;
   std::vector<std::array<int, 4>> hinge;   ///< hinges this rank owns: x0, x1, x2, x3
   std::vector<LocalBoundaryEdge> boundary; ///< boundary edges this rank owns
   std::map<std::string, LocalGroup> groups;
@@ -70,12 +73,14 @@ std::vector<int> partition_triangles(const SurfaceMesh &mesh, const Topology &to
 
 /// Read (on rank 0), check, partition and distribute a mesh. Collective. A mesh error on rank 0
 /// becomes a PETSc user error on every rank, with the same message.
+/// With flaps, every triangle's three flap vertices are distributed too (ghosts where needed),
+/// for bending models whose stencil is a triangle and its neighbours.
 PetscErrorCode load_local_mesh(MPI_Comm comm, const std::string &path, const MeshReadOptions &opts,
-                               PartitionMethod method, LocalMesh &local);
+                               PartitionMethod method, LocalMesh &local, bool flaps = false);
 
 /// Distribute a mesh held by rank 0 (mesh and topo are ignored on other ranks). Collective.
 PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Topology &topo,
-                               PartitionMethod method, LocalMesh &local);
+                               PartitionMethod method, LocalMesh &local, bool flaps = false);
 
 /// Print the statistics of -mesh_view (on rank 0). Collective.
 PetscErrorCode view_mesh(const LocalMesh &local, PetscViewer viewer);

@@ -9,6 +9,7 @@
 #include "thinshell/case/case.hpp"
 #include "thinshell/kernels/hinge_energy.hpp"
 #include "thinshell/kernels/membrane.hpp"
+#include "thinshell/kernels/midedge.hpp"
 #include "thinshell/mesh/local_mesh.hpp"
 
 #include <array>
@@ -77,6 +78,14 @@ private:
     double moment;              ///< Follow: moment at load factor 1
     double angle_ref;           ///< Follow: unwrapped angle at the last accepted state
   };
+  // Mid-edge bending of one triangle with its flaps; flap k is -1 on a free edge, and a fixed
+  // ghost wing (rest position in `ghost`) on a clamped one.
+  struct MidedgeTerm {
+    std::array<int, 6> v; ///< q0, q1, q2, f0, f1, f2 (local ids; -1 where no flap dof)
+    std::array<kernels::EdgeKind, 3> kinds;
+    std::array<std::array<double, 3>, 3> ghost;
+    kernels::MidedgeRest rest;
+  };
   struct MembraneTerm {
     std::array<int, 3> v;
     kernels::MembraneRest rest;
@@ -99,6 +108,9 @@ private:
   std::vector<MembraneTerm> membrane_;
   std::vector<HingeTerm> hinges_;
   std::vector<WingTerm> wings_;
+  std::vector<MidedgeTerm> midedge_;
+  PetscErrorCode add_midedge(const Case &c);
+  double midedge_term(const MidedgeTerm &m, const double *u, double *grad, ElementSink *hess) const;
   // Dead loads: force per local dof at load factor 1 (only on rows this rank adds).
   std::vector<double> dead_force_;
   double pressure_ = 0.0;        ///< follower pressure (0 when it became a dead load)
@@ -115,6 +127,12 @@ template <class F> void Model::for_each_stencil(F &&f) const {
     f(4, h.v.data());
   for (const auto &w : wings_)
     f(3, w.v.data());
+  for (const auto &m : midedge_) {
+    int v[6], n = 0;
+    for (int k : m.v)
+      if (k >= 0) v[n++] = k;
+    f(n, v);
+  }
   if (pressure_ != 0.0)
     for (const auto &t : mesh_->tri)
       f(3, t.data());
