@@ -152,6 +152,13 @@ def main():
       "three variants agree to 6-7 digits (the tables list them side by side), so the "
       "section-1 figures do not depend on the membrane model. The nonlinear path costs 2 "
       "Newton iterations instead of one linear solve: about 2x the solve time at every size.\n")
+    w("**The mid-edge model** (`-model_bending midedge`, variant `midedge` in the square-plate "
+      "tables) converges on the same unstructured meshes to within 1 % from h = 1/64 "
+      f"(clamped {e(st, 'plate_clamped', 'midedge', 0.015625)}, simply supported "
+      f"{e(st, 'plate_simply_supported', 'midedge', 0.015625)}), slightly too stiff where the "
+      "hinge model is slightly too flexible; its averaged normals are exact only on regular "
+      "meshes, so a small bias remains. A Newton step costs about 1.5 times the hinge model's "
+      "(wider stencil: the factorization grows by about 1.4, the Jacobian assembly by 2.3).\n")
     w("**Cost.** The direct solver (MUMPS LU) dominates: the time grows a little faster than "
       "the unknowns (about 4x per halving of h at these sizes); 0.1 % on the clamped square "
       "needs h = 1/128 (about 58 000 unknowns, a few seconds); 1 % needs h = 1/32 (4 000 "
@@ -177,8 +184,8 @@ def main():
              "plate_simply_supported_structured_p2", "plate_clamped_structured_p0",
              "plate_clamped_structured_p1", "plate_clamped_structured_p2",
              "plate_simply_supported_sliver", "plate_clamped_sliver"]
-    later = {"scordelis_lo", "pinched_cylinder", "pinched_hemisphere", "cantilever_shear",
-             "rollup", "slit_annulus"}
+    later = {"scordelis_lo", "scordelis_lo_full", "pinched_cylinder", "pinched_hemisphere",
+             "cantilever_shear", "rollup", "slit_annulus"}
     order += [k for k in st if k not in order and k not in later]
     tables(order)
 
@@ -201,12 +208,20 @@ def main():
       "is (D/2)(2(1 + 1/3)|det K|) = (D/2)(2.67 |det K|): 1.9 times stiffer, which is the "
       "factor observed. These two cases need the mid-edge / Morley models of issue 7; refining "
       "the hinge model does not help.\n")
-    tables(["scordelis_lo", "pinched_cylinder", "pinched_hemisphere"])
+    w("**The mid-edge model** (`-model_bending midedge`, MIDEDGE_MATH.md: the averaged mid-edge "
+      "shape operator with the material's nu) removes most of the Scordelis-Lo error: on the "
+      "full roof (examples/scordelis_lo_full.yaml; it has no symmetry planes yet) it gives "
+      f"{e(st, 'scordelis_lo_full', 'midedge', 1)} at h = 1 and "
+      f"{e(st, 'scordelis_lo_full', 'midedge', 0.5)} at h = 0.5, against the hinge model's "
+      f"{e(st, 'scordelis_lo_full', 'hinge', 0.5)}. The hemisphere and the cylinder need "
+      "symmetry planes (quarter and octant models) and wait for them.\n")
+    tables(["scordelis_lo", "scordelis_lo_full", "pinched_cylinder", "pinched_hemisphere"])
     w("## 3. Large deflection (cantilever, roll-up, slit annular plate)\n")
     w("Load steps with the energy line search (examples/*.yaml); the error is that of the tip "
       "(or rim) displacement at the full load.\n")
     w("**Reading.** The cantilever under end shear (nu = 0) is within about 1 % of the "
-      f"elastica at P L^2/EI = 4 ({e(st, 'cantilever_shear', 'default', 0.25)} at h = 0.25), "
+      f"elastica at P L^2/EI = 4 ({e(st, 'cantilever_shear', 'hinge', 0.25)} at h = 0.25; "
+      f"mid-edge model {e(st, 'cantilever_shear', 'midedge', 0.25)}), "
       "slightly too flexible, more so at smaller loads (+4 % at P L^2/EI = 1, +2.5 % at 2 on "
       "h = 0.25): a narrow strip with the hinge model's effective Poisson ratio -1/3 is up to "
       "9/8 as flexible as a nu = 0 plate strip. The roll-up reaches the full circle "

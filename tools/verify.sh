@@ -31,7 +31,8 @@ if [ "$1" != "--doc-only" ]; then
     run $S examples/$c.yaml --sizes $SQ --out $OUT/$c --label $c \
       --variant hinge_stvk:model_membrane=stvk \
       --variant hinge_linear_membrane:model_membrane=linear \
-      --variant model_linear:model_linear
+      --variant model_linear:model_linear \
+      --variant midedge:model_bending=midedge
   done
   for c in plate_ss_point plate_clamped_point; do
     run $S examples/$c.yaml --sizes $SQ --out $OUT/$c --label $c \
@@ -60,13 +61,17 @@ if [ "$1" != "--doc-only" ]; then
   done
   # Section 2: linear shells (hinge model, -model_linear as in the examples).
   run $S examples/scordelis_lo.yaml --sizes 2,1,0.5,0.25 --out $OUT/scordelis_lo --label scordelis_lo
+  run $S examples/scordelis_lo_full.yaml --sizes 2,1,0.5 --out $OUT/scordelis_lo_full \
+    --label scordelis_lo_full --variant midedge:model_bending=midedge \
+    --variant hinge:model_bending=hinge
   run $S examples/pinched_cylinder.yaml --sizes 20,10,5,2.5 --out $OUT/pinched_cylinder \
     --label pinched_cylinder
   run $S examples/pinched_hemisphere.yaml --sizes 1,0.5,0.25 --out $OUT/pinched_hemisphere \
     --label pinched_hemisphere
   # Section 3: large deflection (load steps as in the examples).
   run $S examples/cantilever_shear.yaml --sizes 0.5,0.25,0.125 --out $OUT/cantilever_shear \
-    --label cantilever_shear
+    --label cantilever_shear --variant hinge:model_bending=hinge \
+    --variant midedge:model_bending=midedge
   run $S examples/rollup.yaml --sizes 0.5,0.25,0.125 --out $OUT/rollup --label rollup
   run $S examples/slit_annulus.yaml --sizes 1,0.5 --out $OUT/slit_annulus --label slit_annulus
 fi
