@@ -17,6 +17,27 @@ if(THINSHELL_KERNELS_ONLY)
   return()
 endif()
 
+# A python with h5py and numpy (Debian's python3-h5py is for /usr/bin/python3; a pyenv python
+# first on PATH may lack it). Override with -DTHINSHELL_PYTHON=...
+if(NOT THINSHELL_PYTHON)
+  foreach(candidate /usr/bin/python3 python3)
+    find_program(_ts_python NAMES ${candidate} NO_CACHE)
+    if(_ts_python)
+      execute_process(COMMAND ${_ts_python} -c "import h5py, numpy" RESULT_VARIABLE _ts_rc
+                      OUTPUT_QUIET ERROR_QUIET)
+      if(_ts_rc EQUAL 0)
+        set(THINSHELL_PYTHON ${_ts_python} CACHE FILEPATH "Python with h5py and numpy")
+        break()
+      endif()
+    endif()
+    unset(_ts_python)
+  endforeach()
+endif()
+if(NOT THINSHELL_PYTHON)
+  message(FATAL_ERROR "the tests need a python3 with h5py and numpy (Debian: python3-h5py "
+                      "python3-numpy; ./run.sh --deps-only installs them), or -DTHINSHELL_PYTHON=")
+endif()
+
 # Unit tests of the library (mesh reading, topology, checks) on one process.
 file(GLOB UNIT_TEST_SOURCES CONFIGURE_DEPENDS unit/*.cpp)
 if(UNIT_TEST_SOURCES)

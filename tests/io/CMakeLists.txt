@@ -12,22 +12,6 @@ foreach(np 1 2)
                        FIXTURES_SETUP io_np${np})
 endforeach()
 
-# A python with h5py and numpy (Debian's python3-h5py is for /usr/bin/python3; a pyenv python
-# first on PATH may lack it). Override with -DTHINSHELL_PYTHON=...
-if(NOT THINSHELL_PYTHON)
-  foreach(candidate /usr/bin/python3 python3)
-    find_program(_io_python NAMES ${candidate} NO_CACHE)
-    if(_io_python)
-      execute_process(COMMAND ${_io_python} -c "import h5py, numpy" RESULT_VARIABLE _io_rc
-                      OUTPUT_QUIET ERROR_QUIET)
-      if(_io_rc EQUAL 0)
-        set(THINSHELL_PYTHON ${_io_python} CACHE FILEPATH "Python with h5py and numpy")
-        break()
-      endif()
-    endif()
-    unset(_io_python)
-  endforeach()
-endif()
 
 if(THINSHELL_PYTHON)
   set(CHECK ${THINSHELL_PYTHON} ${THINSHELL_SOURCE_DIR}/tools/check_output.py)

@@ -29,125 +29,71 @@ foreach(plate plate_simply_supported plate_clamped)
                        -output ${RUN}/${name})
       set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;examples"
                            PROCESSORS ${np} FIXTURES_SETUP ${name})
-      if(THINSHELL_PYTHON)
-        add_test(NAME ${name}_reference COMMAND ${CHECK_REF} ${RUN}/${name} 0.01)
-        add_test(NAME ${name}_output COMMAND ${CHECK_OUT} ${RUN}/${name})
-        set_tests_properties(${name}_reference ${name}_output PROPERTIES TIMEOUT 120
-                             LABELS "solver;examples" FIXTURES_REQUIRED ${name})
-      endif()
+      add_test(NAME ${name}_reference COMMAND ${CHECK_REF} ${RUN}/${name} 0.01)
+      add_test(NAME ${name}_output COMMAND ${CHECK_OUT} ${RUN}/${name})
+      set_tests_properties(${name}_reference ${name}_output PROPERTIES TIMEOUT 120
+                           LABELS "solver;examples" FIXTURES_REQUIRED ${name})
     endforeach()
-    if(THINSHELL_PYTHON)
-      add_test(NAME ${plate}_${variant}_ranks_agree
-               COMMAND ${CHECK_OUT} ${RUN}/${plate}_${variant}_np1
-                       --compare ${RUN}/${plate}_${variant}_np2 --rtol 1e-9)
-      set_tests_properties(${plate}_${variant}_ranks_agree PROPERTIES TIMEOUT 120
-                           LABELS "solver;examples"
-                           FIXTURES_REQUIRED "${plate}_${variant}_np1;${plate}_${variant}_np2")
-    endif()
+    add_test(NAME ${plate}_${variant}_ranks_agree
+             COMMAND ${CHECK_OUT} ${RUN}/${plate}_${variant}_np1
+                     --compare ${RUN}/${plate}_${variant}_np2 --rtol 1e-9)
+    set_tests_properties(${plate}_${variant}_ranks_agree PROPERTIES TIMEOUT 120
+                         LABELS "solver;examples"
+                         FIXTURES_REQUIRED "${plate}_${variant}_np1;${plate}_${variant}_np2")
   endforeach()
 endforeach()
 
+# solver_case(NAME LABELS TOLERANCE ARGS...): run thinshell ARGS into ${RUN}/NAME, then check its
+# reference probe within TOLERANCE (relative) as NAME_reference.
+function(solver_case name labels tol)
+  add_test(NAME ${name} COMMAND $<TARGET_FILE:thinshell_exe> ${ARGN} -output ${RUN}/${name})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "${labels}" FIXTURES_SETUP ${name})
+  add_test(NAME ${name}_reference COMMAND ${CHECK_REF} ${RUN}/${name} ${tol})
+  set_tests_properties(${name}_reference PROPERTIES TIMEOUT 60 LABELS "${labels}"
+                       FIXTURES_REQUIRED ${name})
+endfunction()
+set(EX ${PROJECT_SOURCE_DIR}/examples)
+
 # The thinnest plate of the stability range converges with the default tolerances.
-add_test(NAME thin_plate_1e-5
-         COMMAND $<TARGET_FILE:thinshell_exe> ${CMAKE_CURRENT_SOURCE_DIR}/cases/thin_plate_1e-5.yaml
-                 -output ${RUN}/thin_plate_1e-5)
-set_tests_properties(thin_plate_1e-5 PROPERTIES TIMEOUT 300 LABELS solver
-                     FIXTURES_SETUP thin_plate_1e-5)
-if(THINSHELL_PYTHON)
-  add_test(NAME thin_plate_1e-5_reference COMMAND ${CHECK_REF} ${RUN}/thin_plate_1e-5 0.01)
-  set_tests_properties(thin_plate_1e-5_reference PROPERTIES TIMEOUT 60 LABELS solver
-                       FIXTURES_REQUIRED thin_plate_1e-5)
-endif()
+solver_case(thin_plate_1e-5 solver 0.01 ${CMAKE_CURRENT_SOURCE_DIR}/cases/thin_plate_1e-5.yaml)
 
 # Large rotations under a moment load: a quarter of the roll-up, against the elastica (3 %).
-add_test(NAME rollup_quarter
-         COMMAND $<TARGET_FILE:thinshell_exe> ${CMAKE_CURRENT_SOURCE_DIR}/cases/rollup_quarter.yaml
-                 -output ${RUN}/rollup_quarter)
-set_tests_properties(rollup_quarter PROPERTIES TIMEOUT 300 LABELS solver
-                     FIXTURES_SETUP rollup_quarter)
-if(THINSHELL_PYTHON)
-  add_test(NAME rollup_quarter_reference COMMAND ${CHECK_REF} ${RUN}/rollup_quarter 0.03)
-  set_tests_properties(rollup_quarter_reference PROPERTIES TIMEOUT 60 LABELS solver
-                       FIXTURES_REQUIRED rollup_quarter)
-endif()
+solver_case(rollup_quarter solver 0.03 ${CMAKE_CURRENT_SOURCE_DIR}/cases/rollup_quarter.yaml)
 
 # Shell and large-deflection references with the hinge model, at the tolerance it reaches on the
 # stated mesh (the hinge model's effective Poisson ratio -1/3 limits the others: see
 # docs/VERIFICATION.md). Pinched cylinder (octant, three symmetry planes), h = 5: 2 %.
 # Cantilever under end shear, h = 0.25, tip deflection at P L^2/EI = 4: 2 %.
-foreach(case pinched_cylinder cantilever_shear)
-  add_test(NAME ${case}
-           COMMAND $<TARGET_FILE:thinshell_exe> ${PROJECT_SOURCE_DIR}/examples/${case}.yaml
-                   -output ${RUN}/${case})
-  set_tests_properties(${case} PROPERTIES TIMEOUT 300 LABELS "solver;examples"
-                       FIXTURES_SETUP ${case})
-  if(THINSHELL_PYTHON)
-    add_test(NAME ${case}_reference COMMAND ${CHECK_REF} ${RUN}/${case} 0.02)
-    set_tests_properties(${case}_reference PROPERTIES TIMEOUT 60 LABELS "solver;examples"
-                         FIXTURES_REQUIRED ${case})
-  endif()
-endforeach()
+solver_case(pinched_cylinder "solver;examples" 0.02 ${EX}/pinched_cylinder.yaml)
+solver_case(cantilever_shear "solver;examples" 0.02 ${EX}/cantilever_shear.yaml)
 
 # Symmetry supports: the Scordelis-Lo quarter model (two symmetry planes) and the full roof on
 # its own mesh give the same vertical free-edge deflection (1e-3; the meshes differ, and the full
 # roof's unstructured mesh is not symmetric, so its u_y at midspan is not exactly zero).
 add_test(NAME scordelis_lo_quarter
-         COMMAND $<TARGET_FILE:thinshell_exe> ${PROJECT_SOURCE_DIR}/examples/scordelis_lo.yaml
-                 -mesh_size 1 -output ${RUN}/scordelis_lo_quarter)
+         COMMAND $<TARGET_FILE:thinshell_exe> ${EX}/scordelis_lo.yaml -mesh_size 1
+                 -output ${RUN}/scordelis_lo_quarter)
 add_test(NAME scordelis_lo_full
-         COMMAND $<TARGET_FILE:thinshell_exe> ${PROJECT_SOURCE_DIR}/examples/scordelis_lo.yaml
-                 -mesh_file ${PROJECT_SOURCE_DIR}/meshes/scordelis_lo_full.geo -mesh_size 1
-                 -bc_fix_x diaphragm,diaphragm2 -bc_fix_z diaphragm,diaphragm2
-                 -bc_symmetry_x "" -bc_symmetry_y "" -output ${RUN}/scordelis_lo_full)
-set_tests_properties(scordelis_lo_quarter PROPERTIES TIMEOUT 300 LABELS solver
-                     FIXTURES_SETUP scordelis_lo_quarter)
-set_tests_properties(scordelis_lo_full PROPERTIES TIMEOUT 300 LABELS solver
-                     FIXTURES_SETUP scordelis_lo_full)
-if(THINSHELL_PYTHON)
-  add_test(NAME scordelis_lo_symmetry
-           COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_probe.py
-                   ${RUN}/scordelis_lo_quarter ${RUN}/scordelis_lo_full free_mid z 1e-3)
-  set_tests_properties(scordelis_lo_symmetry PROPERTIES TIMEOUT 60 LABELS solver
-                       FIXTURES_REQUIRED "scordelis_lo_quarter;scordelis_lo_full")
-endif()
+         COMMAND $<TARGET_FILE:thinshell_exe> ${EX}/scordelis_lo_full.yaml -model_bending hinge
+                 -output ${RUN}/scordelis_lo_full)
+foreach(t scordelis_lo_quarter scordelis_lo_full)
+  set_tests_properties(${t} PROPERTIES TIMEOUT 300 LABELS solver FIXTURES_SETUP ${t})
+endforeach()
+add_test(NAME scordelis_lo_symmetry
+         COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_probe.py
+                 ${RUN}/scordelis_lo_quarter ${RUN}/scordelis_lo_full free_mid z 1e-3)
+set_tests_properties(scordelis_lo_symmetry PROPERTIES TIMEOUT 60 LABELS solver
+                     FIXTURES_REQUIRED "scordelis_lo_quarter;scordelis_lo_full")
 
 # Roll-up to a full circle under an end moment (u_y held: see the example): the tip returns to
 # the clamp within 3 % of the strip length.
-add_test(NAME rollup COMMAND $<TARGET_FILE:thinshell_exe> ${PROJECT_SOURCE_DIR}/examples/rollup.yaml
-                             -output ${RUN}/rollup)
-set_tests_properties(rollup PROPERTIES TIMEOUT 300 LABELS "solver;examples" FIXTURES_SETUP rollup)
-if(THINSHELL_PYTHON)
-  add_test(NAME rollup_reference COMMAND ${CHECK_REF} ${RUN}/rollup 0.03)
-  set_tests_properties(rollup_reference PROPERTIES TIMEOUT 60 LABELS "solver;examples"
-                       FIXTURES_REQUIRED rollup)
-endif()
+solver_case(rollup "solver;examples" 0.03 ${EX}/rollup.yaml)
 
 # Slit annular plate under a lifting line force, h = 0.5: w_B at the full load within 4 % of the
 # published value (the hinge model reaches -2.9 % there; see docs/VERIFICATION.md).
-add_test(NAME slit_annulus
-         COMMAND $<TARGET_FILE:thinshell_exe> ${PROJECT_SOURCE_DIR}/examples/slit_annulus.yaml
-                 -output ${RUN}/slit_annulus)
-set_tests_properties(slit_annulus PROPERTIES TIMEOUT 600 LABELS "solver;examples"
-                     FIXTURES_SETUP slit_annulus)
-if(THINSHELL_PYTHON)
-  add_test(NAME slit_annulus_reference COMMAND ${CHECK_REF} ${RUN}/slit_annulus 0.04)
-  set_tests_properties(slit_annulus_reference PROPERTIES TIMEOUT 60 LABELS "solver;examples"
-                       FIXTURES_REQUIRED slit_annulus)
-endif()
+solver_case(slit_annulus "solver;examples" 0.04 ${EX}/slit_annulus.yaml)
+set_tests_properties(slit_annulus PROPERTIES TIMEOUT 600)
 
 # The Scordelis-Lo roof with the mid-edge model (the full roof: symmetry planes are not yet
 # supported by it), h = 1: within 3 % of 0.3006 (the hinge model stalls about 10 % stiff).
-add_test(NAME scordelis_lo_full_midedge
-         COMMAND $<TARGET_FILE:thinshell_exe> ${PROJECT_SOURCE_DIR}/examples/scordelis_lo.yaml
-                 -mesh_file ${PROJECT_SOURCE_DIR}/meshes/scordelis_lo_full.geo -mesh_size 1
-                 -model_bending midedge -bc_fix_x diaphragm,diaphragm2
-                 -bc_fix_z diaphragm,diaphragm2 -bc_symmetry_x "" -bc_symmetry_y ""
-                 -output ${RUN}/scordelis_lo_full_midedge)
-set_tests_properties(scordelis_lo_full_midedge PROPERTIES TIMEOUT 300 LABELS solver
-                     FIXTURES_SETUP scordelis_lo_full_midedge)
-if(THINSHELL_PYTHON)
-  add_test(NAME scordelis_lo_full_midedge_reference
-           COMMAND ${CHECK_REF} ${RUN}/scordelis_lo_full_midedge 0.03)
-  set_tests_properties(scordelis_lo_full_midedge_reference PROPERTIES TIMEOUT 60 LABELS solver
-                       FIXTURES_REQUIRED scordelis_lo_full_midedge)
-endif()
+solver_case(scordelis_lo_full_midedge solver 0.03 ${EX}/scordelis_lo_full.yaml)
