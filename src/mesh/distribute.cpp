@@ -202,7 +202,6 @@ void pack_rank(const SurfaceMesh &mesh, const Topology &topo, const std::vector<
   }
   std::vector<std::array<int, 3>> ltri;
   std::vector<std::size_t> ltag;
-  std::vector<int> tri_local_of_global; // for groups: sorted tris -> local index by position
   for (int t : tris) {
     ltri.push_back({lid(mesh.tri[t][0]), lid(mesh.tri[t][1]), lid(mesh.tri[t][2])});
     ltag.push_back(mesh.tri_tag[t]);
