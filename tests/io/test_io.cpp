@@ -86,8 +86,10 @@ std::vector<std::array<double, 3>> all_vertices() {
   return x;
 }
 
-/// Rank 0 runs fn (a file operation); every rank waits for it.
+/// Rank 0 runs fn (a file operation) once every rank has arrived, and every rank waits for it:
+/// no rank may still be reading what fn changes (a file removed under another rank's check).
 template <class F> void on_root(F fn) {
+  MPI_Barrier(g_mesh.comm);
   if (rank() == 0) fn();
   MPI_Barrier(g_mesh.comm);
 }
@@ -317,7 +319,8 @@ TEST_F(ReturnErrors, BadStepsAreRefused) {
   EXPECT_TRUE(all_ranks(ierr == PETSC_ERR_FILE_WRITE)) << ierr;
   const std::string msg = last_error_message(ierr);
   EXPECT_NE(msg.find("HDF5 cannot write '" + h5.string() + ".tmp'"), std::string::npos) << msg;
-  EXPECT_EQ(fs::file_size(h5), 8u);
+  std::error_code ec;
+  EXPECT_EQ(fs::file_size(h5, ec), 8u) << ec.message();
   EXPECT_FALSE(fs::exists(h5.string() + ".tmp"));
   EXPECT_EQ(w.steps_written(), 0);
   VecDestroy(&v);
