@@ -113,8 +113,9 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
   LocalMesh mesh;
   MeshReadOptions ropts;
   ropts.mesh_size = c.mesh.size;
-  PetscCall(load_local_mesh(comm, c.mesh.file, ropts, c.mesh.partition, mesh,
-                            c.model.bending == BendingModel::Midedge));
+  const BendingModelInfo &bending = bending_model_info(c.model.bending);
+  PetscCall(load_local_mesh(comm, c.mesh.file, ropts, c.mesh.partition, mesh, bending.flaps,
+                            bending.edges));
   if (c.mesh.view) {
     PetscCall(view_mesh(mesh, PETSC_VIEWER_STDOUT_(comm)));
     PetscCall(check_unused_options(comm, true));

@@ -1,6 +1,7 @@
 #include "thinshell/assembly/assembler.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <numeric>
 
 namespace thinshell {
@@ -8,77 +9,100 @@ namespace thinshell {
 namespace {
 
 // Element Hessians straight into the local CSR value arrays of the matrix (the pattern is fixed
-// at setup), with the rows and columns of constrained dofs removed. Blocks of rows owned by other
-// ranks are kept and added through MatSetValuesBlocked at the end (few: stencils on the cut).
+// at setup), with the rows and columns of constrained dofs removed. Rows owned by other ranks are
+// kept and added through MatSetValues at the end (few: stencils on the cut). Nodes are vertices
+// (3 dofs) and, with edge unknowns, edges (1 dof); see Assembler::NodeMap.
 class CsrSink : public ElementSink {
 public:
-  CsrSink(const Assembler::CsrLayout &layout, const std::vector<char> &constrained,
-          const std::vector<PetscInt> &global, int num_owned, PetscScalar *vd, PetscScalar *vo)
-      : L_(layout), constrained_(constrained), global_(global), no_(num_owned), vd_(vd), vo_(vo) {}
+  CsrSink(const Assembler::CsrLayout &layout, const Assembler::NodeMap &nodes,
+          const std::vector<char> &constrained, PetscScalar *vd, PetscScalar *vo)
+      : L_(layout), N_(nodes), constrained_(constrained), vd_(vd), vo_(vo) {}
 
   void add(int n, const int *v, const double *Hin) override {
-    const int m = 3 * n;
-    const double *H = Hin;
+    int off[16], wid[16];
+    int m = 0;
     bool any = false;
-    for (int a = 0; a < n && !any; ++a)
-      any = constrained_[3 * v[a]] || constrained_[3 * v[a] + 1] || constrained_[3 * v[a] + 2];
+    for (int a = 0; a < n; ++a) {
+      off[a] = m;
+      wid[a] = N_.width(v[a]);
+      const int l = N_.ldof(v[a]);
+      for (int c = 0; c < wid[a]; ++c)
+        any = any || constrained_[l + c];
+      m += wid[a];
+    }
+    const double *H = Hin;
     if (any) {
       buf_.assign(Hin, Hin + m * m);
       for (int a = 0; a < n; ++a)
-        for (int c = 0; c < 3; ++c)
-          if (constrained_[3 * v[a] + c]) {
-            const int i = 3 * a + c;
+        for (int c = 0; c < wid[a]; ++c)
+          if (constrained_[N_.ldof(v[a]) + c]) {
+            const int i = off[a] + c;
             for (int k = 0; k < m; ++k)
               buf_[i * m + k] = buf_[k * m + i] = 0.0;
           }
       H = buf_.data();
     }
     for (int a = 0; a < n; ++a) {
-      if (v[a] >= no_) {
+      const int wa = wid[a];
+      if (!N_.owned(v[a])) {
         for (int b = 0; b < n; ++b) {
-          remote_idx_.push_back(global_[v[a]]);
-          remote_idx_.push_back(global_[v[b]]);
-          for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j)
-              remote_val_.push_back(H[(3 * a + i) * m + 3 * b + j]);
+          remote_.push_back({N_.gdof(v[a]), N_.gdof(v[b]), wa, wid[b], remote_val_.size()});
+          for (int i = 0; i < wa; ++i)
+            for (int j = 0; j < wid[b]; ++j)
+              remote_val_.push_back(H[(off[a] + i) * m + off[b] + j]);
         }
         continue;
       }
-      const PetscInt r0 = 3 * v[a];
+      const PetscInt r0 = N_.plocal(v[a]);
       for (int b = 0; b < n; ++b) {
-        const bool diag = v[b] < no_;
+        const bool diag = N_.owned(v[b]);
         const std::vector<PetscInt> &ia = diag ? L_.ia_d : L_.ia_o;
         const std::vector<PetscInt> &ja = diag ? L_.ja_d : L_.ja_o;
         PetscScalar *val = diag ? vd_ : vo_;
-        const PetscInt col = diag ? 3 * v[b] : L_.bcol[v[b] - no_];
+        const PetscInt col = diag ? N_.plocal(v[b]) : L_.bcol[N_.ghost_index(v[b])];
         const PetscInt *row = ja.data() + ia[r0], *end = ja.data() + ia[r0 + 1];
         const PetscInt p = static_cast<PetscInt>(std::lower_bound(row, end, col) - row);
-        for (int i = 0; i < 3; ++i) {
+        const int wb = wid[b];
+        for (int i = 0; i < wa; ++i) {
           PetscScalar *dst = val + ia[r0 + i] + p;
-          const double *src = &H[(3 * a + i) * m + 3 * b];
-          dst[0] += src[0];
-          dst[1] += src[1];
-          dst[2] += src[2];
+          const double *src = &H[(off[a] + i) * m + off[b]];
+          if (wb == 3) {
+            dst[0] += src[0];
+            dst[1] += src[1];
+            dst[2] += src[2];
+          } else {
+            for (int j = 0; j < wb; ++j)
+              dst[j] += src[j];
+          }
         }
       }
     }
   }
   PetscErrorCode flush_remote(Mat J) {
     PetscFunctionBeginUser;
-    for (std::size_t k = 0; k < remote_idx_.size() / 2; ++k)
-      PetscCall(MatSetValuesBlocked(J, 1, &remote_idx_[2 * k], 1, &remote_idx_[2 * k + 1],
-                                    &remote_val_[9 * k], ADD_VALUES));
+    for (const auto &r : remote_) {
+      PetscInt rows[3], cols[3];
+      for (int i = 0; i < r.wa; ++i)
+        rows[i] = r.row + i;
+      for (int j = 0; j < r.wb; ++j)
+        cols[j] = r.col + j;
+      PetscCall(MatSetValues(J, r.wa, rows, r.wb, cols, &remote_val_[r.at], ADD_VALUES));
+    }
     PetscFunctionReturn(PETSC_SUCCESS);
   }
 
 private:
+  struct Remote {
+    PetscInt row, col;
+    int wa, wb;
+    std::size_t at;
+  };
   const Assembler::CsrLayout &L_;
+  const Assembler::NodeMap &N_;
   const std::vector<char> &constrained_;
-  const std::vector<PetscInt> &global_;
-  int no_;
   PetscScalar *vd_, *vo_;
   std::vector<double> buf_;
-  std::vector<PetscInt> remote_idx_;
+  std::vector<Remote> remote_;
   std::vector<PetscScalar> remote_val_;
 };
 
@@ -110,50 +134,90 @@ PetscErrorCode Assembler::setup(const Model &model) {
   model_ = &model;
   const LocalMesh &m = model.mesh();
   const int nl = m.num_local(), no = m.num_owned;
+  const bool edges = model.edge_dofs();
   MPI_Comm comm = m.comm;
+  PetscMPIInt size, rank;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
 
-  std::vector<PetscInt> ghosts(m.global.begin() + no, m.global.end());
-  PetscCall(VecCreateGhostBlock(comm, 3, 3 * no, PETSC_DECIDE, static_cast<PetscInt>(ghosts.size()),
-                                ghosts.data(), &work_));
-  PetscCall(ISLocalToGlobalMappingCreate(comm, 3, nl, m.global.data(), PETSC_COPY_VALUES, &l2g_));
-  ulocal_.assign(3 * nl, 0.0);
-  glocal_.assign(3 * nl, 0.0);
-  constrained_.assign(3 * nl, 0);
+  // Node map: global dof numbers of every local vertex and edge.
+  NodeMap &N = nodes_;
+  N = NodeMap();
+  N.nl = nl;
+  N.no = no;
+  N.nel = edges ? m.num_local_edges() : 0;
+  N.neo = edges ? m.num_owned_edges : 0;
+  std::vector<PetscInt> vbegin(size + 1, 0), ebegin(size + 1, 0), dbegin(size + 1, 0);
+  for (int r = 0; r < size; ++r) {
+    vbegin[r + 1] = vbegin[r] + m.owned_per_rank[r];
+    ebegin[r + 1] = ebegin[r] + (edges ? m.owned_edges_per_rank[r] : 0);
+    dbegin[r + 1] = dbegin[r] + 3 * m.owned_per_rank[r] + (edges ? m.owned_edges_per_rank[r] : 0);
+  }
+  auto owner = [](const std::vector<PetscInt> &begin, PetscInt g) {
+    return static_cast<int>(std::upper_bound(begin.begin(), begin.end(), g) - begin.begin()) - 1;
+  };
+  N.vertex_gdof.resize(nl);
+  for (int v = 0; v < nl; ++v) {
+    const int r = owner(vbegin, m.global[v]);
+    N.vertex_gdof[v] = dbegin[r] + 3 * (m.global[v] - vbegin[r]);
+  }
+  N.edge_gdof.resize(N.nel);
+  for (int e = 0; e < N.nel; ++e) {
+    const int r = owner(ebegin, m.edge_global[e]);
+    N.edge_gdof[e] = dbegin[r] + 3 * m.owned_per_rank[r] + (m.edge_global[e] - ebegin[r]);
+  }
+  global_dofs_ = dbegin[size];
+  const int nnodes = nl + N.nel;
+  const int ndof_local = model.num_local_dofs();
+
+  // Ghosted work vector (block size 3 without edge unknowns) and the local-state permutation.
+  std::vector<PetscInt> ghosts;
+  if (!edges) {
+    ghosts.assign(m.global.begin() + no, m.global.end());
+    PetscCall(VecCreateGhostBlock(comm, 3, 3 * no, PETSC_DECIDE,
+                                  static_cast<PetscInt>(ghosts.size()), ghosts.data(), &work_));
+    perm_.clear();
+  } else {
+    for (int v = no; v < nl; ++v)
+      for (int c = 0; c < 3; ++c)
+        ghosts.push_back(N.vertex_gdof[v] + c);
+    for (int e = N.neo; e < N.nel; ++e)
+      ghosts.push_back(N.edge_gdof[e]);
+    PetscCall(VecCreateGhost(comm, N.owned_dofs(), PETSC_DECIDE,
+                             static_cast<PetscInt>(ghosts.size()), ghosts.data(), &work_));
+    perm_.assign(ndof_local, 0);
+    for (int n = 0; n < nnodes; ++n)
+      for (int c = 0; c < N.width(n); ++c)
+        perm_[N.ldof(n) + c] = N.plocal(n) + c;
+  }
+  ulocal_.assign(ndof_local, 0.0);
+  glocal_.assign(ndof_local, 0.0);
+  constrained_.assign(ndof_local, 0);
   for (int d : model.constrained_dofs())
     constrained_[d] = 1;
 
-  // Block sparsity: the columns of every block row, from every stencil on every rank.
-  std::vector<std::vector<PetscInt>> cols(nl);
-  for (int v = 0; v < no; ++v)
-    cols[v].push_back(m.global[v]);
+  // Node sparsity: the nodes (by first global dof) of every node row, from every stencil.
+  std::vector<std::vector<PetscInt>> cols(nnodes);
+  for (int n = 0; n < nnodes; ++n)
+    if (N.owned(n)) cols[n].push_back(N.gdof(n));
   model.for_each_stencil([&](int n, const int *v) {
     for (int a = 0; a < n; ++a)
       for (int b = 0; b < n; ++b)
-        cols[v[a]].push_back(m.global[v[b]]);
+        cols[v[a]].push_back(N.gdof(v[b]));
   });
   for (auto &c : cols) {
     std::sort(c.begin(), c.end());
     c.erase(std::unique(c.begin(), c.end()), c.end());
   }
-  // Rows of ghost vertices go to their owners.
-  PetscMPIInt size;
-  PetscCallMPI(MPI_Comm_size(comm, &size));
-  std::vector<PetscInt> begin(size + 1, 0);
-  {
-    std::vector<PetscInt> owned(size);
-    const PetscInt mine = no;
-    PetscCallMPI(MPI_Allgather(&mine, 1, MPIU_INT, owned.data(), 1, MPIU_INT, comm));
-    for (int r = 0; r < size; ++r)
-      begin[r + 1] = begin[r] + owned[r];
-  }
+  // Rows of ghost nodes go to their owners.
   std::vector<std::vector<PetscInt>> out(size); // (row, ncols, cols...) per destination
-  for (int v = no; v < nl; ++v) {
-    const PetscInt g = m.global[v];
-    const int r =
-        static_cast<int>(std::upper_bound(begin.begin(), begin.end(), g) - begin.begin()) - 1;
+  for (int n = 0; n < nnodes; ++n) {
+    if (N.owned(n)) continue;
+    const PetscInt g = N.gdof(n);
+    const int r = owner(dbegin, g);
     out[r].push_back(g);
-    out[r].push_back(static_cast<PetscInt>(cols[v].size()));
-    out[r].insert(out[r].end(), cols[v].begin(), cols[v].end());
+    out[r].push_back(static_cast<PetscInt>(cols[n].size()));
+    out[r].insert(out[r].end(), cols[n].begin(), cols[n].end());
   }
   std::vector<int> scount(size), rcount(size), sdispl(size + 1, 0), rdispl(size + 1, 0);
   for (int r = 0; r < size; ++r)
@@ -168,48 +232,74 @@ PetscErrorCode Assembler::setup(const Model &model) {
     std::copy(out[r].begin(), out[r].end(), sbuf.begin() + sdispl[r]);
   PetscCallMPI(MPI_Alltoallv(sbuf.data(), scount.data(), sdispl.data(), MPIU_INT, rbuf.data(),
                              rcount.data(), rdispl.data(), MPIU_INT, comm));
+  const PetscInt lo = dbegin[rank], hi = dbegin[rank + 1];
+  auto owned_node_of = [&](PetscInt g) {
+    const PetscInt d = g - lo;
+    return d < 3 * no ? static_cast<int>(d / 3) : nl + static_cast<int>(d - 3 * no);
+  };
   for (std::size_t k = 0; k < rbuf.size();) {
-    const PetscInt row = rbuf[k] - m.owned_begin, nc = rbuf[k + 1];
-    auto &c = cols[row];
+    const PetscInt nc = rbuf[k + 1];
+    auto &c = cols[owned_node_of(rbuf[k])];
     c.insert(c.end(), rbuf.begin() + k + 2, rbuf.begin() + k + 2 + nc);
     k += 2 + nc;
   }
-  std::vector<PetscInt> dnz(no), onz(no);
-  const PetscInt lo = m.owned_begin, hi = m.owned_begin + no;
-  for (int v = 0; v < no; ++v) {
-    auto &c = cols[v];
+  // Width of a column node from its first global dof (3 for vertices, 1 for edges).
+  auto col_width = [&](PetscInt g) {
+    if (!edges) return 3;
+    const int r = owner(dbegin, g);
+    return g - dbegin[r] < 3 * m.owned_per_rank[r] ? 3 : 1;
+  };
+  const int bs = edges ? 1 : 3;
+  std::vector<PetscInt> dnz(N.owned_dofs() / bs), onz(N.owned_dofs() / bs);
+  for (int n = 0; n < nnodes; ++n) {
+    if (!N.owned(n)) continue;
+    auto &c = cols[n];
     std::sort(c.begin(), c.end());
     c.erase(std::unique(c.begin(), c.end()), c.end());
-    dnz[v] = std::count_if(c.begin(), c.end(), [&](PetscInt g) { return g >= lo && g < hi; });
-    onz[v] = static_cast<PetscInt>(c.size()) - dnz[v];
+    PetscInt d = 0, o = 0;
+    for (PetscInt g : c)
+      ((g >= lo && g < hi) ? d : o) += col_width(g) / bs;
+    for (int i = 0; i < N.width(n) / bs; ++i) {
+      dnz[N.plocal(n) / bs + i] = d;
+      onz[N.plocal(n) / bs + i] = o;
+    }
   }
   PetscCall(MatCreate(comm, &J_));
-  PetscCall(MatSetSizes(J_, 3 * no, 3 * no, PETSC_DETERMINE, PETSC_DETERMINE));
+  PetscCall(MatSetSizes(J_, N.owned_dofs(), N.owned_dofs(), PETSC_DETERMINE, PETSC_DETERMINE));
   PetscCall(MatSetType(J_, MATAIJ));
-  PetscCall(MatSetBlockSize(J_, 3));
-  PetscCall(MatXAIJSetPreallocation(J_, 3, dnz.data(), onz.data(), nullptr, nullptr));
-  PetscCall(MatSetLocalToGlobalMapping(J_, l2g_, l2g_));
+  if (!edges) PetscCall(MatSetBlockSize(J_, 3));
+  PetscCall(MatXAIJSetPreallocation(J_, bs, dnz.data(), onz.data(), nullptr, nullptr));
   PetscCall(MatSetOption(J_, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
   PetscCall(MatSetOption(J_, MAT_SYMMETRIC, model.conservative() ? PETSC_TRUE : PETSC_FALSE));
   PetscCall(
       MatSetOption(J_, MAT_SYMMETRY_ETERNAL, model.conservative() ? PETSC_TRUE : PETSC_FALSE));
-  cols.resize(no);
-  PetscCall(insert_pattern(cols));
+  PetscCall(insert_pattern(cols, col_width));
   cols.clear();
   cols.shrink_to_fit();
   PetscCall(build_layout());
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-// Fix the nonzero pattern once: explicit zeros at every block of every owned block row.
-PetscErrorCode Assembler::insert_pattern(const std::vector<std::vector<PetscInt>> &cols) {
+// Fix the nonzero pattern once: explicit zeros at every dof of every owned node row.
+PetscErrorCode Assembler::insert_pattern(const std::vector<std::vector<PetscInt>> &cols,
+                                         const std::function<int(PetscInt)> &col_width) {
   PetscFunctionBeginUser;
-  const LocalMesh &m = model_->mesh();
   std::vector<PetscScalar> zeros;
-  for (int v = 0; v < m.num_owned; ++v) {
-    const PetscInt row = m.global[v], nc = static_cast<PetscInt>(cols[v].size());
-    zeros.assign(9 * nc, 0.0);
-    PetscCall(MatSetValuesBlocked(J_, 1, &row, nc, cols[v].data(), zeros.data(), INSERT_VALUES));
+  std::vector<PetscInt> cidx;
+  const int nnodes = nodes_.nl + nodes_.nel;
+  for (int n = 0; n < nnodes; ++n) {
+    if (!nodes_.owned(n)) continue;
+    cidx.clear();
+    for (PetscInt g : cols[n])
+      for (int j = 0; j < col_width(g); ++j)
+        cidx.push_back(g + j);
+    PetscInt rows[3];
+    const int w = nodes_.width(n);
+    for (int i = 0; i < w; ++i)
+      rows[i] = nodes_.gdof(n) + i;
+    zeros.assign(w * cidx.size(), 0.0);
+    PetscCall(MatSetValues(J_, w, rows, static_cast<PetscInt>(cidx.size()), cidx.data(),
+                           zeros.data(), INSERT_VALUES));
   }
   PetscCall(MatAssemblyBegin(J_, MAT_FINAL_ASSEMBLY));
   PetscCall(MatAssemblyEnd(J_, MAT_FINAL_ASSEMBLY));
@@ -217,7 +307,7 @@ PetscErrorCode Assembler::insert_pattern(const std::vector<std::vector<PetscInt>
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-// Copy the CSR structure of the local parts, and map ghost vertices to off-diagonal columns.
+// Copy the CSR structure of the local parts, and map ghost nodes to off-diagonal columns.
 PetscErrorCode Assembler::build_layout() {
   Mat parts[2];
   const PetscInt *garray;
@@ -238,13 +328,15 @@ PetscErrorCode Assembler::build_layout() {
     PetscCall(MatRestoreRowIJ(parts[k], 0, PETSC_FALSE, PETSC_FALSE, &n, &i, &j, &done));
     if (k == 1) PetscCall(MatGetSize(parts[1], nullptr, &ncols_o));
   }
-  const LocalMesh &m = model_->mesh();
-  layout_.bcol.assign(m.num_ghost(), -1);
-  for (int g = 0; g < m.num_ghost(); ++g) {
-    if (!garray) break;
-    const PetscInt want = 3 * m.global[m.num_owned + g];
+  const NodeMap &N = nodes_;
+  layout_.bcol.assign((N.nl - N.no) + (N.nel - N.neo), -1);
+  const int nnodes = N.nl + N.nel;
+  for (int n = 0; n < nnodes && garray; ++n) {
+    if (N.owned(n)) continue;
+    const PetscInt want = N.gdof(n);
     const PetscInt *p = std::lower_bound(garray, garray + ncols_o, want);
-    if (p != garray + ncols_o && *p == want) layout_.bcol[g] = static_cast<PetscInt>(p - garray);
+    if (p != garray + ncols_o && *p == want)
+      layout_.bcol[N.ghost_index(n)] = static_cast<PetscInt>(p - garray);
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -265,7 +357,11 @@ PetscErrorCode Assembler::gather_local(Vec u, double lambda) {
   PetscCall(VecGhostUpdateEnd(work_, INSERT_VALUES, SCATTER_FORWARD));
   PetscCall(VecGhostGetLocalForm(work_, &loc));
   PetscCall(VecGetArrayRead(loc, &a));
-  std::copy(a, a + ulocal_.size(), ulocal_.begin());
+  if (perm_.empty())
+    std::copy(a, a + ulocal_.size(), ulocal_.begin());
+  else
+    for (std::size_t i = 0; i < ulocal_.size(); ++i)
+      ulocal_[i] = a[perm_[i]];
   PetscCall(VecRestoreArrayRead(loc, &a));
   PetscCall(VecGhostRestoreLocalForm(work_, &loc));
   model_->apply_constraints(ulocal_.data(), lambda);
@@ -287,8 +383,10 @@ PetscErrorCode Assembler::impose_constraints(Vec u, double lambda) const {
   PetscCall(VecGetArray(u, &a));
   const auto &dofs = model_->constrained_dofs();
   const auto &vals = model_->constrained_values();
-  for (std::size_t i = 0; i < dofs.size(); ++i)
-    if (dofs[i] < n) a[dofs[i]] = lambda * vals[i];
+  for (std::size_t i = 0; i < dofs.size(); ++i) {
+    const PetscInt p = petsc_local(dofs[i]);
+    if (p < n) a[p] = lambda * vals[i];
+  }
   PetscCall(VecRestoreArray(u, &a));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -319,7 +417,11 @@ PetscErrorCode Assembler::residual(Vec u, double lambda, Vec F) {
   model_->evaluate(ulocal_.data(), lambda, glocal_.data(), nullptr);
   PetscCall(VecGhostGetLocalForm(work_, &loc));
   PetscCall(VecGetArray(loc, &a));
-  std::copy(glocal_.begin(), glocal_.end(), a);
+  if (perm_.empty())
+    std::copy(glocal_.begin(), glocal_.end(), a);
+  else
+    for (std::size_t i = 0; i < glocal_.size(); ++i)
+      a[perm_[i]] = glocal_[i];
   PetscCall(VecRestoreArray(loc, &a));
   PetscCall(VecGhostRestoreLocalForm(work_, &loc));
   PetscCall(VecGhostUpdateBegin(work_, ADD_VALUES, SCATTER_REVERSE));
@@ -333,8 +435,10 @@ PetscErrorCode Assembler::residual(Vec u, double lambda, Vec F) {
   PetscCall(VecGetArrayRead(u, &ua));
   const auto &dofs = model_->constrained_dofs();
   const auto &vals = model_->constrained_values();
-  for (std::size_t i = 0; i < dofs.size(); ++i)
-    if (dofs[i] < n) a[dofs[i]] = ua[dofs[i]] - lambda * vals[i];
+  for (std::size_t i = 0; i < dofs.size(); ++i) {
+    const PetscInt p = petsc_local(dofs[i]);
+    if (p < n) a[p] = ua[p] - lambda * vals[i];
+  }
   PetscCall(VecRestoreArrayRead(u, &ua));
   PetscCall(VecRestoreArray(F, &a));
   assembly_seconds_ += MPI_Wtime() - t0;
@@ -354,12 +458,12 @@ PetscErrorCode Assembler::jacobian(Vec u, double lambda, Mat J) {
   PetscCall(local_parts(J, &Ad, &Ao, &garray));
   PetscCall(MatSeqAIJGetArray(Ad, &vd));
   if (Ao) PetscCall(MatSeqAIJGetArray(Ao, &vo));
-  const LocalMesh &m = model_->mesh();
-  CsrSink sink(layout_, constrained_, m.global, m.num_owned, vd, vo);
+  CsrSink sink(layout_, nodes_, constrained_, vd, vo);
   model_->evaluate(ulocal_.data(), lambda, nullptr, &sink);
   // Identity rows and columns of the owned constrained dofs.
-  for (int d : model_->constrained_dofs()) {
-    if (d >= 3 * m.num_owned) continue;
+  for (int dl : model_->constrained_dofs()) {
+    const PetscInt d = petsc_local(dl);
+    if (d >= nodes_.owned_dofs()) continue;
     const PetscInt *row = layout_.ja_d.data() + layout_.ia_d[d];
     const PetscInt *end = layout_.ja_d.data() + layout_.ia_d[d + 1];
     vd[layout_.ia_d[d] + (std::lower_bound(row, end, static_cast<PetscInt>(d)) - row)] += 1.0;

@@ -203,8 +203,28 @@ bool Loads::any() const {
          !force.empty() || !moment.empty();
 }
 
+// The registry of bending models: to add one, add its line here and its terms in the model layer.
+const std::vector<BendingModelInfo> &bending_models() {
+  static const std::vector<BendingModelInfo> models = {
+      {"hinge", BendingModel::Hinge, false, false,
+       "discrete shells: one term per interior edge (fast; effective nu = -1/3, mesh bias)"},
+      {"midedge", BendingModel::Midedge, true, false,
+       "averaged mid-edge normals, Kirchhoff-Love energy with nu (exact on regular meshes)"},
+      {"morley", BendingModel::Morley, true, true,
+       "mid-edge directors with one rotation per edge, Kirchhoff-Love energy with nu (any mesh)"},
+      {"none", BendingModel::None, false, false, "membrane only"},
+  };
+  return models;
+}
+
+const BendingModelInfo &bending_model_info(BendingModel m) {
+  for (const auto &b : bending_models())
+    if (b.model == m) return b;
+  return bending_models().back();
+}
+
 const char *to_string(BendingModel m) {
-  return m == BendingModel::Hinge ? "hinge" : m == BendingModel::Midedge ? "midedge" : "none";
+  return bending_model_info(m).name;
 }
 const char *to_string(HingeEnergyKind m) {
   return m == HingeEnergyKind::Shells     ? "shells"
@@ -258,11 +278,13 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
   PetscOptionsEnd();
 
   PetscOptionsBegin(comm, nullptr, "thinshell: model and material", "thinshell");
-  PetscCall(opt_choice<BendingModel>(PetscOptionsObject, comm, "-model_bending", "bending model",
-                                     {{"hinge", BendingModel::Hinge},
-                                      {"midedge", BendingModel::Midedge},
-                                      {"none", BendingModel::None}},
-                                     c.model.bending));
+  {
+    std::vector<std::pair<const char *, BendingModel>> choices;
+    for (const auto &b : bending_models())
+      choices.push_back({b.name, b.model});
+    PetscCall(opt_choice<BendingModel>(PetscOptionsObject, comm, "-model_bending", "bending model",
+                                       choices, c.model.bending));
+  }
   PetscCall(opt_choice<HingeEnergyKind>(PetscOptionsObject, comm, "-model_hinge_energy",
                                         "energy per hinge of the hinge model",
                                         {{"shells", HingeEnergyKind::Shells},

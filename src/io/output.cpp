@@ -229,6 +229,7 @@ struct Geometry {
   std::vector<std::uint64_t> node_tag; // nv
   std::vector<std::int64_t> tri;       // nt x 3
   std::vector<std::uint64_t> tri_tag;  // nt
+  std::vector<std::int64_t> edges;     // ne x 2 (only with edge unknowns)
   std::string source;
 };
 
@@ -249,18 +250,24 @@ void write_geometry_h5(const std::string &path, const Geometry &g) {
     h5_dataset(topology, "triangles", H5T_STD_I64LE, H5T_NATIVE_INT64, nt, 3, g.tri.data());
     h5_dataset(topology, "triangle_tags", H5T_STD_U64LE, H5T_NATIVE_UINT64, nt, 0,
                g.tri_tag.data());
+    if (!g.edges.empty())
+      h5_dataset(topology, "edges", H5T_STD_I64LE, H5T_NATIVE_INT64, g.edges.size() / 2, 2,
+                 g.edges.data());
     H5Id steps_group = h5_group(file, "/steps");
   }
   file.close("cannot close the file");
 }
 
 void append_step_h5(const std::string &path, int k, const StepRecord &step,
-                    const std::vector<double> &u) {
+                    const std::vector<double> &u, const std::vector<double> &edge_rotation) {
   H5Id file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "cannot open the file");
   {
     const std::string name = "/steps/" + std::to_string(k);
     H5Id group = h5_group(file, name);
     h5_dataset(group, "displacement", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, u.size() / 3, 3, u.data());
+    if (!edge_rotation.empty())
+      h5_dataset(group, "edge_rotation", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, edge_rotation.size(),
+                 0, edge_rotation.data());
     const std::int64_t its = step.newton_iterations, steps = k + 1;
     h5_attribute(group, "load_factor", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &step.load_factor);
     h5_attribute(group, "newton_iterations", H5T_STD_I64LE, H5T_NATIVE_INT64, &its);
@@ -569,10 +576,33 @@ PetscErrorCode ResultWriter::open(const LocalMesh &mesh, const std::string &dir)
   PetscCall(gather_to_root(comm, ntag, 1, MPI_UINT64_T, all_ntag));
   PetscCall(gather_to_root(comm, tri, 3, MPI_INT64_T, all_tri));
   PetscCall(gather_to_root(comm, ttag, 1, MPI_UINT64_T, all_ttag));
+  // Owned edges (edge unknowns only) as pairs of file indices, smaller first.
+  std::vector<std::int64_t> edges, all_edges;
+  for (int e = 0; e < mesh.num_owned_edges; ++e) {
+    const std::int64_t a = mesh.file_index[mesh.edge_vertex[e][0]],
+                       b = mesh.file_index[mesh.edge_vertex[e][1]];
+    edges.insert(edges.end(), {std::min(a, b), std::max(a, b)});
+  }
+  PetscCall(gather_to_root(comm, edges, 2, MPI_INT64_T, all_edges));
 
   if (mesh.rank == 0) {
     Geometry g;
     g.source = mesh.source;
+    // Canonical edge order: by (smaller, larger) file index, the same for any partition.
+    const std::size_t ne = all_edges.size() / 2;
+    std::vector<std::size_t> order(ne);
+    std::iota(order.begin(), order.end(), std::size_t(0));
+    std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) {
+      return std::make_pair(all_edges[2 * i], all_edges[2 * i + 1]) <
+             std::make_pair(all_edges[2 * j], all_edges[2 * j + 1]);
+    });
+    edge_slot_.assign(ne, 0);
+    g.edges.resize(2 * ne);
+    for (std::size_t i = 0; i < ne; ++i) {
+      edge_slot_[order[i]] = static_cast<PetscInt>(i);
+      g.edges[2 * i] = all_edges[2 * order[i]];
+      g.edges[2 * i + 1] = all_edges[2 * order[i] + 1];
+    }
     err = arrange_geometry(mesh.global_vertices, all_index, all_x, all_ntag, all_tri, all_ttag, g);
     if (!err.empty()) err = "output to '" + dir + "': inconsistent distributed mesh: " + err;
     nv_ = static_cast<PetscInt>(g.node_tag.size());
@@ -619,21 +649,28 @@ PetscErrorCode ResultWriter::write_step(const StepRecord &step, Vec u) {
   PetscCall(VecGetLocalSize(u, &n));
   PetscCall(VecGetBlockSize(u, &bs));
   // Collective check, so that a wrong Vec on one rank does not leave the others in the gather.
-  int ok = bs == 3 && n == 3 * static_cast<PetscInt>(mesh_->num_owned), all_ok = 0;
+  const bool edges = mesh_->has_edges();
+  const PetscInt nvd = 3 * static_cast<PetscInt>(mesh_->num_owned);
+  int ok = (edges || bs == 3) && n == nvd + mesh_->num_owned_edges, all_ok = 0;
   PetscCallMPI(MPI_Allreduce(&ok, &all_ok, 1, MPI_INT, MPI_MIN, mesh_->comm));
   PetscCheck(all_ok, mesh_->comm, PETSC_ERR_ARG_SIZ,
-             "ResultWriter::write_step: the displacement Vec must have block size 3 and 3 values "
-             "per owned vertex on every rank (rank %d: block size %" PetscInt_FMT
-             ", local size %" PetscInt_FMT ", owned vertices %d)",
-             mesh_->rank, bs, n, mesh_->num_owned);
+             "ResultWriter::write_step: the displacement Vec must hold 3 values per owned vertex "
+             "(block size 3), then 1 per owned edge with edge unknowns, on every rank (rank %d: "
+             "block size %" PetscInt_FMT ", local size %" PetscInt_FMT
+             ", owned vertices %d, owned edges %d)",
+             mesh_->rank, bs, n, mesh_->num_owned, mesh_->num_owned_edges);
 
-  std::vector<double> mine(static_cast<std::size_t>(n)), all;
+  std::vector<double> mine(static_cast<std::size_t>(nvd)), mine_e(static_cast<std::size_t>(n - nvd)),
+      all, all_e;
   const PetscScalar *a;
   PetscCall(VecGetArrayRead(u, &a));
-  for (PetscInt i = 0; i < n; ++i)
+  for (PetscInt i = 0; i < nvd; ++i)
     mine[i] = PetscRealPart(a[i]);
+  for (PetscInt i = nvd; i < n; ++i)
+    mine_e[i - nvd] = PetscRealPart(a[i]);
   PetscCall(VecRestoreArrayRead(u, &a));
   PetscCall(gather_to_root(mesh_->comm, mine, 3, MPI_DOUBLE, all));
+  if (edges) PetscCall(gather_to_root(mesh_->comm, mine_e, 1, MPI_DOUBLE, all_e));
 
   std::string err;
   const int k = steps_written_;
@@ -642,6 +679,9 @@ PetscErrorCode ResultWriter::write_step(const StepRecord &step, Vec u) {
     for (std::size_t i = 0; i < gathered_index_.size(); ++i)
       for (int d = 0; d < 3; ++d)
         ordered[3 * gathered_index_[i] + d] = all[3 * i + d];
+    std::vector<double> rotation(all_e.size());
+    for (std::size_t i = 0; i < all_e.size(); ++i)
+      rotation[edge_slot_[i]] = all_e[i];
     const std::string path = join(dir_, kH5Name);
     err = h5_atomic(
         path,
@@ -651,7 +691,7 @@ PetscErrorCode ResultWriter::write_step(const StepRecord &step, Vec u) {
           return ec ? "cannot copy '" + path + "' to '" + tmp + "': " + ec.message()
                     : std::string();
         },
-        [&](const std::string &tmp) { append_step_h5(tmp, k, step, ordered); });
+        [&](const std::string &tmp) { append_step_h5(tmp, k, step, ordered, rotation); });
   }
   PetscCall(raise_from_root(mesh_->comm, err, PETSC_ERR_FILE_WRITE));
   ++steps_written_;
@@ -798,7 +838,8 @@ PetscErrorCode RestartReader::read_step(int k, Vec u) const {
              PETSC_ERR_ARG_OUTOFRANGE, "RestartReader::read_step: no step %d", k);
   const MPI_Comm comm = mesh_->comm;
   std::string err;
-  std::vector<double> all(3 * static_cast<std::size_t>(mesh_->global_vertices));
+  std::vector<double> all(3 * static_cast<std::size_t>(mesh_->global_vertices)), rotation;
+  std::vector<std::int64_t> edges;
   if (mesh_->rank == 0) {
     H5Quiet quiet;
     try {
@@ -811,21 +852,70 @@ PetscErrorCode RestartReader::read_step(int k, Vec u) const {
       if (d.size() != all.size() || cols != 3)
         throw H5Failure(name + " is not " + std::to_string(mesh_->global_vertices) + " x 3");
       all = std::move(d);
+      if (mesh_->has_edges()) {
+        const std::string rname = "/steps/" + std::to_string(k) + "/edge_rotation";
+        if (H5Lexists(file, rname.c_str(), H5P_DEFAULT) <= 0 ||
+            H5Lexists(file, "/topology/edges", H5P_DEFAULT) <= 0)
+          throw H5Failure("it holds no edge rotations (" + rname +
+                          "): it was written by a bending model without edge unknowns, and "
+                          "cannot restart one with them (-model_bending morley); restart with "
+                          "the bending model of that run");
+        h5_read_dataset(file, "/topology/edges", H5T_NATIVE_INT64, edges, rows, cols);
+        if (cols != 2) throw H5Failure("/topology/edges is not ne x 2");
+        h5_read_dataset(file, rname, H5T_NATIVE_DOUBLE, rotation, rows, cols);
+        if (rotation.size() != edges.size() / 2)
+          throw H5Failure(rname + " does not have one value per row of /topology/edges");
+      }
     } catch (const H5Failure &f) {
       err = "-restart " + dir_ + ": cannot read '" + path_ + "': " + f.what();
     }
   }
   PetscCall(raise_from_root(comm, err, PETSC_ERR_USER_INPUT));
   PetscCallMPI(MPI_Bcast(all.data(), static_cast<int>(all.size()), MPI_DOUBLE, 0, comm));
+  int ne = static_cast<int>(rotation.size());
+  PetscCallMPI(MPI_Bcast(&ne, 1, MPI_INT, 0, comm));
+  edges.resize(2 * static_cast<std::size_t>(ne));
+  rotation.resize(static_cast<std::size_t>(ne));
+  PetscCallMPI(MPI_Bcast(edges.data(), 2 * ne, MPI_INT64_T, 0, comm));
+  PetscCallMPI(MPI_Bcast(rotation.data(), ne, MPI_DOUBLE, 0, comm));
   PetscScalar *a;
   PetscInt n;
   PetscCall(VecGetLocalSize(u, &n));
-  PetscCheck(n == 3 * mesh_->num_owned, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ,
-             "RestartReader::read_step: the Vec does not hold 3 values per owned vertex");
+  PetscCheck(n == 3 * mesh_->num_owned + mesh_->num_owned_edges, PETSC_COMM_SELF,
+             PETSC_ERR_ARG_SIZ,
+             "RestartReader::read_step: the Vec does not hold 3 values per owned vertex and 1 "
+             "per owned edge");
+  // Each owned edge's row of /topology/edges (sorted pairs of rows): binary search.
+  std::vector<PetscInt> row(mesh_->num_owned_edges, -1);
+  int missing = 0, any_missing = 0;
+  for (int e = 0; e < mesh_->num_owned_edges; ++e) {
+    const std::int64_t p = mesh_->file_index[mesh_->edge_vertex[e][0]],
+                       q = mesh_->file_index[mesh_->edge_vertex[e][1]];
+    const std::pair<std::int64_t, std::int64_t> key(std::min(p, q), std::max(p, q));
+    int lo = 0, hi = ne;
+    while (lo < hi) {
+      const int mid = (lo + hi) / 2;
+      if (std::make_pair(edges[2 * mid], edges[2 * mid + 1]) < key)
+        lo = mid + 1;
+      else
+        hi = mid;
+    }
+    if (lo < ne && edges[2 * lo] == key.first && edges[2 * lo + 1] == key.second)
+      row[e] = lo;
+    else
+      ++missing;
+  }
+  PetscCallMPI(MPI_Allreduce(&missing, &any_missing, 1, MPI_INT, MPI_SUM, comm));
+  PetscCheck(any_missing == 0, comm, PETSC_ERR_USER_INPUT,
+             "-restart %s: %d edge(s) of this mesh are missing from /topology/edges of '%s'; "
+             "restart with the mesh of that run",
+             dir_.c_str(), any_missing, path_.c_str());
   PetscCall(VecGetArray(u, &a));
   for (int v = 0; v < mesh_->num_owned; ++v)
     for (int d = 0; d < 3; ++d)
       a[3 * v + d] = all[3 * static_cast<std::size_t>(mesh_->file_index[v]) + d];
+  for (int e = 0; e < mesh_->num_owned_edges; ++e)
+    a[3 * mesh_->num_owned + e] = rotation[row[e]];
   PetscCall(VecRestoreArray(u, &a));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -142,7 +142,9 @@ struct GlobalInfo {
 // Build the package of rank r. vertex_owner and global_number are over all vertices.
 void pack_rank(const SurfaceMesh &mesh, const Topology &topo, const std::vector<int> &part,
                const std::vector<int> &vertex_owner, const std::vector<PetscInt> &global_number,
-               const std::vector<PetscInt> &rank_begin, int r, bool flaps, Packer &pk) {
+               const std::vector<PetscInt> &rank_begin, const std::vector<int> &edge_owner,
+               const std::vector<PetscInt> &edge_number, const std::vector<PetscInt> &edge_begin,
+               int r, bool flaps, Packer &pk) {
   const int nv = mesh.num_vertices();
   std::vector<int> tris, hinges, bnd;
   for (int t = 0; t < mesh.num_triangles(); ++t)
@@ -232,6 +234,41 @@ void pack_rank(const SurfaceMesh &mesh, const Topology &topo, const std::vector<
   pk.put(lh);
   pk.put(lb);
 
+  // Edges of the local triangles (edge unknowns): owned in global order, then ghosts.
+  std::vector<int> ledges, lghost;
+  std::vector<std::array<int, 3>> tedge;
+  std::vector<PetscInt> egnum;
+  std::vector<std::array<int, 2>> evert;
+  if (!edge_owner.empty()) {
+    std::vector<int> eid_local(edge_owner.size(), -1); // dense, like local_of
+    for (int t : tris)
+      for (int k = 0; k < 3; ++k) {
+        const int e = topo.tri_edges[t][k];
+        if (eid_local[e] != -1) continue;
+        eid_local[e] = -2;
+        (edge_owner[e] == r ? ledges : lghost).push_back(e);
+      }
+    auto by_number = [&](int a, int b) { return edge_number[a] < edge_number[b]; };
+    std::sort(ledges.begin(), ledges.end(), by_number);
+    std::sort(lghost.begin(), lghost.end(), by_number);
+    const int nown = static_cast<int>(ledges.size());
+    ledges.insert(ledges.end(), lghost.begin(), lghost.end());
+    for (std::size_t i = 0; i < ledges.size(); ++i) {
+      eid_local[ledges[i]] = static_cast<int>(i);
+      egnum.push_back(edge_number[ledges[i]]);
+      evert.push_back({lid(topo.edges[ledges[i]][0]), lid(topo.edges[ledges[i]][1])});
+    }
+    for (int t : tris)
+      tedge.push_back({eid_local[topo.tri_edges[t][0]], eid_local[topo.tri_edges[t][1]],
+                       eid_local[topo.tri_edges[t][2]]});
+    pk.put(std::vector<PetscInt>{edge_begin[r], nown});
+  } else {
+    pk.put(std::vector<PetscInt>{0, 0});
+  }
+  pk.put(egnum);
+  pk.put(evert);
+  pk.put(tedge);
+
   // Groups.
   pk.put(std::vector<std::uint64_t>{mesh.groups.size()});
   for (const auto &kv : mesh.groups) {
@@ -273,6 +310,13 @@ void unpack_rank(Packer &pk, LocalMesh &local) {
   pk.get(local.tri_flap);
   pk.get(local.hinge);
   pk.get(local.boundary);
+  std::vector<PetscInt> ehead;
+  pk.get(ehead);
+  local.edge_begin = ehead[0];
+  local.num_owned_edges = static_cast<int>(ehead[1]);
+  pk.get(local.edge_global);
+  pk.get(local.edge_vertex);
+  pk.get(local.tri_edge);
   std::vector<std::uint64_t> ng;
   pk.get(ng);
   local.groups.clear();
@@ -304,8 +348,9 @@ PetscErrorCode LocalMesh::find_group(const std::string &name, const char *what,
 }
 
 PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Topology &topo,
-                               PartitionMethod method, LocalMesh &local, bool flaps) {
+                               PartitionMethod method, LocalMesh &local, bool flaps, bool edges) {
   PetscFunctionBeginUser;
+  if (edges) flaps = true;
   PetscMPIInt rank, size;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCallMPI(MPI_Comm_size(comm, &size));
@@ -340,6 +385,23 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
     std::vector<PetscInt> next(rank_begin.begin(), rank_begin.end() - 1), global_number(nv);
     for (int v = 0; v < nv; ++v)
       global_number[v] = next[vertex_owner[v]]++;
+    // Edge unknowns: an edge belongs to the rank of its first triangle; contiguous numbers.
+    std::vector<int> edge_owner;
+    std::vector<PetscInt> edge_begin(size + 1, 0), edge_number;
+    if (edges) {
+      const int ne = topo.num_edges();
+      edge_owner.resize(ne);
+      edge_number.resize(ne);
+      for (int e = 0; e < ne; ++e) {
+        edge_owner[e] = part[topo.edge_tris[e][0]];
+        ++edge_begin[edge_owner[e] + 1];
+      }
+      for (int r = 0; r < size; ++r)
+        edge_begin[r + 1] += edge_begin[r];
+      std::vector<PetscInt> enext(edge_begin.begin(), edge_begin.end() - 1);
+      for (int e = 0; e < ne; ++e)
+        edge_number[e] = enext[edge_owner[e]]++;
+    }
     PetscInt cut = 0;
     for (const auto &h : topo.hinges)
       cut += part[h.t[0]] != part[h.t[1]];
@@ -354,7 +416,8 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
     PetscCall(wait_for_rank_zero(comm));
     for (int r = size - 1; r >= 0; --r) {
       Packer pk;
-      pack_rank(mesh, topo, part, vertex_owner, global_number, rank_begin, r, flaps, pk);
+      pack_rank(mesh, topo, part, vertex_owner, global_number, rank_begin, edge_owner,
+                edge_number, edge_begin, r, flaps, pk);
       if (r == 0)
         mine.swap(pk.buf);
       else
@@ -391,11 +454,16 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
     local.ghosts_per_rank.push_back(all[3 * r + 1]);
     local.triangles_per_rank.push_back(all[3 * r + 2]);
   }
+  if (edges) {
+    local.owned_edges_per_rank.resize(size);
+    PetscCallMPI(MPI_Allgather(&local.num_owned_edges, 1, MPI_INT,
+                               local.owned_edges_per_rank.data(), 1, MPI_INT, comm));
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 PetscErrorCode load_local_mesh(MPI_Comm comm, const std::string &path, const MeshReadOptions &opts,
-                               PartitionMethod method, LocalMesh &local, bool flaps) {
+                               PartitionMethod method, LocalMesh &local, bool flaps, bool edges) {
   PetscFunctionBeginUser;
   PetscMPIInt rank;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
@@ -422,7 +490,7 @@ PetscErrorCode load_local_mesh(MPI_Comm comm, const std::string &path, const Mes
   error.resize(n);
   PetscCallMPI(MPI_Bcast(error.data(), static_cast<int>(n), MPI_CHAR, 0, comm));
   PetscCheck(error.empty(), comm, PETSC_ERR_USER_INPUT, "%s", error.c_str());
-  PetscCall(distribute_mesh(comm, mesh, topo, method, local, flaps));
+  PetscCall(distribute_mesh(comm, mesh, topo, method, local, flaps, edges));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -84,6 +84,10 @@ PetscErrorCode Model::setup(const Case &c, const LocalMesh &mesh) {
   membrane_.clear();
   hinges_.clear();
   wings_.clear();
+  symmetry_edges_.clear();
+  edge_dofs_ = c.model.bending == BendingModel::Morley;
+  PetscCheck(!edge_dofs_ || mesh.has_edges(), mesh.comm, PETSC_ERR_PLIB,
+             "-model_bending morley: the mesh was distributed without edges");
   if (c.model.membrane != MembraneModel::None) {
     membrane_.reserve(mesh.tri.size());
     for (const auto &t : mesh.tri) {
@@ -111,7 +115,8 @@ PetscErrorCode Model::setup(const Case &c, const LocalMesh &mesh) {
   }
   PetscCall(add_supports(c));
   midedge_.clear();
-  if (c.model.bending == BendingModel::Midedge) PetscCall(add_midedge(c));
+  if (c.model.bending == BendingModel::Midedge || c.model.bending == BendingModel::Morley)
+    PetscCall(add_midedge(c));
   PetscCall(add_loads(c));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -189,6 +194,8 @@ PetscErrorCode Model::add_supports(const Case &c) {
                  symopt.c_str(), name.c_str(), axis[d], axis[d], lo, hi);
       const double plane = 0.5 * (lo + hi);
       fix(verts, d, 0.0);
+      for (int b : boundary_edges_of(*g))
+        symmetry_edges_.push_back({m.boundary[b].a, m.boundary[b].b, d, plane});
       if (!bending) continue;
       for (int b : boundary_edges_of(*g)) {
         Eigen::Vector3d xc, xa, xb;
@@ -251,16 +258,15 @@ PetscErrorCode Model::setup_pressure(const Case &c) {
   {
     std::vector<int> count(m.num_local(), 0);
     for (int d : fixed_dofs_)
-      ++count[d / 3];
+      if (d < 3 * m.num_local()) ++count[d / 3]; // not the edge rotations
     for (int v = 0; v < m.num_local(); ++v)
       held[v] = count[v] == 3;
   }
   std::set<std::array<int, 2>> mirror_edges;
-  for (const auto &w : wings_)
-    if (w.kind == WingKind::Mirror) {
-      mirror_edges.insert({std::min(w.v[1], w.v[2]), std::max(w.v[1], w.v[2])});
-      volume_origin_[w.axis] = w.plane;
-    }
+  for (const auto &se : symmetry_edges_) {
+    mirror_edges.insert({std::min(se.a, se.b), std::max(se.a, se.b)});
+    volume_origin_[se.axis] = se.plane;
+  }
   int closed = 1;
   for (const auto &be : m.boundary)
     if (!(held[be.a] && held[be.b]) &&
@@ -366,24 +372,33 @@ PetscErrorCode Model::add_loads(const Case &c) {
 PetscErrorCode Model::add_midedge(const Case &c) {
   const LocalMesh &m = *mesh_;
   PetscFunctionBeginUser;
-  for (int d = 0; d < 3; ++d)
-    PetscCheck(c.bc.symmetry[d].empty(), m.comm, PETSC_ERR_USER_INPUT,
-               "option -bc_symmetry_%c: symmetry planes are not yet supported with "
-               "-model_bending midedge (use -model_bending hinge, or model the whole shell)",
-               "xyz"[d]);
   PetscCheck(m.tri_flap.size() == m.tri.size(), m.comm, PETSC_ERR_PLIB,
              "the mesh was distributed without flaps");
-  // Clamped boundary edges: (triangle, local edge) pairs.
+  // Clamped and symmetry boundary edges: (triangle, local edge) pairs.
   std::set<std::pair<int, int>> clamped;
+  std::map<std::pair<int, int>, std::pair<int, double>> mirrored; // -> (axis, plane)
+  auto tri_edge_of = [&](const LocalBoundaryEdge &be) {
+    for (int k = 0; k < 3; ++k)
+      if (m.tri[be.t][k] == be.c) return std::make_pair(be.t, k);
+    return std::make_pair(be.t, -1);
+  };
   for (const auto &name : c.bc.clamped) {
     const LocalGroup *g;
     PetscCall(m.find_group(name, "option -bc_clamped", &g));
-    for (int b : boundary_edges_of(*g)) {
-      const auto &be = m.boundary[b];
-      for (int k = 0; k < 3; ++k)
-        if (m.tri[be.t][k] == be.c) clamped.insert({be.t, k});
+    for (int b : boundary_edges_of(*g))
+      clamped.insert(tri_edge_of(m.boundary[b]));
+  }
+  {
+    std::map<std::array<int, 2>, std::pair<int, double>> sym;
+    for (const auto &se : symmetry_edges_)
+      sym[{std::min(se.a, se.b), std::max(se.a, se.b)}] = {se.axis, se.plane};
+    for (const auto &be : m.boundary) {
+      auto it = sym.find({std::min(be.a, be.b), std::max(be.a, be.b)});
+      if (it != sym.end()) mirrored[tri_edge_of(be)] = it->second;
     }
   }
+  const int nl = m.num_local();
+  std::set<int> fixed_edges; // local edges whose rotation is held at 0
   midedge_.reserve(m.tri.size());
   for (int t = 0; t < static_cast<int>(m.tri.size()); ++t) {
     MidedgeTerm term{};
@@ -395,9 +410,14 @@ PetscErrorCode Model::add_midedge(const Case &c) {
     }
     for (int k = 0; k < 3; ++k) {
       const int f = m.tri_flap[t][k];
-      const Eigen::Vector3d qk = vec(m.x[m.tri[t][k]]), a = vec(m.x[m.tri[t][(k + 1) % 3]]),
-                            b = vec(m.x[m.tri[t][(k + 2) % 3]]);
+      const int qa = m.tri[t][(k + 1) % 3], qb = m.tri[t][(k + 2) % 3];
+      const Eigen::Vector3d qk = vec(m.x[m.tri[t][k]]), a = vec(m.x[qa]), b = vec(m.x[qb]);
       Eigen::Vector3d pos = qk;
+      term.mirror[k] = -1;
+      term.v[3 + k] = -1;
+      term.e[k] = edge_dofs_ ? m.tri_edge[t][k] : -1;
+      term.s[k] = m.file_index[qa] < m.file_index[qb] ? 1.0 : -1.0;
+      auto mit = mirrored.find({t, k});
       if (f >= 0) {
         term.kinds[k] = kernels::EdgeKind::Interior;
         term.v[3 + k] = f;
@@ -406,11 +426,20 @@ PetscErrorCode Model::add_midedge(const Case &c) {
         // The clamp's director: a fixed ghost wing, the point reflection of q_k through the
         // edge midpoint (the flat continuation of the rest triangle).
         term.kinds[k] = kernels::EdgeKind::Fixed;
-        term.v[3 + k] = -1;
         pos = a + b - qk;
+        if (edge_dofs_) fixed_edges.insert(term.e[k]);
+        term.e[k] = -1;
+      } else if (mit != mirrored.end()) {
+        // Symmetry plane: the flap is the mirror image of q_k and moves with it; the director
+        // then lies in the plane (alpha = theta / 2), and the edge rotation is 0.
+        term.kinds[k] = kernels::EdgeKind::Interior;
+        term.mirror[k] = mit->second.first;
+        term.plane[k] = mit->second.second;
+        pos[term.mirror[k]] = 2 * term.plane[k] - qk[term.mirror[k]];
+        if (edge_dofs_) fixed_edges.insert(term.e[k]);
+        term.e[k] = -1;
       } else {
         term.kinds[k] = kernels::EdgeKind::Free;
-        term.v[3 + k] = -1;
       }
       term.ghost[k] = {pos[0], pos[1], pos[2]};
       X.segment<3>(9 + 3 * k) = pos;
@@ -418,40 +447,98 @@ PetscErrorCode Model::add_midedge(const Case &c) {
     term.rest = kernels::midedge_rest(X, term.kinds);
     midedge_.push_back(term);
   }
+  for (int e : fixed_edges) {
+    fixed_dofs_.push_back(3 * nl + e);
+    fixed_values_.push_back(0.0);
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 double Model::midedge_term(const MidedgeTerm &m, const double *u, double *grad,
                            ElementSink *hess) const {
-  kernels::Vec18 x, g;
-  kernels::Mat18 H;
+  constexpr int N = 21;
+  kernels::Vec18 x;
+  const int nl = mesh_->num_local();
   for (int k = 0; k < 6; ++k) {
     const int v = m.v[k];
     for (int d = 0; d < 3; ++d)
       x[3 * k + d] = v >= 0 ? mesh_->x[v][d] + u[3 * v + d] : m.ghost[k - 3][d];
   }
-  const double e =
-      kernels::midedge_bending(x, m.rest, m.kinds, material_.E, material_.nu, material_.thickness,
-                               grad ? &g : nullptr, hess ? &H : nullptr);
-  int idx[6], verts[6], n = 0;
+  for (int k = 0; k < 3; ++k)
+    if (m.mirror[k] >= 0) {
+      x.segment<3>(9 + 3 * k) = x.segment<3>(3 * k);
+      x[9 + 3 * k + m.mirror[k]] = 2 * m.plane[k] - x[3 * k + m.mirror[k]];
+    }
+  const double E = material_.E, nu = material_.nu, t = material_.thickness;
+  Eigen::Matrix<double, N, 1> g = Eigen::Matrix<double, N, 1>::Zero();
+  Eigen::Matrix<double, N, N> H = Eigen::Matrix<double, N, N>::Zero();
+  double e;
+  if (edge_dofs_) {
+    Eigen::Vector3d phi;
+    for (int k = 0; k < 3; ++k)
+      phi[k] = m.e[k] >= 0 ? u[3 * nl + m.e[k]] : 0.0;
+    e = kernels::morley_bending(x, phi, m.s, m.rest, m.kinds, E, nu, t, grad ? &g : nullptr,
+                                hess ? &H : nullptr);
+  } else {
+    kernels::Vec18 g18;
+    kernels::Mat18 H18;
+    e = kernels::midedge_bending(x, m.rest, m.kinds, E, nu, t, grad ? &g18 : nullptr,
+                                 hess ? &H18 : nullptr);
+    if (grad) g.head<18>() = g18;
+    if (hess) H.topLeftCorner<18, 18>() = H18;
+  }
+  if (!grad && !hess) return e;
+  // A mirror flap f_k = R q_k + c (R = diag with -1 on the plane's axis): fold its derivatives
+  // into q_k's, g_q += R g_f and H -> T^T H T.
+  for (int k = 0; k < 3; ++k) {
+    if (m.mirror[k] < 0) continue;
+    const int q = 3 * k, f = 9 + 3 * k, ax = m.mirror[k];
+    if (grad) {
+      g[f + ax] = -g[f + ax];
+      g.segment<3>(q) += g.segment<3>(f);
+      g.segment<3>(f).setZero();
+    }
+    if (hess) {
+      H.row(f + ax) *= -1.0;
+      H.col(f + ax) *= -1.0;
+      H.block<3, N>(q, 0) += H.block<3, N>(f, 0);
+      H.block<N, 3>(0, q) += H.block<N, 3>(0, f);
+      H.block<3, N>(f, 0).setZero();
+      H.block<N, 3>(0, f).setZero();
+    }
+  }
+  // Scatter to nodes: the vertices with dofs, then the edges with rotation unknowns.
+  int pos[9], nodes[9], width[9], n = 0;
   for (int k = 0; k < 6; ++k)
     if (m.v[k] >= 0) {
-      idx[n] = k;
-      verts[n++] = m.v[k];
+      pos[n] = 3 * k;
+      width[n] = 3;
+      nodes[n++] = m.v[k];
     }
-  if (grad)
-    for (int a = 0; a < n; ++a)
+  const int nv = n;
+  for (int k = 0; k < 3; ++k)
+    if (m.e[k] >= 0) {
+      pos[n] = 18 + k;
+      width[n] = 1;
+      nodes[n++] = nl + m.e[k];
+    }
+  if (grad) {
+    for (int a = 0; a < nv; ++a)
       for (int d = 0; d < 3; ++d)
-        grad[3 * verts[a] + d] += g[3 * idx[a] + d];
+        grad[3 * nodes[a] + d] += g[pos[a] + d];
+    for (int a = nv; a < n; ++a)
+      grad[3 * nl + (nodes[a] - nl)] += g[pos[a]];
+  }
   if (hess) {
-    double buf[18 * 18];
-    const int w = 3 * n;
+    int idx[N], w = 0;
     for (int a = 0; a < n; ++a)
-      for (int i = 0; i < 3; ++i)
-        for (int b = 0; b < n; ++b)
-          for (int j = 0; j < 3; ++j)
-            buf[(3 * a + i) * w + 3 * b + j] = H(3 * idx[a] + i, 3 * idx[b] + j);
-    hess->add(n, verts, buf);
+      for (int i = 0; i < width[a]; ++i)
+        idx[w++] = pos[a] + i;
+    double buf[N * N];
+    for (int i = 0; i < w; ++i)
+      for (int j = 0; j < w; ++j)
+        buf[i * w + j] = H(idx[i], idx[j]);
+    hess->add(n, nodes, buf);
   }
   return e;
 }

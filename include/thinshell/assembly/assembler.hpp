@@ -2,8 +2,10 @@
 // exact preallocation from the stencil graph. The only layer that sees PETSc vectors and
 // matrices of the whole problem.
 //
-// Dof layout: vertex with global number g has dofs 3 g + c (c = x, y, z); each rank owns the
-// rows of its owned vertices. Constrained dofs (supports) are eliminated symmetrically: the
+// Dof layout: each rank owns the dofs of its owned vertices (3 each: x, y, z, in the order of
+// their global numbers), followed, with edge unknowns, by those of its owned edges (1 each);
+// ranks follow each other. Without edge unknowns, vertex g has dofs 3 g + c and the vectors and
+// the matrix have block size 3. Constrained dofs (supports) are eliminated symmetrically: the
 // energy and residual are evaluated with those dofs at their prescribed values, their residual
 // rows are u_i - lambda u_bar_i, and their Jacobian rows and columns are those of the identity.
 #pragma once
@@ -12,6 +14,8 @@
 
 #include <petscmat.h>
 #include <petscvec.h>
+
+#include <functional>
 
 namespace thinshell {
 
@@ -37,18 +41,42 @@ public:
   PetscErrorCode impose_constraints(Vec u, double lambda) const;
 
   double assembly_seconds() const { return assembly_seconds_; }
-  PetscInt global_dofs() const { return 3 * model_->mesh().global_vertices; }
+  PetscInt global_dofs() const { return global_dofs_; }
+
+  /// Where the dofs of a local node live. Nodes as in ElementSink: vertex v < nl (3 dofs), edge
+  /// e as node nl + e (1 dof). Three numberings: the model's local state (ldof: vertices, owned
+  /// then ghosts, then edges), the PETSc local form of the ghosted vectors (plocal: owned vertex
+  /// dofs, owned edge dofs, then the ghosts' dofs) and global (gdof).
+  struct NodeMap {
+    int nl = 0, no = 0, nel = 0, neo = 0; ///< local/owned vertices, local/owned edge unknowns
+    std::vector<PetscInt> vertex_gdof, edge_gdof; ///< global number of each node's first dof
+    int width(int n) const { return n < nl ? 3 : 1; }
+    bool owned(int n) const { return n < nl ? n < no : n - nl < neo; }
+    int ldof(int n) const { return n < nl ? 3 * n : 3 * nl + (n - nl); }
+    int owned_dofs() const { return 3 * no + neo; }
+    int ghost_index(int n) const { return n < nl ? n - no : (nl - no) + (n - nl - neo); }
+    PetscInt plocal(int n) const {
+      if (n < nl) return n < no ? 3 * n : owned_dofs() + 3 * (n - no);
+      const int e = n - nl;
+      return e < neo ? 3 * no + e : owned_dofs() + 3 * (nl - no) + (e - neo);
+    }
+    PetscInt gdof(int n) const { return n < nl ? vertex_gdof[n] : edge_gdof[n - nl]; }
+  };
+  const NodeMap &nodes() const { return nodes_; }
 
   /// The matrix layout seen from this rank: where each block of an owned block row lives in the
   /// local CSR arrays of the diagonal and off-diagonal parts. Public for the element sink.
   struct CsrLayout {
     std::vector<PetscInt> ia_d, ja_d, ia_o, ja_o; ///< CSR of the diagonal / off-diagonal parts
-    std::vector<PetscInt> bcol; ///< per ghost vertex: compressed column of its x dof, or -1
+    std::vector<PetscInt> bcol; ///< per ghost node: compressed column of its first dof, or -1
   };
 
 private:
   PetscErrorCode gather_local(Vec u, double lambda);
-  PetscErrorCode insert_pattern(const std::vector<std::vector<PetscInt>> &cols);
+  PetscErrorCode insert_pattern(const std::vector<std::vector<PetscInt>> &cols,
+                                const std::function<int(PetscInt)> &col_width);
+  /// PETSc local-form index of the model-local dof d.
+  PetscInt petsc_local(int d) const { return perm_.empty() ? d : perm_[d]; }
   PetscErrorCode build_layout();
 
   const Model *model_ = nullptr;
@@ -58,6 +86,9 @@ private:
   std::vector<double> ulocal_, glocal_;
   std::vector<char> constrained_; ///< per local dof
   CsrLayout layout_;
+  NodeMap nodes_;
+  std::vector<PetscInt> perm_; ///< model-local dof -> PETSc local-form index (empty: identity)
+  PetscInt global_dofs_ = 0;
   double assembly_seconds_ = 0.0;
 };
 

@@ -11,7 +11,19 @@
 
 namespace thinshell {
 
-enum class BendingModel { Hinge, Midedge, None };
+enum class BendingModel { Hinge, Midedge, Morley, None };
+
+/// The bending models, chosen by name with -model_bending: one line each in kBendingModels
+/// (src/case/case.cpp), with the stencil data the mesh layer must distribute for it.
+struct BendingModelInfo {
+  const char *name;
+  BendingModel model;
+  bool flaps; ///< needs each triangle's three neighbours (triangle-based models)
+  bool edges; ///< has one unknown per edge
+  const char *description;
+};
+const std::vector<BendingModelInfo> &bending_models();
+const BendingModelInfo &bending_model_info(BendingModel m);
 enum class HingeEnergyKind { Shells, Willmore, Cloth };
 enum class MembraneModel { StVK, Linear, None };
 

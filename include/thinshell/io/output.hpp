@@ -58,6 +58,16 @@ struct SummaryInfo {
 ///   /topology/triangles        nt x 3 int64    0-based rows of /geometry/coordinates, triangles
 ///                                              in increasing gmsh element tag order
 ///   /topology/triangle_tags    nt     uint64   gmsh element tag of each triangle
+///   /topology/edges            ne x 2 int64    only with edge unknowns (-model_bending morley):
+///                                              every mesh edge as its two rows of
+///                                              /geometry/coordinates, smaller first, rows sorted
+///   /steps/<k>/edge_rotation   ne     float64  with edge unknowns: the edge angle phi
+///                                              (radians) of each row of /topology/edges, the
+///                                              rotation of its mid-edge normal about the edge
+///                                              away from the mean of its triangles' normals
+///                                              (boundary edge: from its triangle's normal),
+///                                              signed for the edge oriented from its first
+///                                              vertex to its second (MIDEDGE_MATH.md)
 ///   /steps/<k>/displacement    nv x 3 float64  converged step k = 0, 1, ... (decimal, no padding)
 ///   /steps/<k> attributes      load_factor (float64), newton_iterations (int64), energy (float64),
 ///                              load_increment (float64: the load step taken, after cutbacks)
@@ -75,8 +85,9 @@ public:
   /// it and the reason. The mesh must outlive the writer.
   PetscErrorCode open(const LocalMesh &mesh, const std::string &dir);
   /// Append one converged load step (step.converged must be true): u is the displacement Vec
-  /// with block size 3 and the mesh's owned vertices as its local part, in local order
-  /// (3 * num_owned values: ux, uy, uz of owned vertex 0, 1, ...). Rewrites solution.h5 (a copy
+  /// with the mesh's owned vertices as its local part, in local order (3 * num_owned values:
+  /// ux, uy, uz of owned vertex 0, 1, ...; block size 3), followed with edge unknowns by the
+  /// rotations of the owned edges (num_owned_edges values). Rewrites solution.h5 (a copy
   /// with the step added, renamed over the old one) and solution.xdmf.
   PetscErrorCode write_step(const StepRecord &step, Vec u);
   /// (Re)write summary.json with all steps written so far (converged or not):
@@ -105,6 +116,8 @@ private:
   // rank 0 the file_index of each gathered vertex.
   std::vector<int> counts_, displs_;
   std::vector<PetscInt> gathered_index_;
+  // On rank 0, with edge unknowns: the row of /topology/edges of each gathered owned edge.
+  std::vector<PetscInt> edge_slot_;
 };
 
 /// One converged step of an earlier run, as its solution.h5 records it.
@@ -125,8 +138,9 @@ public:
   PetscErrorCode open(const LocalMesh &mesh, const std::string &dir);
   const std::vector<SavedStep> &steps() const { return steps_; }
   const std::string &dir() const { return dir_; }
-  /// Load the displacement of step k into u (block size 3, owned vertices in local order, as
-  /// ResultWriter::write_step takes it).
+  /// Load the displacement of step k into u (owned vertices in local order, then with edge
+  /// unknowns the owned edges' rotations, as ResultWriter::write_step takes it). A file without
+  /// edge rotations cannot restart a mesh with edge unknowns: a user error that says so.
   PetscErrorCode read_step(int k, Vec u) const;
 
 private:

@@ -147,35 +147,49 @@ inline Vec12 midedge_stencil(const Vec18 &x, int i) {
   return s;
 }
 
-// II_i of one edge and, if asked, its local (12-dof stencil) gradient and Hessian.
-inline double midedge_edge_II(const Vec18 &x, int i, EdgeKind kind, Vec12 *grad, Mat12 *hess) {
-  if (kind == EdgeKind::Free) {
+// II_i of one edge and, if asked, its local gradient and Hessian over the 12 dofs of its hinge
+// stencil followed, for the edge-director model (with_phi), by the edge angle phi_i (13 dofs).
+// alpha_i = c theta_i + s phi_i with c = 1/2 (Interior), 1 (Fixed), 0 (Free: no hinge angle and
+// no flap); without phi (averaged model) a Free edge has II_i = 0. On a Fixed edge the edge angle
+// does not enter (the clamp's director is fixed): its derivatives are zero.
+template <int N>
+inline double midedge_edge_II(const Vec18 &x, int i, EdgeKind kind, double phi, double s,
+                              Eigen::Matrix<double, N, 1> *grad, Eigen::Matrix<double, N, N> *hess) {
+  static_assert(N == 12 || N == 13, "12 stencil dofs, plus the edge angle");
+  constexpr bool with_phi = N == 13;
+  if (!with_phi) phi = 0.0;
+  if (kind == EdgeKind::Fixed) phi = 0.0;
+  if (kind == EdgeKind::Free && !with_phi) {
     if (grad) grad->setZero();
     if (hess) hess->setZero();
     return 0.0;
   }
-  const double c = kind == EdgeKind::Interior ? 0.5 : 1.0;
-  const Vec12 s = midedge_stencil(x, i);
-  Vec12 gth;
+  const bool need = grad || hess;
+  const double c = kind == EdgeKind::Interior ? 0.5 : kind == EdgeKind::Fixed ? 1.0 : 0.0;
+  const double sp = with_phi && kind != EdgeKind::Fixed ? s : 0.0; // d alpha / d phi
+  const Vec12 st = midedge_stencil(x, i);
+  Vec12 gth = Vec12::Zero();
   Mat12 Hth;
   Vec9 gh;
   Mat9 Hh;
-  const bool need = grad || hess;
-  const double theta = hinge_angle(s, need ? &gth : nullptr, hess ? &Hth : nullptr);
-  const double h = midedge_altitude(s.segment<3>(0), s.segment<3>(3), s.segment<3>(6),
+  const double theta =
+      c != 0.0 ? hinge_angle(st, need ? &gth : nullptr, hess ? &Hth : nullptr) : 0.0;
+  const double h = midedge_altitude(st.segment<3>(0), st.segment<3>(3), st.segment<3>(6),
                                     need ? &gh : nullptr, hess ? &Hh : nullptr);
-  const double a = c * theta, sa = std::sin(a), ca = std::cos(a);
+  const double a = c * theta + sp * phi, sa = std::sin(a), ca = std::cos(a);
   if (!need) return 2.0 * h * sa;
-  Vec12 dh;
-  dh << gh, Vec3::Zero();
-  const Vec12 da = c * gth;
+  Eigen::Matrix<double, N, 1> dh = Eigen::Matrix<double, N, 1>::Zero(), da;
+  dh.template head<9>() = gh;
+  da.template head<12>() = c * gth;
+  if (with_phi) da[N - 1] = sp;
   if (grad) *grad = (2.0 * sa) * dh + (2.0 * h * ca) * da;
   if (hess) {
-    Mat12 &H = *hess;
-    H = (2.0 * h * ca * c) * Hth;
+    auto &H = *hess;
+    H.setZero();
+    if (c != 0.0) H.template topLeftCorner<12, 12>() = (2.0 * h * ca * c) * Hth;
     H.noalias() -= (2.0 * h * sa) * (da * da.transpose());
     H.noalias() += (2.0 * ca) * (dh * da.transpose() + da * dh.transpose());
-    H.topLeftCorner<9, 9>() += (2.0 * sa) * Hh;
+    H.template topLeftCorner<9, 9>() += (2.0 * sa) * Hh;
   }
   return 2.0 * h * sa;
 }
@@ -186,18 +200,100 @@ inline Eigen::Matrix2d midedge_b_of(const double II[3]) {
   return b;
 }
 
+// The energy of either model from its three II_i and their local derivatives (L = 12 without
+// edge angles, 13 with them; ND = 18 or 21 total dofs, the edge angles last).
+template <int L, int ND>
+inline double midedge_energy_of(const double II[3], const Eigen::Matrix<double, L, 1> gl[3],
+                                const Eigen::Matrix<double, L, L> Hl[3], const MidedgeRest &r,
+                                const std::array<EdgeKind, 3> &kinds, bool with_phi, double E,
+                                double nu, double t, Eigen::Matrix<double, ND, 1> *grad,
+                                Eigen::Matrix<double, ND, ND> *hess) {
+  const double lambda = E * nu / (1.0 - nu * nu), mu = E / (2.0 * (1.0 + nu));
+  const double k = t * t * t * r.area / 12.0;
+  const Eigen::Matrix2d &Ai = r.a_inv;
+  const Eigen::Matrix2d D = midedge_b_of(II) - r.b_rest;
+  const Eigen::Matrix2d M = Ai * D;
+  const double trM = M.trace();
+  const double W = k * (0.5 * lambda * trM * trM + mu * (M * M).trace());
+  if (!grad && !hess) return W;
+
+  // C_i = a^-1 B_i: B_0 = ones, B_1 = e_00, B_2 = e_11.
+  Eigen::Matrix2d C[3];
+  C[0].col(0) = Ai.col(0) + Ai.col(1);
+  C[0].col(1) = C[0].col(0);
+  C[1].setZero();
+  C[1].col(0) = Ai.col(0);
+  C[2].setZero();
+  C[2].col(1) = Ai.col(1);
+  const Eigen::Matrix2d G = M * Ai; // a^-1 D a^-1 (symmetric)
+  const double GB[3] = {G.sum(), G(0, 0), G(1, 1)};
+  double g[3], trC[3];
+  for (int i = 0; i < 3; ++i) {
+    trC[i] = C[i].trace();
+    g[i] = k * (lambda * trM * trC[i] + 2.0 * mu * GB[i]);
+  }
+
+  // Global positions of each edge's local dofs (-1: dropped, the ghost of a Fixed edge or the
+  // flap of a Free one).
+  int pos[3][13];
+  for (int i = 0; i < 3; ++i) {
+    const std::array<int, 4> m = midedge_blocks(i);
+    for (int a = 0; a < 4; ++a) {
+      const bool drop = a == 3 && kinds[i] != EdgeKind::Interior;
+      for (int d = 0; d < 3; ++d)
+        pos[i][3 * a + d] = drop ? -1 : 3 * m[a] + d;
+    }
+    pos[i][12] = with_phi && kinds[i] != EdgeKind::Fixed ? 18 + i : -1;
+  }
+  using VecN = Eigen::Matrix<double, ND, 1>;
+  VecN dII[3];
+  for (int i = 0; i < 3; ++i) {
+    dII[i].setZero();
+    for (int a = 0; a < L; ++a)
+      if (pos[i][a] >= 0) dII[i][pos[i][a]] = gl[i][a];
+  }
+  if (grad) *grad = g[0] * dII[0] + g[1] * dII[1] + g[2] * dII[2];
+  if (!hess) return W;
+
+  // Gauss-Newton part U Gm U^T, U = [grad II_0, grad II_1, grad II_2] (ND x 3).
+  Eigen::Matrix<double, ND, 3> U;
+  Eigen::Matrix3d Gm;
+  for (int i = 0; i < 3; ++i) {
+    U.col(i) = dII[i];
+    for (int j = 0; j < 3; ++j)
+      Gm(i, j) = k * (lambda * trC[i] * trC[j] + 2.0 * mu * (C[i] * C[j]).trace());
+  }
+  const Eigen::Matrix<double, ND, 3> UG = U * Gm;
+  auto &H = *hess;
+  H.noalias() = UG * U.transpose();
+  for (int i = 0; i < 3; ++i) {
+    if (kinds[i] == EdgeKind::Free && !with_phi) continue;
+    for (int a = 0; a < L; ++a) {
+      if (pos[i][a] < 0) continue;
+      for (int b = 0; b < L; ++b)
+        if (pos[i][b] >= 0) H(pos[i][a], pos[i][b]) += g[i] * Hl[i](a, b);
+    }
+  }
+  // Exact symmetry (the altitude Hessian's diagonal blocks are symmetric only to round-off).
+  for (int c = 0; c < ND; ++c)
+    for (int rr = c + 1; rr < ND; ++rr)
+      H(rr, c) = H(c, rr);
+  return W;
+}
+
 } // namespace detail
 
 // The averaged mid-edge second fundamental form b of the stencil x (edge basis, see above).
 inline Eigen::Matrix2d midedge_second_form(const Vec18 &x, const std::array<EdgeKind, 3> &kinds) {
   double II[3];
   for (int i = 0; i < 3; ++i)
-    II[i] = detail::midedge_edge_II(x, i, kinds[i], nullptr, nullptr);
+    II[i] = detail::midedge_edge_II<12>(x, i, kinds[i], 0.0, 0.0, nullptr, nullptr);
   return detail::midedge_b_of(II);
 }
 
 // Rest data from the rest stencil X_rest (same ordering and edge kinds as the energy; the rest
-// positions of Fixed ghosts define the clamp's rest angle, Free flaps are ignored).
+// positions of Fixed ghosts define the clamp's rest angle, Free flaps are ignored). The rest
+// state of the edge-director model has every edge angle at 0, so it shares this rest data.
 inline MidedgeRest midedge_rest(const Vec18 &X_rest, const std::array<EdgeKind, 3> &kinds) {
   const Vec3 e1 = X_rest.segment<3>(3) - X_rest.segment<3>(0);
   const Vec3 e2 = X_rest.segment<3>(6) - X_rest.segment<3>(0);
@@ -221,70 +317,52 @@ inline double midedge_bending(const Vec18 &x, const MidedgeRest &r,
   Vec12 gl[3];
   Mat12 Hl[3];
   for (int i = 0; i < 3; ++i)
-    II[i] =
-        detail::midedge_edge_II(x, i, kinds[i], need ? &gl[i] : nullptr, hess ? &Hl[i] : nullptr);
-  const double lambda = E * nu / (1.0 - nu * nu), mu = E / (2.0 * (1.0 + nu));
-  const double k = t * t * t * r.area / 12.0;
-  const Eigen::Matrix2d &Ai = r.a_inv;
-  const Eigen::Matrix2d D = detail::midedge_b_of(II) - r.b_rest;
-  const Eigen::Matrix2d M = Ai * D;
-  const double trM = M.trace();
-  const double W = k * (0.5 * lambda * trM * trM + mu * (M * M).trace());
-  if (!need) return W;
+    II[i] = detail::midedge_edge_II<12>(x, i, kinds[i], 0.0, 0.0, need ? &gl[i] : nullptr,
+                                        hess ? &Hl[i] : nullptr);
+  return detail::midedge_energy_of<12, 18>(II, gl, Hl, r, kinds, false, E, nu, t, grad, hess);
+}
 
-  // C_i = a^-1 B_i: B_0 = ones, B_1 = e_00, B_2 = e_11.
-  Eigen::Matrix2d C[3];
-  C[0].col(0) = Ai.col(0) + Ai.col(1);
-  C[0].col(1) = C[0].col(0);
-  C[1].setZero();
-  C[1].col(0) = Ai.col(0);
-  C[2].setZero();
-  C[2].col(1) = Ai.col(1);
-  const Eigen::Matrix2d G = M * Ai; // a^-1 D a^-1 (symmetric)
-  const double GB[3] = {G.sum(), G(0, 0), G(1, 1)};
-  double g[3], trC[3];
-  for (int i = 0; i < 3; ++i) {
-    trC[i] = C[i].trace();
-    g[i] = k * (lambda * trM * trC[i] + 2.0 * mu * GB[i]);
-  }
+// ---------------------------------------------------------------------------------------------
+// Edge-director ("morley") model: the same energy with one unknown per edge, the angle phi_i of
+// the mid-edge director about edge i relative to the averaged director (MIDEDGE_MATH "models").
+//
+// DOF ordering: x = [q0; q1; q2; f0; f1; f2] as above and phi = (phi0, phi1, phi2), the 21 dofs
+// of the gradient and Hessian being [x; phi]. s_i = +1 or -1 says on which side of edge i the
+// triangle lies: the two triangles of an edge must pass opposite signs, so that they see the same
+// director. alpha_i = theta_i / 2 + s_i phi_i (Interior), s_i phi_i (Free: the flap is ignored
+// and phi_i is free, zero moment), theta_i (Fixed: the clamp's director, phi_i ignored with zero
+// derivatives). II_i = 2 h_i sin(alpha_i), and the energy is midedge_bending's with these II_i;
+// at phi = 0 it equals midedge_bending except on Free edges (II_i = 0 in both at phi = 0).
+// In the flat, small-deflection limit this is Morley's plate element: constant curvature is
+// reproduced exactly on any mesh (the edge angles take up the difference between the averaged and
+// the exact mid-edge normal).
+using Vec21 = Eigen::Matrix<double, 21, 1>;
+using Mat21 = Eigen::Matrix<double, 21, 21>;
 
-  // Scatter the local gradients to 18 dofs (dropping the ghost of a Fixed edge).
-  Vec18 dII[3];
-  for (int i = 0; i < 3; ++i) {
-    dII[i].setZero();
-    if (kinds[i] == EdgeKind::Free) continue;
-    const std::array<int, 4> m = detail::midedge_blocks(i);
-    const int nb = kinds[i] == EdgeKind::Fixed ? 3 : 4;
-    for (int a = 0; a < nb; ++a)
-      dII[i].segment<3>(3 * m[a]) = gl[i].segment<3>(3 * a);
-  }
-  if (grad) *grad = g[0] * dII[0] + g[1] * dII[1] + g[2] * dII[2];
-  if (!hess) return W;
+inline double morley_bending(const Vec18 &x, const Eigen::Vector3d &phi,
+                             const std::array<double, 3> &s, const MidedgeRest &r,
+                             const std::array<EdgeKind, 3> &kinds, double E, double nu, double t,
+                             Vec21 *grad, Mat21 *hess) {
+  using Vec13 = Eigen::Matrix<double, 13, 1>;
+  using Mat13 = Eigen::Matrix<double, 13, 13>;
+  const bool need = grad || hess;
+  double II[3];
+  Vec13 gl[3];
+  Mat13 Hl[3];
+  for (int i = 0; i < 3; ++i)
+    II[i] = detail::midedge_edge_II<13>(x, i, kinds[i], phi[i], s[i], need ? &gl[i] : nullptr,
+                                        hess ? &Hl[i] : nullptr);
+  return detail::midedge_energy_of<13, 21>(II, gl, Hl, r, kinds, true, E, nu, t, grad, hess);
+}
 
-  // Gauss-Newton part U Gm U^T, U = [grad II_0, grad II_1, grad II_2] (18 x 3).
-  Eigen::Matrix<double, 18, 3> U;
-  Eigen::Matrix3d Gm;
-  for (int i = 0; i < 3; ++i) {
-    U.col(i) = dII[i];
-    for (int j = 0; j < 3; ++j)
-      Gm(i, j) = k * (lambda * trC[i] * trC[j] + 2.0 * mu * (C[i] * C[j]).trace());
-  }
-  const Eigen::Matrix<double, 18, 3> UG = U * Gm;
-  Mat18 &H = *hess;
-  H.noalias() = UG * U.transpose();
-  for (int i = 0; i < 3; ++i) {
-    if (kinds[i] == EdgeKind::Free) continue;
-    const std::array<int, 4> m = detail::midedge_blocks(i);
-    const int nb = kinds[i] == EdgeKind::Fixed ? 3 : 4;
-    for (int a = 0; a < nb; ++a)
-      for (int b = 0; b < nb; ++b)
-        H.block<3, 3>(3 * m[a], 3 * m[b]) += g[i] * Hl[i].block<3, 3>(3 * a, 3 * b);
-  }
-  // Exact symmetry (the altitude Hessian's diagonal blocks are symmetric only to round-off).
-  for (int c = 0; c < 18; ++c)
-    for (int rr = c + 1; rr < 18; ++rr)
-      H(rr, c) = H(c, rr);
-  return W;
+// The edge-director model's second fundamental form (edge basis).
+inline Eigen::Matrix2d morley_second_form(const Vec18 &x, const Eigen::Vector3d &phi,
+                                          const std::array<double, 3> &s,
+                                          const std::array<EdgeKind, 3> &kinds) {
+  double II[3];
+  for (int i = 0; i < 3; ++i)
+    II[i] = detail::midedge_edge_II<13>(x, i, kinds[i], phi[i], s[i], nullptr, nullptr);
+  return detail::midedge_b_of(II);
 }
 
 } // namespace thinshell::kernels

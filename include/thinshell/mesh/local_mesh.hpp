@@ -57,10 +57,24 @@ struct LocalMesh {
   std::vector<LocalBoundaryEdge> boundary; ///< boundary edges this rank owns
   std::map<std::string, LocalGroup> groups;
 
+  // Edges as unknowns (only when distributed with edges, for the edge-director bending model):
+  // the edges of this rank's triangles, owned first (global numbers edge_begin ..
+  // edge_begin + num_owned_edges - 1, in increasing order), then ghosts. An edge belongs to the
+  // rank of its first triangle; global edge numbers are contiguous per rank.
+  PetscInt edge_begin = 0;
+  int num_owned_edges = 0;
+  std::vector<PetscInt> edge_global;            ///< global number of each local edge
+  std::vector<std::array<int, 2>> edge_vertex;  ///< its two local vertices
+  std::vector<std::array<int, 3>> tri_edge;     ///< per local triangle, the local edge opposite
+                                                ///< vertex k (empty without edges)
+  std::vector<int> owned_edges_per_rank;        ///< on every rank (empty without edges)
+
   std::vector<int> owned_per_rank, ghosts_per_rank, triangles_per_rank; ///< on every rank
 
   int num_local() const { return static_cast<int>(global.size()); }
   int num_ghost() const { return num_local() - num_owned; }
+  bool has_edges() const { return !tri_edge.empty() || !owned_edges_per_rank.empty(); }
+  int num_local_edges() const { return static_cast<int>(edge_global.size()); }
   /// The group called name, or a PETSc user error that names it (with `what`, e.g. the option)
   /// and lists the groups the mesh has.
   PetscErrorCode find_group(const std::string &name, const char *what, const LocalGroup **g) const;
@@ -74,13 +88,17 @@ std::vector<int> partition_triangles(const SurfaceMesh &mesh, const Topology &to
 /// Read (on rank 0), check, partition and distribute a mesh. Collective. A mesh error on rank 0
 /// becomes a PETSc user error on every rank, with the same message.
 /// With flaps, every triangle's three flap vertices are distributed too (ghosts where needed),
-/// for bending models whose stencil is a triangle and its neighbours.
+/// for bending models whose stencil is a triangle and its neighbours. With edges (implies flaps),
+/// the edges of every triangle are distributed as well, with owners and global numbers (edge
+/// unknowns).
 PetscErrorCode load_local_mesh(MPI_Comm comm, const std::string &path, const MeshReadOptions &opts,
-                               PartitionMethod method, LocalMesh &local, bool flaps = false);
+                               PartitionMethod method, LocalMesh &local, bool flaps = false,
+                               bool edges = false);
 
 /// Distribute a mesh held by rank 0 (mesh and topo are ignored on other ranks). Collective.
 PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Topology &topo,
-                               PartitionMethod method, LocalMesh &local, bool flaps = false);
+                               PartitionMethod method, LocalMesh &local, bool flaps = false,
+                               bool edges = false);
 
 /// Print the statistics of -mesh_view (on rank 0). Collective.
 PetscErrorCode view_mesh(const LocalMesh &local, PetscViewer viewer);

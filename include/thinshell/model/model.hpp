@@ -17,12 +17,13 @@
 
 namespace thinshell {
 
-/// Receives one element's Hessian: n local vertices, a 3n x 3n row-major matrix whose dofs are
-/// (vertex k, component c) at 3k + c.
+/// Receives one element's Hessian over n local nodes: a node is a vertex v (0 <= v <
+/// num_local vertices, 3 dofs x, y, z) or an edge e, numbered num_local + e (1 dof, its rotation;
+/// edge-director bending only). The Hessian is row-major over the nodes' dofs in the order given.
 class ElementSink {
 public:
   virtual ~ElementSink() = default;
-  virtual void add(int n, const int *vertices, const double *hessian) = 0;
+  virtual void add(int n, const int *nodes, const double *hessian) = 0;
 };
 
 /// What one evaluation returns besides the arrays.
@@ -37,17 +38,24 @@ public:
   /// (an unknown group is a user error listing the mesh's groups). Collective.
   PetscErrorCode setup(const Case &c, const LocalMesh &mesh);
 
-  /// Energy of this rank's stencils at the displacement u (3 per local vertex, owned then ghosts;
-  /// constrained dofs must already hold their prescribed values: apply_constraints). Adds the
-  /// gradient into grad (3 per local vertex; ghost entries belong to other ranks' rows) when not
-  /// null, and every element Hessian into hess when not null. lambda scales the loads.
+  /// Energy of this rank's stencils at the state u (num_local_dofs(): 3 per local vertex, owned
+  /// then ghosts, then one per local edge when the model has edge unknowns; constrained dofs must
+  /// already hold their prescribed values: apply_constraints). Adds the gradient into grad (same
+  /// layout; ghost entries belong to other ranks' rows) when not null, and every element Hessian
+  /// into hess when not null. lambda scales the loads.
   EnergyParts evaluate(const double *u, double lambda, double *grad, ElementSink *hess) const;
 
   /// Write the prescribed values (scaled by lambda) into the constrained dofs of u (local).
   void apply_constraints(double *u, double lambda) const;
 
-  /// Visit the vertex list of every stencil (for preallocation).
+  /// Visit the node list of every stencil (for preallocation; nodes as in ElementSink).
   template <class F> void for_each_stencil(F &&f) const;
+  /// True when the model has one unknown per edge (local dof 3 num_local + e of edge e).
+  bool edge_dofs() const { return edge_dofs_; }
+  /// Local state size: 3 per local vertex, plus one per local edge with edge unknowns.
+  int num_local_dofs() const {
+    return 3 * mesh_->num_local() + (edge_dofs_ ? mesh_->num_local_edges() : 0);
+  }
 
   /// Local dofs (3 v + c) that are constrained, and their prescribed value at lambda = 1.
   const std::vector<int> &constrained_dofs() const { return fixed_dofs_; }
@@ -78,13 +86,24 @@ private:
     double moment;              ///< Follow: moment at load factor 1
     double angle_ref;           ///< Follow: unwrapped angle at the last accepted state
   };
-  // Mid-edge bending of one triangle with its flaps; flap k is -1 on a free edge, and a fixed
-  // ghost wing (rest position in `ghost`) on a clamped one.
+  // Mid-edge bending of one triangle with its flaps; flap k is -1 on a free edge, a fixed ghost
+  // wing (rest position in `ghost`) on a clamped one, and the mirror image of q_k (moving with
+  // it) on a symmetry plane. With edge unknowns (morley), e[k] is the local edge of edge k where
+  // its rotation is an unknown of this term (-1 on clamped and symmetry edges, where it is 0).
   struct MidedgeTerm {
     std::array<int, 6> v; ///< q0, q1, q2, f0, f1, f2 (local ids; -1 where no flap dof)
     std::array<kernels::EdgeKind, 3> kinds;
     std::array<std::array<double, 3>, 3> ghost;
+    std::array<int, 3> mirror;  ///< per edge: axis normal to its symmetry plane, or -1
+    std::array<double, 3> plane; ///< that plane's coordinate
+    std::array<int, 3> e;        ///< local edge with a rotation unknown, or -1
+    std::array<double, 3> s;     ///< side of edge k the triangle lies on (+1 / -1)
     kernels::MidedgeRest rest;
+  };
+  // An edge on a symmetry plane (local vertices), for the pressure's volume potential.
+  struct SymmetryEdge {
+    int a, b, axis;
+    double plane;
   };
   struct MembraneTerm {
     std::array<int, 3> v;
@@ -109,6 +128,8 @@ private:
   std::vector<HingeTerm> hinges_;
   std::vector<WingTerm> wings_;
   std::vector<MidedgeTerm> midedge_;
+  std::vector<SymmetryEdge> symmetry_edges_;
+  bool edge_dofs_ = false;
   PetscErrorCode add_midedge(const Case &c);
   double midedge_term(const MidedgeTerm &m, const double *u, double *grad, ElementSink *hess) const;
   // Dead loads: force per local dof at load factor 1 (only on rows this rank adds).
@@ -127,10 +148,13 @@ template <class F> void Model::for_each_stencil(F &&f) const {
     f(4, h.v.data());
   for (const auto &w : wings_)
     f(3, w.v.data());
+  const int nl = mesh_->num_local();
   for (const auto &m : midedge_) {
-    int v[6], n = 0;
+    int v[9], n = 0;
     for (int k : m.v)
       if (k >= 0) v[n++] = k;
+    for (int k : m.e)
+      if (k >= 0) v[n++] = nl + k;
     f(n, v);
   }
   if (pressure_ != 0.0)
