@@ -1,5 +1,6 @@
-// Benchmarks of the averaged mid-edge bending kernel (midedge.hpp), one triangle with its three
-// flaps (18 dofs) per iteration over 1024 precomputed random stencils; items/s is triangles per
+// Benchmarks of the mid-edge bending kernels (midedge.hpp): the averaged model (one triangle with
+// its three flaps, 18 dofs) and the edge-director (morley) model (the same plus three edge
+// angles, 21 dofs), per iteration over 1024 precomputed random stencils; items/s is triangles per
 // second. Measures only, never passes or fails.
 #include <benchmark/benchmark.h>
 
@@ -21,6 +22,7 @@ const std::array<tsk::EdgeKind, 3> kInterior = {tsk::EdgeKind::Interior, tsk::Ed
 struct MidedgeCase {
   tsk::Vec18 x;
   tsk::MidedgeRest r;
+  tsk::Vec3 phi; // edge angles for the morley model, up to +-0.3 rad
 };
 
 // Generic triangle (0,0,0), (1,0,0), (~0.5, ~0.9, 0) with flaps folded by up to +-1 rad; the rest
@@ -50,6 +52,8 @@ const std::vector<MidedgeCase> &midedge_cases() {
     for (auto &m : c) {
       m.r = tsk::midedge_rest(midedge_stencil(rng, 0.0), kInterior);
       m.x = midedge_stencil(rng, 1.0);
+      std::uniform_real_distribution<double> U(-0.3, 0.3);
+      m.phi = tsk::Vec3(U(rng), U(rng), U(rng));
     }
     return c;
   }();
@@ -97,8 +101,31 @@ void BM_Midedge_Hessian(benchmark::State &state) {
   state.SetItemsProcessed(state.iterations());
 }
 
+constexpr std::array<double, 3> kSigns = {1.0, -1.0, 1.0};
+
+// kind: 0 energy, 1 + gradient, 2 + gradient + Hessian.
+template <int kind> void BM_Morley(benchmark::State &state) {
+  const auto &c = midedge_cases();
+  size_t i = 0;
+  tsk::Vec21 g;
+  tsk::Mat21 H;
+  for (auto _ : state) {
+    double W = tsk::morley_bending(c[i].x, c[i].phi, kSigns, c[i].r, kInterior, 1e5, 0.3, 0.01,
+                                   kind >= 1 ? &g : nullptr, kind >= 2 ? &H : nullptr);
+    benchmark::DoNotOptimize(W);
+    benchmark::DoNotOptimize(g.data());
+    benchmark::DoNotOptimize(H.data());
+    benchmark::ClobberMemory();
+    i = (i + 1) & (kMidedgeCount - 1);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
 } // namespace
 
 BENCHMARK(BM_Midedge_Energy);
 BENCHMARK(BM_Midedge_Gradient);
 BENCHMARK(BM_Midedge_Hessian);
+BENCHMARK(BM_Morley<0>)->Name("BM_Morley_Energy");
+BENCHMARK(BM_Morley<1>)->Name("BM_Morley_Gradient");
+BENCHMARK(BM_Morley<2>)->Name("BM_Morley_Hessian");

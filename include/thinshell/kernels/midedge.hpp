@@ -86,56 +86,48 @@ struct MidedgeRest {
 // input (zero area or zero-length edge) returns inf/NaN, it does not crash.
 namespace detail {
 
-inline Mat3 midedge_skew(const Vec3 &v) {
-  Mat3 S;
-  S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return S;
-}
-
 // Global vertex blocks of edge i's hinge stencil (x0, x1, x2, x3) = (q_i, q_{i+1}, q_{i+2}, f_i).
 inline std::array<int, 4> midedge_blocks(int i) {
   return {i, (i + 1) % 3, (i + 2) % 3, 3 + i};
 }
 
-// Altitude h = |N| / |x2 - x1| of the triangle (x0, x1, x2) from x0, with its gradient and Hessian
-// over the 9 dofs [x0; x1; x2] (either may be null).
+// Altitude h of the triangle (x0, x1, x2) from x0 onto the line of edge x1 x2, with its gradient
+// and Hessian over the 9 dofs [x0; x1; x2] (either may be null). With d = x0 - x1, e = x2 - x1,
+// l = |e|, t = e / l, r = d - (d.t) t the perpendicular, h = |r|, m = r / h, s = d.t / l (foot of
+// the altitude along the edge) and R = I - m m^T - t t^T (the projector on the normal):
+//   dh/dd = m, dh/de = -s m,
+//   d2h/dd2 = R / h, d2h/dd de = -t m^T / l - s R / h,
+//   d2h/de2 = -(h / l^2) m m^T + (s / l) (m t^T + t m^T) + s^2 R / h,
+// mapped to the vertices by x0 = d, x2 = e, x1 = -(d + e).
 inline double midedge_altitude(const Vec3 &x0, const Vec3 &x1, const Vec3 &x2, Vec9 *grad,
                                Mat9 *hess) {
-  const Vec3 e0 = x2 - x1, e1 = x0 - x2, e2 = x1 - x0;
-  const Vec3 N = e2.cross(e0);
-  const double A = N.norm(), l = e0.norm();
-  const double w = 1.0 / l, h = A * w;
+  const Vec3 d = x0 - x1, e = x2 - x1;
+  const double l2 = e.squaredNorm(), l = std::sqrt(l2);
+  const Vec3 t = e / l;
+  const double dt = d.dot(t);
+  const Vec3 r = d - dt * t;
+  const double h = r.norm();
   if (!grad && !hess) return h;
-  const Vec3 n = N / A, t = e0 * w;
-  Vec9 gA, gl, gw;
-  gA << n.cross(e0), n.cross(e1), n.cross(e2);
-  gl << Vec3::Zero(), -t, t;
-  gw = -(w * w) * gl;
-  if (grad) *grad = w * gA + A * gw;
+  const Vec3 m = r / h;
+  const double s = dt / l;
+  if (grad) *grad << m, (s - 1.0) * m, -s * m;
   if (!hess) return h;
-  const Mat3 Se[3] = {midedge_skew(e0), midedge_skew(e1), midedge_skew(e2)};
-  const Mat3 P = Mat3::Identity() - n * n.transpose();
-  const Mat3 S = -midedge_skew(n);
-  Mat9 HA;
-  for (int a = 0; a < 3; ++a) {
-    const Mat3 SaP = Se[a].transpose() * P;
-    for (int b = a; b < 3; ++b) {
-      HA.block<3, 3>(3 * a, 3 * b) = SaP * Se[b] / A;
-      if (b != a) HA.block<3, 3>(3 * b, 3 * a) = HA.block<3, 3>(3 * a, 3 * b).transpose();
-    }
-  }
-  for (int j = 0; j < 3; ++j) {
-    const int k = (j + 1) % 3;
-    HA.block<3, 3>(3 * j, 3 * k) += S;
-    HA.block<3, 3>(3 * k, 3 * j) -= S;
-  }
-  const Mat3 Q = (Mat3::Identity() - t * t.transpose()) * w;
-  Mat9 Hw = (2.0 * w * w * w) * (gl * gl.transpose());
-  Hw.block<3, 3>(3, 3) -= w * w * Q;
-  Hw.block<3, 3>(6, 6) -= w * w * Q;
-  Hw.block<3, 3>(3, 6) += w * w * Q;
-  Hw.block<3, 3>(6, 3) += w * w * Q;
-  *hess = w * HA + A * Hw + gA * gw.transpose() + gw * gA.transpose();
+  const Mat3 mm = m * m.transpose(), tm = t * m.transpose();
+  const Mat3 R = Mat3::Identity() - mm - t * t.transpose();
+  const Mat3 Hdd = R / h;
+  const Mat3 Hde = -tm / l - (s / h) * R;
+  const Mat3 Hee = (-h / l2) * mm + (s / l) * (tm + tm.transpose()) + (s * s / h) * R;
+  const Mat3 H01 = -Hdd - Hde, H12 = -Hde - Hee;
+  Mat9 &H = *hess;
+  H.block<3, 3>(0, 0) = Hdd;
+  H.block<3, 3>(0, 3) = H01;
+  H.block<3, 3>(0, 6) = Hde;
+  H.block<3, 3>(3, 0) = H01.transpose();
+  H.block<3, 3>(3, 3) = Hdd + Hde + Hde.transpose() + Hee;
+  H.block<3, 3>(3, 6) = H12;
+  H.block<3, 3>(6, 0) = Hde.transpose();
+  H.block<3, 3>(6, 3) = H12.transpose();
+  H.block<3, 3>(6, 6) = Hee;
   return h;
 }
 
@@ -184,11 +176,11 @@ inline double midedge_edge_II(const Vec18 &x, int i, EdgeKind kind, double phi, 
   if (with_phi) da[N - 1] = sp;
   if (grad) *grad = (2.0 * sa) * dh + (2.0 * h * ca) * da;
   if (hess) {
+    // -2 h sa da da^T + 2 ca (dh da^T + da dh^T) = da z^T + z da^T, z = 2 ca dh - h sa da.
     auto &H = *hess;
-    H.setZero();
-    if (c != 0.0) H.template topLeftCorner<12, 12>() = (2.0 * h * ca * c) * Hth;
-    H.noalias() -= (2.0 * h * sa) * (da * da.transpose());
-    H.noalias() += (2.0 * ca) * (dh * da.transpose() + da * dh.transpose());
+    const Eigen::Matrix<double, N, 1> z = (2.0 * ca) * dh - (h * sa) * da;
+    H.noalias() = da.lazyProduct(z.transpose()) + z.lazyProduct(da.transpose());
+    if (c != 0.0) H.template topLeftCorner<12, 12>() += (2.0 * h * ca * c) * Hth;
     H.template topLeftCorner<9, 9>() += (2.0 * sa) * Hh;
   }
   return 2.0 * h * sa;
@@ -265,7 +257,7 @@ inline double midedge_energy_of(const double II[3], const Eigen::Matrix<double, 
   }
   const Eigen::Matrix<double, ND, 3> UG = U * Gm;
   auto &H = *hess;
-  H.noalias() = UG * U.transpose();
+  H.noalias() = UG.lazyProduct(U.transpose());
   for (int i = 0; i < 3; ++i) {
     if (kinds[i] == EdgeKind::Free && !with_phi) continue;
     for (int a = 0; a < L; ++a) {
