@@ -10,6 +10,8 @@ Reads solution.xdmf with xml.etree, follows its HDF5 references with h5py and ch
     NumberType and Precision; topology Triangle, geometry XYZ, a node Vector "displacement";
   * coordinates nv x 3, node tags increasing, triangles nt x 3 with valid 0-based indices (every
     vertex used), triangle tags increasing; the mesh counts of summary.json;
+  * with edge unknowns (-model_bending morley): /topology/edges is the sorted list of the mesh's
+    edges and every step has a finite /steps/<k>/edge_rotation, one value per edge;
   * one time grid and one /steps/<k>/displacement (nv x 3, finite) per converged step of
     summary.json, in order, with Time Value == load_factor attribute == summary load_factor;
   * every probe of every converged step: the h5 displacement interpolated in Python at the probe
@@ -17,8 +19,8 @@ Reads solution.xdmf with xml.etree, follows its HDF5 references with h5py and ch
     to the largest displacement component of the step; so does the probe's distance (relative
     to 1 + distance), when summary.json gives one.
 With --compare OTHER_DIR, OTHER_DIR is checked the same way and then compared: same mesh arrays
-(exactly), same load factors, converged flags and step counts; displacements, probe values and
-energies equal to --rtol (relative to the largest displacement component of the step, or to the
+(exactly), same load factors, converged flags and step counts; displacements, edge rotations,
+probe values and energies equal to --rtol (relative to the largest displacement component of the step, or to the
 energy's magnitude).
 Exits 0 when everything holds, 1 with a message naming the file and the mismatch otherwise.
 """
@@ -308,6 +310,17 @@ class Output:
                 fail(f"{path}: a triangle repeats a vertex")
             if ttags.shape != (nt,) or np.any(np.diff(ttags.astype(np.int64)) <= 0):
                 fail(f"{path}: triangle_tags are not {nt} increasing tags")
+            # Edge unknowns (-model_bending morley): /topology/edges must be exactly the mesh's
+            # edges, as sorted (smaller, larger) pairs, and every step has one rotation per edge.
+            self.edges = None
+            if "edges" in f["/topology"]:
+                edges = f["/topology/edges"][()]
+                pairs = np.sort(tri[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+                mesh_edges = np.unique(pairs, axis=0)
+                if edges.shape != mesh_edges.shape or not np.array_equal(edges, mesh_edges):
+                    fail(f"{path}: /topology/edges ({edges.shape}) is not the sorted list of the "
+                         f"{len(mesh_edges)} mesh edges")
+                self.edges = edges
             steps = f["/steps"]
             n = len(steps)
             if int(f.attrs["num_steps"]) != n or sorted(steps.keys(), key=int) != [
@@ -317,12 +330,23 @@ class Output:
             if n != len(self.disp):
                 fail(f"{path}: {n} steps but solution.xdmf has {len(self.disp)} time grids")
             self.load_factors = []
+            self.rotations = []
             for k in range(n):
                 g = steps[str(k)]
                 u = g["displacement"][()]
                 lf = float(g.attrs["load_factor"])
                 if u.shape != (nv, 3) or not np.all(np.isfinite(u)):
                     fail(f"{path}: /steps/{k}/displacement has shape {u.shape} or is not finite")
+                if self.edges is not None:
+                    if "edge_rotation" not in g:
+                        fail(f"{path}: /topology/edges but no /steps/{k}/edge_rotation")
+                    r = g["edge_rotation"][()]
+                    if r.shape != (len(self.edges),) or not np.all(np.isfinite(r)):
+                        fail(f"{path}: /steps/{k}/edge_rotation has shape {r.shape} (expected "
+                             f"{len(self.edges)}) or is not finite")
+                    self.rotations.append(r)
+                elif "edge_rotation" in g:
+                    fail(f"{path}: /steps/{k}/edge_rotation without /topology/edges")
                 if lf != self.times[k]:
                     fail(f"{path}: /steps/{k} load_factor {lf!r} but XDMF Time {self.times[k]!r}")
                 self.load_factors.append(lf)
@@ -381,6 +405,16 @@ def compare(a, b, rtol, log):
         if not err <= rtol * scale:
             fail(f"{where}: step {k} displacement differs by {err:.3g} (relative {err / scale:.3g}"
                  f" > {rtol:g})")
+    if (a.edges is None) != (b.edges is None) or (
+            a.edges is not None and not np.array_equal(a.edges, b.edges)):
+        fail(f"{where}: /topology/edges differ (or only one has edge unknowns)")
+    for k, (ra, rb) in enumerate(zip(a.rotations, b.rotations)):
+        scale = max(float(np.abs(ra).max()), float(np.abs(rb).max()), 1e-300)
+        err = float(np.abs(ra - rb).max())
+        worst = max(worst, err / scale)
+        if not err <= rtol * scale:
+            fail(f"{where}: step {k} edge_rotation differs by {err:.3g} (relative "
+                 f"{err / scale:.3g} > {rtol:g})")
     sa, sb = a.summary, b.summary
     for key in ("vertices", "triangles", "hinges", "unknowns"):
         if sa["mesh"][key] != sb["mesh"][key]:

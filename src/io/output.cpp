@@ -816,6 +816,12 @@ PetscErrorCode RestartReader::open(const LocalMesh &mesh, const std::string &dir
         if (err.empty() && nsteps == 0)
           err = head + "its solution.h5 holds no converged step to restart from; run from the "
                        "start instead";
+        if (err.empty() && mesh.has_edges() &&
+            H5Lexists(file, "/topology/edges", H5P_DEFAULT) <= 0)
+          err = head + "its solution.h5 holds no edge rotations (/topology/edges): it was "
+                       "written by a bending model without edge unknowns, and cannot restart "
+                       "one with them (-model_bending morley); restart with the bending model "
+                       "of that run";
       } catch (const H5Failure &f) {
         err = head + "cannot read '" + path_ + "': " + f.what();
       }

@@ -46,6 +46,16 @@ if(THINSHELL_PYTHON)
     set_tests_properties(interrupt_restart_np${np} PROPERTIES LABELS reliability
                          PROCESSORS ${np} TIMEOUT 600 FIXTURES_SETUP interrupt_np${np})
   endforeach()
+  # The same with edge unknowns (morley): the edge rotations are saved and read back, from 2
+  # ranks' output (stopped) into a restart on 2 ranks, compared with an uninterrupted run.
+  add_test(NAME interrupt_restart_morley_np2
+           COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_restart.py
+                   --thinshell $<TARGET_FILE:thinshell_exe> --mpiexec "${mpiexec_str}"
+                   --np 2 --check ${PROJECT_SOURCE_DIR}/tools/check_output.py
+                   --workdir ${REL_RUN}/interrupt_morley_np2 ${ROLLUP}
+                   -load_steps 60 -mesh_size 0.2 -model_bending morley)
+  set_tests_properties(interrupt_restart_morley_np2 PROPERTIES LABELS reliability
+                       PROCESSORS 2 TIMEOUT 600)
 endif()
 
 # Restart errors: exit 2, one line, the output folder untouched.
@@ -63,6 +73,11 @@ restart_error(restart_missing "-restart [^\n]*no_such_run: there is no '[^']*sol
 restart_error(restart_other_mesh "-restart [^\n]*its solution.h5 has [0-9]+ vertices, this mesh has [0-9]+"
               ${REL_CASES}/good.yaml -mesh_size 0.2 -restart ${REL_RUN}/diverge_np2)
 set_tests_properties(restart_other_mesh PROPERTIES FIXTURES_REQUIRED diverge_np2)
+# A run without edge unknowns cannot restart one with them.
+restart_error(restart_no_edge_rotations
+              "-restart [^\n]*its solution.h5 holds no edge rotations [^\n]*-model_bending morley"
+              ${REL_CASES}/good.yaml -model_bending morley -restart ${REL_RUN}/diverge_np2)
+set_tests_properties(restart_no_edge_rotations PROPERTIES FIXTURES_REQUIRED diverge_np2)
 
 # Errors that are not the user's input keep PETSc's traceback (exit 1): an unknown PETSc type.
 set(cmd ${THINSHELL_MPIEXEC} -n 2 $<TARGET_FILE:thinshell_exe> ${REL_CASES}/good.yaml

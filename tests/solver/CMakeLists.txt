@@ -9,17 +9,18 @@ endforeach()
 
 # The plate examples as verification tests: within 1 % of the analytic center deflection
 # (mesh size 1/64 as in the examples), through the nonlinear path, through -model_linear and
-# with the mid-edge bending model, and the same answer on 1 and 2 ranks.
+# with the mid-edge and morley bending models, and the same answer on 1 and 2 ranks (morley:
+# the edge rotations too, rank-independent in the file's canonical edge order).
 set(RUN ${CMAKE_CURRENT_BINARY_DIR}/runs)
 set(CHECK_REF ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_reference.py)
 set(CHECK_OUT ${THINSHELL_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_output.py)
 foreach(plate plate_simply_supported plate_clamped)
-  foreach(variant nonlinear linear midedge)
+  foreach(variant nonlinear linear midedge morley)
     set(extra_args "")
     if(variant STREQUAL linear)
       set(extra_args -model_linear)
-    elseif(variant STREQUAL midedge)
-      set(extra_args -model_bending midedge)
+    elseif(variant STREQUAL midedge OR variant STREQUAL morley)
+      set(extra_args -model_bending ${variant})
     endif()
     foreach(np 1 2)
       set(name ${plate}_${variant}_np${np})
@@ -94,6 +95,49 @@ solver_case(rollup "solver;examples" 0.03 ${EX}/rollup.yaml)
 solver_case(slit_annulus "solver;examples" 0.04 ${EX}/slit_annulus.yaml)
 set_tests_properties(slit_annulus PROPERTIES TIMEOUT 600)
 
-# The Scordelis-Lo roof with the mid-edge model (the full roof: symmetry planes are not yet
-# supported by it), h = 1: within 3 % of 0.3006 (the hinge model stalls about 10 % stiff).
+# The Scordelis-Lo roof with the mid-edge model on the full roof, h = 1: within 3 % of 0.3006
+# (the hinge model stalls about 10 % stiff).
 solver_case(scordelis_lo_full_midedge solver 0.03 ${EX}/scordelis_lo_full.yaml)
+
+# The morley model (edge rotations as unknowns) against the references of BENCHMARKS.md within
+# 1 %, on the examples' meshes, including answers that depend on nu (shells, free edges).
+# Measured (docs/VERIFICATION.md): Scordelis-Lo quarter h = 0.5 -0.28 %, pinched hemisphere
+# quarter h = 0.25 -0.13 %, pinched cylinder octant h = 2.5 +0.74 %, cantilever under end shear
+# h = 0.25 +0.03 %, quarter roll-up -0.07 %, clamped disk +0.27 %, point-loaded disk +0.81 %.
+set(MORLEY -model_bending morley)
+solver_case(scordelis_lo_morley "solver;morley" 0.01 ${EX}/scordelis_lo.yaml ${MORLEY})
+solver_case(pinched_hemisphere_morley "solver;morley" 0.01 ${EX}/pinched_hemisphere.yaml ${MORLEY})
+solver_case(pinched_cylinder_morley "solver;morley" 0.01 ${EX}/pinched_cylinder.yaml ${MORLEY}
+            -mesh_size 2.5)
+solver_case(cantilever_shear_morley "solver;morley" 0.01 ${EX}/cantilever_shear.yaml ${MORLEY})
+# The quarter roll-up with u_y held, as the full roll-up example does: left free, the strip's tip
+# drifts sideways (u_y ~ -0.7 to -0.9) and twists with every bending model on this unstructured
+# mesh, which costs 1 % (hinge) to 4 % (morley) of w_tip; held, morley is at -0.07 %.
+solver_case(rollup_quarter_morley "solver;morley" 0.01 ${CMAKE_CURRENT_SOURCE_DIR}/cases/rollup_quarter.yaml
+            ${MORLEY} -bc_fix_y strip)
+solver_case(disk_clamped_morley "solver;morley" 0.01 ${EX}/disk_clamped.yaml ${MORLEY})
+solver_case(disk_clamped_point_morley "solver;morley" 0.01 ${EX}/disk_clamped_point.yaml ${MORLEY})
+# The mid-edge model with the quarter model's two symmetry planes (mirrored flaps): -0.69 %.
+solver_case(scordelis_lo_midedge "solver;morley" 0.01 ${EX}/scordelis_lo.yaml
+            -model_bending midedge)
+
+# Structured meshes (meshes/square_structured.geo, n = 64, meshed by the gmsh CLI): the morley
+# model within 1 % on every diagonal pattern (measured SS +0.08/+0.08/+0.07 %, clamped
+# +0.55/+0.53/+0.53 % for patterns 0/1/2), where the hinge model is 6 to 57 % off and the
+# averaged mid-edge model fails on alternating diagonals (-40 % SS, -23 % clamped).
+find_program(GMSH_EXE gmsh)
+if(GMSH_EXE)
+  foreach(pattern 0 1 2)
+    set(msh ${RUN}/square_structured_n64_p${pattern}.msh)
+    add_test(NAME mesh_structured_p${pattern}
+             COMMAND ${GMSH_EXE} -2 ${PROJECT_SOURCE_DIR}/meshes/square_structured.geo
+                     -setnumber n 64 -setnumber pattern ${pattern} -o ${msh})
+    set_tests_properties(mesh_structured_p${pattern} PROPERTIES TIMEOUT 120 LABELS "solver;morley"
+                         FIXTURES_SETUP mesh_structured_p${pattern})
+    foreach(plate plate_simply_supported plate_clamped)
+      set(name ${plate}_structured_p${pattern}_morley)
+      solver_case(${name} "solver;morley" 0.01 ${EX}/${plate}.yaml -mesh_file ${msh} ${MORLEY})
+      set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED mesh_structured_p${pattern})
+    endforeach()
+  endforeach()
+endif()

@@ -25,12 +25,16 @@ void build(Problem &p, const std::string &options) {
   ASSERT_EQ(PetscOptionsClear(nullptr), 0);
   ASSERT_EQ(PetscOptionsInsertString(nullptr, options.c_str()), 0);
   ASSERT_EQ(read_case(PETSC_COMM_WORLD, "", 0, nullptr, p.c), 0);
+  const BendingModelInfo &bm = bending_model_info(p.c.model.bending);
   ASSERT_EQ(load_local_mesh(PETSC_COMM_WORLD, p.c.mesh.file, {p.c.mesh.size},
-                            PartitionMethod::Metis, p.mesh,
-                            p.c.model.bending == BendingModel::Midedge),
+                            PartitionMethod::Metis, p.mesh, bm.flaps, bm.edges),
             0);
   ASSERT_EQ(p.model.setup(p.c, p.mesh), 0);
   ASSERT_EQ(p.assembler.setup(p.model), 0);
+}
+
+double edge_mid(const Problem &p, int e, int d) {
+  return 0.5 * (p.mesh.x[p.mesh.edge_vertex[e][0]][d] + p.mesh.x[p.mesh.edge_vertex[e][1]][d]);
 }
 
 // A smooth random-looking displacement of size `amp`, identical on any number of ranks (a
@@ -43,6 +47,11 @@ void make_state(Problem &p, double amp, double lambda, Vec u) {
     for (int d = 0; d < 3; ++d)
       a[3 * v + d] = amp * std::sin(1.3 * x[0] + 2.1 * x[1] + 0.7 * x[2] + 1.7 * d + 0.3);
   }
+  // Edge rotations (edge unknowns only), after the owned vertices' dofs: a function of the
+  // edge's midpoint (the same on any number of ranks up to the edge's orientation sign).
+  for (int e = 0; e < p.mesh.num_owned_edges; ++e)
+    a[3 * p.mesh.num_owned + e] = amp * std::sin(2.3 * edge_mid(p, e, 0) - 1.1 * edge_mid(p, e, 1) +
+                                                 0.4 * edge_mid(p, e, 2) + 0.2);
   VecRestoreArray(u, &a);
   p.assembler.impose_constraints(u, lambda);
 }
@@ -56,9 +65,17 @@ void make_direction(Problem &p, bool free_only, Vec v) {
     for (int d = 0; d < 3; ++d)
       a[3 * k + d] = std::cos(3.1 * x[0] - 1.7 * x[1] + 2.3 * x[2] + d);
   }
+  for (int e = 0; e < p.mesh.num_owned_edges; ++e)
+    a[3 * p.mesh.num_owned + e] =
+        std::cos(1.9 * edge_mid(p, e, 0) + 2.7 * edge_mid(p, e, 1) - 0.8 * edge_mid(p, e, 2));
   if (free_only)
-    for (int dof : p.model.constrained_dofs())
-      if (dof < 3 * p.mesh.num_owned) a[dof] = 0.0;
+    for (int dof : p.model.constrained_dofs()) {
+      const int nl3 = 3 * p.mesh.num_local();
+      if (dof < 3 * p.mesh.num_owned)
+        a[dof] = 0.0; // an owned vertex's dof
+      else if (dof >= nl3 && dof - nl3 < p.mesh.num_owned_edges)
+        a[3 * p.mesh.num_owned + (dof - nl3)] = 0.0; // an owned edge's rotation
+    }
   VecRestoreArray(v, &a);
 }
 
@@ -133,11 +150,14 @@ TEST(Jacobian, AllTermsCloth) {
   EXPECT_LT(jacobian_error(p, 1.0), 1e-6);
 }
 
-// The mid-edge model (triangle + flaps, clamped and free edges): no symmetry planes yet.
-const std::string kMidedge =
-    kMesh + "-material_E 1e4 -material_nu 0.3 -material_thickness 0.05 -model_bending midedge "
-            "-bc_clamped arc0 -bc_displace arc1 -bc_displace_arc1 0.01,0.02,-0.03 "
+// The mid-edge models (triangle + flaps; morley: + one rotation per edge): clamped, free and
+// symmetry edges (a mirrored flap), displaced supports, pressure.
+const std::string kMidedgeSupports =
+    kMesh + "-material_E 1e4 -material_nu 0.3 -material_thickness 0.05 "
+            "-bc_clamped arc0 -bc_symmetry_x side0 -bc_displace arc1 -bc_displace_arc1 0.01,0.02,-0.03 "
             "-load_traction 0.1,0.2,-1 -load_force crown -load_force_crown 0,0,-1 ";
+const std::string kMidedge = kMidedgeSupports + "-model_bending midedge ";
+const std::string kMorley = kMidedgeSupports + "-model_bending morley ";
 
 TEST(Jacobian, MidedgeBending) {
   Problem p;
@@ -145,6 +165,27 @@ TEST(Jacobian, MidedgeBending) {
   const double err = jacobian_error(p, 0.7);
   PetscPrintf(PETSC_COMM_WORLD, "    midedge: relative error of J v: %.2e\n", err);
   EXPECT_LT(err, 1e-6);
+}
+
+TEST(Jacobian, MorleyBending) {
+  Problem p;
+  build(p, kMorley + "-load_pressure 5");
+  ASSERT_TRUE(p.mesh.has_edges());
+  // Edge unknowns are in the layout: 3 per vertex plus 1 per edge.
+  EXPECT_EQ(p.assembler.global_dofs(), 3 * p.mesh.global_vertices + p.mesh.global_edges);
+  const double err = jacobian_error(p, 0.7);
+  PetscPrintf(PETSC_COMM_WORLD, "    morley: relative error of J v: %.2e\n", err);
+  EXPECT_LT(err, 1e-6);
+}
+
+TEST(Jacobian, MorleyExactPreallocation) {
+  Problem p;
+  build(p, kMorley + "-load_pressure 5");
+  jacobian_error(p, 0.5);
+  MatInfo info;
+  MatGetInfo(p.assembler.matrix(), MAT_GLOBAL_SUM, &info);
+  EXPECT_EQ(info.mallocs, 0.0);
+  EXPECT_EQ(info.nz_unneeded, 0.0);
 }
 
 TEST(Jacobian, ExactPreallocationNoMallocs) {
@@ -218,4 +259,4 @@ TEST_P(GradientTest, ResidualIsEnergyGradient) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, GradientTest,
-                         ::testing::Values(kAllTerms, kHeldPressure, kMidedge));
+                         ::testing::Values(kAllTerms, kHeldPressure, kMidedge, kMorley));
