@@ -1,5 +1,5 @@
-# Scordelis-Lo roof (BENCHMARKS.md section 2), the full roof without symmetry planes (the
-# mid-edge bending model does not support symmetry planes yet): both curved ends on rigid
+# Scordelis-Lo roof (BENCHMARKS.md section 2), the full roof without symmetry planes (a check
+# of the quarter model's symmetry planes, examples/scordelis_lo.yaml): both curved ends on rigid
 # diaphragms (u_x = u_z = 0), straight edges free, self-weight 90 per unit area. Reference:
 # vertical displacement at the midpoint of a free edge, 0.3006 downward.
 mesh: {file: ../meshes/scordelis_lo_full.geo, size: 1}

@@ -37,6 +37,183 @@ def e(st, label, variant, h):
     return f"{100 * r['rel_error']:+.2f} %"
 
 
+# The bending models and the variant names tools/verify.sh gives them (the first one present in
+# a study is used: hinge_stvk in the plate studies that also vary the membrane, hinge in the
+# others; default in studies run without variants, as the hinge model is the default).
+MODELS = ["hinge", "midedge", "morley"]
+VARIANT_NAMES = {"hinge": ("hinge_stvk", "hinge", "default"), "midedge": ("midedge",),
+                 "morley": ("morley",)}
+
+
+def variant(st, label, model):
+    have = {r["variant"] for r in st.get(label, {}).get("rows", [])}
+    for name in VARIANT_NAMES.get(model, (model,)):
+        if name in have:
+            return name
+    return None
+
+
+def rows_of(st, label, model):
+    """The model's rows of a study, coarse to fine (empty when the study or variant is missing)."""
+    v = variant(st, label, model)
+    rs = [r for r in st.get(label, {}).get("rows", []) if r["variant"] == v] if v else []
+    return sorted(rs, key=lambda r: -r["size"])
+
+
+def ok(r):
+    return bool(r) and r.get("status") == "ok" and isinstance(r.get("rel_error"), (int, float)) \
+        and math.isfinite(r["rel_error"])
+
+
+def rm(st, label, model, h):
+    v = variant(st, label, model)
+    return row(st, label, v, h) if v else None
+
+
+def em(st, label, model, h):
+    """Relative error of a model at size h, as text ("n/a ..." when missing or failed)."""
+    v = variant(st, label, model)
+    return e(st, label, v, h) if v else "n/a (missing)"
+
+
+def sense(r):
+    """too stiff / too flexible: |computed| below or above |reference|."""
+    if not ok(r) or r["rel_error"] == 0 or not math.isfinite(r.get("reference", float("nan"))):
+        return ""
+    return "too flexible" if r["rel_error"] * r["reference"] > 0 else "too stiff"
+
+
+def es(st, label, model, h):
+    """em() with too stiff / too flexible."""
+    r = rm(st, label, model, h)
+    text = em(st, label, model, h)
+    return f"{text} ({sense(r)})" if ok(r) and sense(r) else text
+
+
+def hfmt(h):
+    """1/64 for the plate sizes, 0.5 for the shells'."""
+    if 0 < h <= 1 / 16 and abs(1 / h - round(1 / h)) < 1e-9:
+        return f"1/{round(1 / h)}"
+    return f"{h:g}"
+
+
+def orders(st, label, model):
+    """The study's order column for a model: '1/16 -> 1/32: 1.87, ...' (n/a when none)."""
+    rs, out = rows_of(st, label, model), []
+    for a, b in zip(rs, rs[1:]):
+        o = b.get("order")
+        if ok(a) and ok(b) and isinstance(o, (int, float)) and math.isfinite(o):
+            out.append(f"{o:.2f} ({hfmt(a['size'])} -> {hfmt(b['size'])})")
+    return ", ".join(out) if out else "n/a"
+
+
+def within(st, label, model, tol):
+    """The coarsest run from which every finer size of the study is within tol (or None)."""
+    rs = rows_of(st, label, model)
+    for i, r in enumerate(rs):
+        if all(ok(x) and abs(x["rel_error"]) <= tol for x in rs[i:]):
+            return r
+    return None
+
+
+def within_text(st, label, model, tol):
+    rs = rows_of(st, label, model)
+    if not rs:
+        return "n/a"
+    r = within(st, label, model, tol)
+    if r is None:
+        fin = [x for x in rs if ok(x)]
+        return f"no ({100 * fin[-1]['rel_error']:+.2f} % at {hfmt(fin[-1]['size'])})" if fin \
+            else "no (FAILED)"
+    return f"{hfmt(r['size'])}: {r['total_s']:.2f} s"
+
+
+def cheapest(st, label, tol):
+    """The model that reaches tol (from some size on) in the least total time, as text."""
+    best = None
+    for m in MODELS:
+        r = within(st, label, m, tol)
+        if r is not None and math.isfinite(r.get("total_s", float("nan"))) and \
+                (best is None or r["total_s"] < best[1]["total_s"]):
+            best = (m, r)
+    if best is None:
+        return "none of the models" if any(rows_of(st, label, m) for m in MODELS) else "n/a"
+    m, r = best
+    return f"{m} (h = {hfmt(r['size'])}, {r['unknowns']} unknowns, {r['total_s']:.2f} s)"
+
+
+def need(st, label, model, tol):
+    """'h = 1/128 (57708 unknowns, 4.68 s)': where a model gets within tol for good."""
+    r = within(st, label, model, tol)
+    if r is None:
+        return "n/a" if not rows_of(st, label, model) else "a finer mesh than the study's"
+    return f"h = {hfmt(r['size'])} ({r['unknowns']} unknowns, {r['total_s']:.2f} s)"
+
+
+def closest(st, label, h):
+    """The model with the smallest |error| at size h, as text."""
+    rs = [(m, rm(st, label, m, h)) for m in MODELS]
+    rs = [(m, r) for m, r in rs if ok(r)]
+    if not rs:
+        return "n/a"
+    m, r = min(rs, key=lambda x: abs(x[1]["rel_error"]))
+    return f"{m} ({100 * r['rel_error']:+.2f} %)"
+
+
+def val(st, label, model, h, key, spec):
+    r = rm(st, label, model, h)
+    x = r.get(key) if r and r.get("status") == "ok" else None
+    if not isinstance(x, (int, float)) or not math.isfinite(x):
+        return "n/a"
+    return format(x, spec)
+
+
+def ratio(st, label, model, base, h, key):
+    a, b = rm(st, label, model, h), rm(st, label, base, h)
+    try:
+        x = a[key] / b[key] if a["status"] == b["status"] == "ok" else float("nan")
+    except (TypeError, KeyError, ZeroDivisionError):
+        x = float("nan")
+    return f"{x:.2f}" if math.isfinite(x) else "n/a"
+
+
+def per_step(st, label, model, h):
+    r = rm(st, label, model, h)
+    if not r or r.get("status") != "ok" or not r.get("steps"):
+        return "n/a"
+    return f"{r['newton'] / r['steps']:.1f}"
+
+
+# The summary by model: (label, what, sizes).
+SUMMARY = [
+    ("plate_simply_supported", "square, simply supported, unstructured", [1 / 64, 1 / 128]),
+    ("plate_clamped", "square, clamped, unstructured", [1 / 64, 1 / 128]),
+    ("plate_ss_point", "square, simply supported, point load", [1 / 64, 1 / 128]),
+    ("plate_clamped_point", "square, clamped, point load", [1 / 64, 1 / 128]),
+    ("disk_clamped", "disk, clamped", [1 / 64, 1 / 128]),
+    ("disk_clamped_point", "disk, clamped, point load", [1 / 64, 1 / 128]),
+    ("plate_simply_supported_structured_p0", "square, s.s., structured, one diagonal direction",
+     [1 / 64, 1 / 128]),
+    ("plate_simply_supported_structured_p1", "square, s.s., structured, alternating diagonals",
+     [1 / 64, 1 / 128]),
+    ("plate_simply_supported_structured_p2", "square, s.s., structured, mirrored quadrants",
+     [1 / 64, 1 / 128]),
+    ("plate_clamped_structured_p0", "square, clamped, structured, one diagonal direction",
+     [1 / 64, 1 / 128]),
+    ("plate_clamped_structured_p1", "square, clamped, structured, alternating diagonals",
+     [1 / 64, 1 / 128]),
+    ("plate_clamped_structured_p2", "square, clamped, structured, mirrored quadrants",
+     [1 / 64, 1 / 128]),
+    ("scordelis_lo", "Scordelis-Lo roof, quarter (nu = 0)", [0.5, 0.25]),
+    ("scordelis_lo_full", "Scordelis-Lo roof, full (nu = 0)", [0.5]),
+    ("pinched_cylinder", "pinched cylinder, octant (nu = 0.3)", [5, 2.5]),
+    ("pinched_hemisphere", "pinched hemisphere, quarter (nu = 0.3)", [0.5, 0.25]),
+    ("cantilever_shear", "cantilever, end shear (large deflection)", [0.25, 0.125]),
+    ("rollup", "roll-up by an end moment", [0.25, 0.125]),
+    ("slit_annulus", "slit annular plate", [0.5]),
+]
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
@@ -61,7 +238,10 @@ def main():
     out = []
     w = out.append
     w("# Verification of thinshell\n")
-    w("Generated by **`tools/verify.sh`** (about 5 minutes on 2 cores); do not edit by hand. "
+    wall = sum(r.get("wall_s", 0) for s in st.values() for r in s.get("rows", [])
+               if isinstance(r.get("wall_s"), (int, float)) and math.isfinite(r["wall_s"]))
+    w("Generated by **`tools/verify.sh`** (about 16 minutes on 2 cores; the thinshell runs "
+      f"behind this document took {wall / 60:.1f} minutes of wall time); do not edit by hand. "
       f"Source: commit {commit}{' with local changes in src/ or include/' if dirty else ''}, "
       f"{os.cpu_count()} cores. Each table is one `tools/study.py` run; its CSV and plot are in "
       "`docs/verification/`, the raw runs (summary.json, stdout, command line) in "
@@ -69,12 +249,57 @@ def main():
       "ctest tests with their tolerances are in `tests/verification/CMakeLists.txt` and "
       "`tests/solver/CMakeLists.txt`.\n")
     w("Columns: h the target element size (`-mesh_size`, or 1/n for the structured square), "
-      "unknowns 3 x vertices, relative error (computed - reference)/|reference| of the center "
-      "deflection, observed order log(e1/e2)/log(h1/h2) between successive sizes (noisy "
+      "unknowns 3 x vertices (hinge and midedge models; the morley model adds one rotation per "
+      "edge, about twice as many on the same mesh), relative error (computed - reference)/"
+      "|reference| of the reference probe (the center deflection for the plates), observed "
+      "order log(e1/e2)/log(h1/h2) between successive sizes (noisy "
       "where the error changes sign or is near zero), Newton iterations summed over the load "
       "steps, thinshell's own timing (setup = mesh generation, partition, distribution, "
       "preallocation; assembly; solve = Newton including factorizations; total), peak = max "
       "RSS of the largest rank.\n")
+
+    w("## Summary: the three bending models, error against cost\n")
+    w("`hinge` (the default; discrete-shells hinges, effective Poisson ratio -1/3, HINGE_MATH.md), "
+      "`midedge` (averaged mid-edge normals, the material's nu, no extra unknowns) and `morley` "
+      "(mid-edge edge directors, the material's nu, one rotation unknown per edge; Morley's "
+      "plate element in the flat limit), MIDEDGE_MATH.md; `-model_bending hinge|midedge|morley`, "
+      "the variants of the same name in the tables below (`hinge_stvk` in the plate studies that "
+      "also vary the membrane). Error and total time (thinshell's setup + solve, 1 rank) of each "
+      "model on the same mesh; unknowns: hinge and midedge / morley.\n")
+    w("| case | h | unknowns | hinge error | s | midedge error | s | morley error | s |")
+    w("|---|---|---|---|---|---|---|---|---|")
+    for label, what, sizes in SUMMARY:
+        if label not in st:
+            w(f"| {what} | | n/a (study missing) | | | | | | |")
+            continue
+        sizes = [h for h in sizes if any(rm(st, label, m, h) for m in MODELS)]
+        if not sizes:
+            w(f"| {what} | | n/a (sizes missing) | | | | | | |")
+        for h in sizes:
+            cells = []
+            for m in MODELS:
+                r = rm(st, label, m, h)
+                if r is None:
+                    cells += ["n/a", ""]
+                elif r["status"] != "ok":
+                    cells += ["FAILED", ""]
+                else:
+                    cells += [f"{100 * r['rel_error']:+.3f} %", f"{r['total_s']:.2f}"]
+            unk = " / ".join(val(st, label, m, h, "unknowns", "d") for m in ("hinge", "morley"))
+            w(f"| {what} | {hfmt(h)} | {unk} | " + " | ".join(cells) + " |")
+    w("")
+    w("Where each model gets to a given accuracy, and at what cost: the coarsest size from which "
+      "every finer size of the study is within the tolerance, with its total time (\"no\": "
+      "not within it at the finest size that ran, whose error is given). Plots of error "
+      "against time and against unknowns, one line per model, are under each table below.\n")
+    w("| case | hinge 1 % | midedge 1 % | morley 1 % | hinge 0.2 % | midedge 0.2 % | "
+      "morley 0.2 % |")
+    w("|---|---|---|---|---|---|---|")
+    for label, what, _ in SUMMARY:
+        if label in st:
+            w(f"| {what} | " + " | ".join(within_text(st, label, m, tol) for tol in (0.01, 0.002)
+                                         for m in MODELS) + " |")
+    w("")
 
     w("## Summary: what each accuracy costs (section 1, hinge model, unstructured meshes)\n")
     w("| case | h | unknowns | error | Newton its | total s | peak MiB |")
@@ -109,6 +334,35 @@ def main():
       "(HINGE_MATH.md section 5) does not show here; that is exactly why they pass. Anything "
       "that does depend on nu (moments, free edges, curved simply supported edges, twisting) "
       "would be biased and is not verified by these cases.\n")
+    w("**The mid-edge models on unstructured meshes** (`-model_bending midedge` and `morley`, "
+      "variants `midedge` and `morley` in every section-1 table except the sliver and 2-rank "
+      "studies). Both use the material's nu, so they are the models for the cases of sections 2 "
+      "and 3 where nu matters; on these plates, whose deflection does not depend on nu, they "
+      "just have to converge. **morley** (one rotation unknown per edge; in the flat limit "
+      "Morley's plate element, which converges on any mesh): simply supported "
+      f"{es(st, 'plate_simply_supported', 'morley', 0.015625)} at h = 1/64 and "
+      f"{es(st, 'plate_simply_supported', 'morley', 0.0078125)} at 1/128, clamped "
+      f"{es(st, 'plate_clamped', 'morley', 0.015625)} and "
+      f"{es(st, 'plate_clamped', 'morley', 0.0078125)}. **midedge** (averaged mid-edge normals, "
+      "no extra unknowns) is exact only where neighbouring triangles are point-symmetric about "
+      "their shared edge (regular grids, MIDEDGE_MATH.md), which a Frontal-Delaunay mesh is "
+      "not, so a small bias remains: simply supported "
+      f"{es(st, 'plate_simply_supported', 'midedge', 0.015625)} at h = 1/64 and "
+      f"{es(st, 'plate_simply_supported', 'midedge', 0.0078125)} at 1/128, clamped "
+      f"{es(st, 'plate_clamped', 'midedge', 0.015625)} and "
+      f"{es(st, 'plate_clamped', 'midedge', 0.0078125)}.\n")
+    w("**Observed order at clamped edges** (plate_clamped, the order column between successive "
+      f"sizes): hinge {orders(st, 'plate_clamped', 'hinge')}; midedge "
+      f"{orders(st, 'plate_clamped', 'midedge')}; morley {orders(st, 'plate_clamped', 'morley')}. "
+      "Order 2 is what Morley's element gives for the deflection (O(h^2); O(h) in the energy). "
+      "A negative or erratic order means the error changed sign or stopped shrinking: midedge's "
+      "clamped errors at h = 1/16, 1/32, 1/64, 1/128 are "
+      + ", ".join(em(st, 'plate_clamped', 'midedge', h) for h in (0.0625, 0.03125, 0.015625,
+                                                                   0.0078125))
+      + ", i.e. its bias, not a rate. Simply supported (plate_simply_supported): hinge "
+      f"{orders(st, 'plate_simply_supported', 'hinge')}; midedge "
+      f"{orders(st, 'plate_simply_supported', 'midedge')}; morley "
+      f"{orders(st, 'plate_simply_supported', 'morley')}.\n")
     w("**Point loads.** Kirchhoff theory gives a finite deflection under a point load (only the "
       "moments are log-singular), and the discrete model converges to it, more slowly and less "
       "regularly than under a uniform load (the stencil at the load point carries the "
@@ -117,26 +371,64 @@ def main():
       "0.00561 the h = 1/128 result would be within about 0.2 %, so part of the remaining "
       "error against 0.0056 may be the reference's rounding, and the study cannot tell the "
       "converged value to better than a few tenths of a percent. All four point-load cases are within 1 % "
-      "at the ctest sizes (h = 1/64 squares, 1/32 disks).\n")
+      "at the ctest sizes (h = 1/64 squares, 1/32 disks). The mid-edge models at h = 1/64: "
+      f"simply supported midedge {em(st, 'plate_ss_point', 'midedge', 0.015625)}, morley "
+      f"{em(st, 'plate_ss_point', 'morley', 0.015625)}; clamped midedge "
+      f"{em(st, 'plate_clamped_point', 'midedge', 0.015625)}, morley "
+      f"{em(st, 'plate_clamped_point', 'morley', 0.015625)}; at h = 1/128 morley "
+      f"{em(st, 'plate_ss_point', 'morley', 0.0078125)} and "
+      f"{em(st, 'plate_clamped_point', 'morley', 0.0078125)}, midedge "
+      f"{em(st, 'plate_ss_point', 'midedge', 0.0078125)} and "
+      f"{em(st, 'plate_clamped_point', 'midedge', 0.0078125)}.\n")
     w("**Disks.** The boundary of disk.geo is a polygon inscribed in the circle (radius short "
       "by about h^2/8 between the boundary nodes), which alone would make the disk slightly "
       "stiff; the computed deflections are nevertheless slightly large (the hinge model's "
-      "discretization error dominates) and converge irregularly below 0.1 % from h = 1/32 on.\n")
+      "discretization error dominates) and converge irregularly below 0.1 % from h = 1/32 on. "
+      "The mid-edge models, uniform load: midedge "
+      f"{em(st, 'disk_clamped', 'midedge', 0.015625)} at h = 1/64 and "
+      f"{em(st, 'disk_clamped', 'midedge', 0.0078125)} at 1/128, morley "
+      f"{em(st, 'disk_clamped', 'morley', 0.015625)} and "
+      f"{em(st, 'disk_clamped', 'morley', 0.0078125)}; point load: midedge "
+      f"{em(st, 'disk_clamped_point', 'midedge', 0.015625)} and "
+      f"{em(st, 'disk_clamped_point', 'midedge', 0.0078125)}, morley "
+      f"{em(st, 'disk_clamped_point', 'morley', 0.015625)} and "
+      f"{em(st, 'disk_clamped_point', 'morley', 0.0078125)}.\n")
     w("**Structured against unstructured meshes.** On the structured right-triangle meshes "
       "(meshes/square_structured.geo, all diagonals one way, alternating, or mirrored by "
       "quadrant) the hinge model does **not** converge: the error stalls at a mesh-dependent "
       "bias that refinement does not remove. Simply supported square at h = 1/128: "
-      f"{e(st, 'plate_simply_supported_structured_p0', 'default', 0.0078125)} (one diagonal "
-      f"direction), {e(st, 'plate_simply_supported_structured_p1', 'default', 0.0078125)} "
-      f"(alternating), {e(st, 'plate_simply_supported_structured_p2', 'default', 0.0078125)} "
+      f"{em(st, 'plate_simply_supported_structured_p0', 'hinge', 0.0078125)} (one diagonal "
+      f"direction), {em(st, 'plate_simply_supported_structured_p1', 'hinge', 0.0078125)} "
+      f"(alternating), {em(st, 'plate_simply_supported_structured_p2', 'hinge', 0.0078125)} "
       "(mirrored quadrants); clamped: "
-      f"{e(st, 'plate_clamped_structured_p0', 'default', 0.0078125)}, "
-      f"{e(st, 'plate_clamped_structured_p1', 'default', 0.0078125)}, "
-      f"{e(st, 'plate_clamped_structured_p2', 'default', 0.0078125)}. The discrete-shells "
+      f"{em(st, 'plate_clamped_structured_p0', 'hinge', 0.0078125)}, "
+      f"{em(st, 'plate_clamped_structured_p1', 'hinge', 0.0078125)}, "
+      f"{em(st, 'plate_clamped_structured_p2', 'hinge', 0.0078125)}. The discrete-shells "
       "weight 3|e|^2/A_e is consistent with a Kirchhoff plate only on (nearly) equilateral "
       "meshes; on right triangles the bending energy is anisotropic and too stiff "
       "(HINGE_MATH.md section 5), and refining keeps the same triangle shapes and so the same "
       "bias. **Use unstructured, near-equilateral meshes with the hinge model.**\n")
+
+    def pat3(case, model, h):
+        return ", ".join(em(st, f"{case}_structured_p{p}", model, h) for p in (0, 1, 2))
+
+    w("**The mid-edge models on structured meshes** (variants `midedge` and `morley` of the same "
+      "studies; errors for patterns 0 / 1 / 2 = one diagonal direction / alternating / mirrored "
+      "quadrants). **morley converges on every pattern**, as Morley's element does on any mesh: "
+      f"simply supported {pat3('plate_simply_supported', 'morley', 0.015625)} at h = 1/64 and "
+      f"{pat3('plate_simply_supported', 'morley', 0.0078125)} at 1/128; clamped "
+      f"{pat3('plate_clamped', 'morley', 0.015625)} and "
+      f"{pat3('plate_clamped', 'morley', 0.0078125)}. **midedge fails on alternating "
+      "diagonals**: its averaged normals are exact only where neighbouring triangles are "
+      "point-symmetric about their shared edge (MIDEDGE_MATH.md), true with all diagonals one "
+      "way (pattern 0) and inside each quadrant of pattern 2, but across an edge of pattern 1 the "
+      "two triangles are mirror images. Simply supported "
+      f"{pat3('plate_simply_supported', 'midedge', 0.015625)} at h = 1/64 and "
+      f"{pat3('plate_simply_supported', 'midedge', 0.0078125)} at 1/128; clamped "
+      f"{pat3('plate_clamped', 'midedge', 0.015625)} and "
+      f"{pat3('plate_clamped', 'midedge', 0.0078125)}: on pattern 1 the error stays at tens of "
+      "percent, more than the hinge model's there. **On structured meshes use the morley "
+      "model.**\n")
     w("**Sliver triangles.** meshes/square_sliver.geo puts a strip of width 1.5e-5 along the "
       "left edge (slivers of aspect ratio h/w, about 1e3 at h = 1/64). Newton converges in 2-3 "
       "iterations with the default tolerances. Clamped, the slivers are harmless "
@@ -152,19 +444,41 @@ def main():
       "three variants agree to 6-7 digits (the tables list them side by side), so the "
       "section-1 figures do not depend on the membrane model. The nonlinear path costs 2 "
       "Newton iterations instead of one linear solve: about 2x the solve time at every size.\n")
-    w("**The mid-edge model** (`-model_bending midedge`, variant `midedge` in the square-plate "
-      "tables) converges on the same unstructured meshes to within 1 % from h = 1/64 "
-      f"(clamped {e(st, 'plate_clamped', 'midedge', 0.015625)}, simply supported "
-      f"{e(st, 'plate_simply_supported', 'midedge', 0.015625)}), slightly too stiff where the "
-      "hinge model is slightly too flexible; its averaged normals are exact only on regular "
-      "meshes, so a small bias remains. A Newton step costs about 1.5 times the hinge model's "
-      "(wider stencil: the factorization grows by about 1.4, the Jacobian assembly by 2.3).\n")
     w("**Cost.** The direct solver (MUMPS LU) dominates: the time grows a little faster than "
-      "the unknowns (about 4x per halving of h at these sizes); 0.1 % on the clamped square "
-      "needs h = 1/128 (about 58 000 unknowns, a few seconds); 1 % needs h = 1/32 (4 000 "
-      "unknowns, 0.2 s). See the plots (error against total wall time) for each case. On 2 "
+      "the unknowns (about 4x per halving of h at these sizes); with the hinge model 0.1 % on "
+      f"the clamped square needs {need(st, 'plate_clamped', 'hinge', 0.001)}, 1 % needs "
+      f"{need(st, 'plate_clamped', 'hinge', 0.01)}. See the plots (error against total wall "
+      "time) for each case. On 2 "
       "ranks (plate_clamped_2ranks) the same answers are reproduced to round-off; the "
       "speed-up on this 2-core machine is modest.\n")
+    pc, h128 = "plate_clamped", 0.0078125
+    w("**Cost of the three models** (plate_clamped at h = 1/128, the same mesh, 1 rank, 2 Newton "
+      "iterations each). Unknowns: hinge and midedge "
+      f"{val(st, pc, 'hinge', h128, 'unknowns', 'd')}, morley "
+      f"{val(st, pc, 'morley', h128, 'unknowns', 'd')} "
+      f"(x {ratio(st, pc, 'morley', 'hinge', h128, 'unknowns')}: 3 per vertex plus one per edge, "
+      "and a triangle mesh has about 3 edges per vertex). Total time hinge "
+      f"{val(st, pc, 'hinge', h128, 'total_s', '.2f')} s, midedge "
+      f"{val(st, pc, 'midedge', h128, 'total_s', '.2f')} s "
+      f"(x {ratio(st, pc, 'midedge', 'hinge', h128, 'total_s')}), morley "
+      f"{val(st, pc, 'morley', h128, 'total_s', '.2f')} s "
+      f"(x {ratio(st, pc, 'morley', 'hinge', h128, 'total_s')}); of it the assembly "
+      f"{val(st, pc, 'hinge', h128, 'assembly_s', '.2f')} / "
+      f"{val(st, pc, 'midedge', h128, 'assembly_s', '.2f')} / "
+      f"{val(st, pc, 'morley', h128, 'assembly_s', '.2f')} s and the solve (factorizations) "
+      f"{val(st, pc, 'hinge', h128, 'solve_s', '.2f')} / "
+      f"{val(st, pc, 'midedge', h128, 'solve_s', '.2f')} / "
+      f"{val(st, pc, 'morley', h128, 'solve_s', '.2f')} s; peak memory "
+      f"{val(st, pc, 'hinge', h128, 'peak_mib', '.0f')} / "
+      f"{val(st, pc, 'midedge', h128, 'peak_mib', '.0f')} / "
+      f"{val(st, pc, 'morley', h128, 'peak_mib', '.0f')} MiB. midedge pays for its wider stencil "
+      "(a triangle and its three neighbours, 18 dofs) in assembly and fill-in, morley (21 dofs "
+      "per triangle) in unknowns. Per accuracy (the second summary table), the cheapest model "
+      "within 0.5 % from some size on: simply supported square "
+      f"{cheapest(st, 'plate_simply_supported', 0.005)}; clamped "
+      f"{cheapest(st, 'plate_clamped', 0.005)}; clamped, alternating structured "
+      f"{cheapest(st, 'plate_clamped_structured_p1', 0.005)}; clamped disk "
+      f"{cheapest(st, 'disk_clamped', 0.005)}.\n")
 
     def tables(labels):
         for label in labels:
@@ -190,50 +504,93 @@ def main():
     tables(order)
 
     w("## 2. Linear shells (Scordelis-Lo, pinched cylinder, pinched hemisphere)\n")
-    w("Hinge model, `-model_linear`, unstructured meshes, symmetry supports as in the "
-      "references (quarter, octant and quarter models; the ctest `scordelis_lo_symmetry` checks "
-      "that the quarter roof and the full roof on its own mesh agree to 2e-5).\n")
+    w("The three bending models (variants `hinge`, `midedge`, `morley`), `-model_linear`, "
+      "unstructured meshes, symmetry supports as in the references (quarter, octant and quarter "
+      "models; all three models support symmetry planes; the ctest `scordelis_lo_symmetry` "
+      "checks that the quarter roof and the full roof on its own mesh agree to 2e-5). "
+      "scordelis_lo_full, the whole roof without symmetry planes, checks the symmetry planes "
+      "of every model: at h = 0.5 quarter / full roof hinge "
+      f"{em(st, 'scordelis_lo', 'hinge', 0.5)} / {em(st, 'scordelis_lo_full', 'hinge', 0.5)}, "
+      f"midedge {em(st, 'scordelis_lo', 'midedge', 0.5)} / "
+      f"{em(st, 'scordelis_lo_full', 'midedge', 0.5)}, morley "
+      f"{em(st, 'scordelis_lo', 'morley', 0.5)} / {em(st, 'scordelis_lo_full', 'morley', 0.5)} "
+      "(different meshes, so they agree to the discretization error, not to round-off).\n")
     w("**Reading.** The pinched cylinder (nu = 0.3, membrane and bending mixed, a point load) "
-      f"converges to within about 1-2 % of 1.8248e-5 ({e(st, 'pinched_cylinder', 'default', 5)} "
-      f"at h = 5, {e(st, 'pinched_cylinder', 'default', 2.5)} at h = 2.5), slightly too "
+      "converges with the hinge model to within about 1-2 % of 1.8248e-5 "
+      f"({em(st, 'pinched_cylinder', 'hinge', 5)} "
+      f"at h = 5, {em(st, 'pinched_cylinder', 'hinge', 2.5)} at h = 2.5), slightly too "
       "flexible; the remaining error does not shrink steadily (the point load's stencil and the "
       "hinge model's bias). The Scordelis-Lo roof (nu = 0, free straight edges) stalls about "
-      f"10 % too stiff ({e(st, 'scordelis_lo', 'default', 0.25)} at h = 0.25): the answer is "
+      f"10 % too stiff ({em(st, 'scordelis_lo', 'hinge', 0.25)} at h = 0.25): the answer is "
       "governed by bending with twist near the free edge, where the hinge model's effective "
       "Poisson ratio of -1/3 (HINGE_MATH.md section 5) replaces the material's 0. The pinched "
       "hemisphere is the worst case: about half the reference displacement "
-      f"({e(st, 'pinched_hemisphere', 'default', 0.25)} at h = 0.25). Its deformation is nearly "
+      f"({em(st, 'pinched_hemisphere', 'hinge', 0.25)} at h = 0.25). Its deformation is nearly "
       "inextensional bending with tr K ~ 0, where the Kirchhoff-Love energy density is "
       "(D/2)[(tr K)^2 - 2(1 - nu) det K] = (D/2)(1.4 |det K|) for nu = 0.3, but the hinge model's "
       "is (D/2)(2(1 + 1/3)|det K|) = (D/2)(2.67 |det K|): 1.9 times stiffer, which is the "
-      "factor observed. These two cases need the mid-edge / Morley models of issue 7; refining "
-      "the hinge model does not help.\n")
-    w("**The mid-edge model** (`-model_bending midedge`, MIDEDGE_MATH.md: the averaged mid-edge "
-      "shape operator with the material's nu) removes most of the Scordelis-Lo error: on the "
-      "full roof (examples/scordelis_lo_full.yaml; it has no symmetry planes yet) it gives "
-      f"{e(st, 'scordelis_lo_full', 'midedge', 1)} at h = 1 and "
-      f"{e(st, 'scordelis_lo_full', 'midedge', 0.5)} at h = 0.5, against the hinge model's "
-      f"{e(st, 'scordelis_lo_full', 'hinge', 0.5)}. The hemisphere and the cylinder need "
-      "symmetry planes (quarter and octant models) and wait for them.\n")
+      "factor observed. Refining the hinge model does not help these two cases; the mid-edge "
+      "models do.\n")
+    w("**The mid-edge models, where nu matters** (MIDEDGE_MATH.md: the mid-edge shape operator "
+      "with the material's nu, which removes the hinge model's Poisson bias). Scordelis-Lo "
+      "quarter roof (nu = 0, bending with twist at the free edges): midedge "
+      f"{es(st, 'scordelis_lo', 'midedge', 0.5)} at h = 0.5 and "
+      f"{es(st, 'scordelis_lo', 'midedge', 0.25)} at 0.25, morley "
+      f"{es(st, 'scordelis_lo', 'morley', 0.5)} and {es(st, 'scordelis_lo', 'morley', 0.25)}, "
+      f"against the hinge model's {em(st, 'scordelis_lo', 'hinge', 0.25)}. Pinched hemisphere "
+      "(nu = 0.3, nearly inextensional bending, the 1.4 |det K| energy above): morley "
+      f"{es(st, 'pinched_hemisphere', 'morley', 0.5)} at h = 0.5 and "
+      f"{es(st, 'pinched_hemisphere', 'morley', 0.25)} at 0.25; midedge "
+      f"{es(st, 'pinched_hemisphere', 'midedge', 0.5)} and "
+      f"{es(st, 'pinched_hemisphere', 'midedge', 0.25)}: the right energy, but the averaged "
+      "normals keep their bias on the unstructured mesh of the sphere, as on the unstructured "
+      "plates; the edge directors do not. Pinched cylinder (nu = 0.3, point load, membrane and "
+      f"bending mixed): midedge {es(st, 'pinched_cylinder', 'midedge', 5)} at h = 5 and "
+      f"{es(st, 'pinched_cylinder', 'midedge', 2.5)} at 2.5, morley "
+      f"{es(st, 'pinched_cylinder', 'morley', 5)} and "
+      f"{es(st, 'pinched_cylinder', 'morley', 2.5)}, hinge "
+      f"{es(st, 'pinched_cylinder', 'hinge', 5)} and {es(st, 'pinched_cylinder', 'hinge', 2.5)}; "
+      f"closest at h = 2.5: {closest(st, 'pinched_cylinder', 2.5)}. Cost at the finest size "
+      "(total time hinge / midedge / morley): Scordelis-Lo "
+      + " / ".join(val(st, 'scordelis_lo', m, 0.25, 'total_s', '.2f') for m in MODELS)
+      + " s, hemisphere "
+      + " / ".join(val(st, 'pinched_hemisphere', m, 0.25, 'total_s', '.2f') for m in MODELS)
+      + " s, cylinder "
+      + " / ".join(val(st, 'pinched_cylinder', m, 2.5, 'total_s', '.2f') for m in MODELS)
+      + " s.\n")
     tables(["scordelis_lo", "scordelis_lo_full", "pinched_cylinder", "pinched_hemisphere"])
     w("## 3. Large deflection (cantilever, roll-up, slit annular plate)\n")
     w("Load steps with the energy line search (examples/*.yaml); the error is that of the tip "
       "(or rim) displacement at the full load.\n")
     w("**Reading.** The cantilever under end shear (nu = 0) is within about 1 % of the "
-      f"elastica at P L^2/EI = 4 ({e(st, 'cantilever_shear', 'hinge', 0.25)} at h = 0.25; "
-      f"mid-edge model {e(st, 'cantilever_shear', 'midedge', 0.25)}), "
-      "slightly too flexible, more so at smaller loads (+4 % at P L^2/EI = 1, +2.5 % at 2 on "
-      "h = 0.25): a narrow strip with the hinge model's effective Poisson ratio -1/3 is up to "
-      "9/8 as flexible as a nu = 0 plate strip. The roll-up reaches the full circle "
-      f"({e(st, 'rollup', 'default', 0.25)} on the tip's u_x at h = 0.25, the tip 0.006 above "
+      f"elastica at P L^2/EI = 4 with the hinge model ({em(st, 'cantilever_shear', 'hinge', 0.25)} "
+      "at h = 0.25), slightly too flexible, more so at smaller loads (+4 % at P L^2/EI = 1, "
+      "+2.5 % at 2 on h = 0.25): a narrow strip with the hinge model's effective Poisson ratio "
+      "-1/3 is up to 9/8 as flexible as a nu = 0 plate strip (the free long edges are where nu "
+      "shows). The mid-edge models, with the material's nu = 0: midedge "
+      f"{es(st, 'cantilever_shear', 'midedge', 0.25)} at h = 0.25 and "
+      f"{es(st, 'cantilever_shear', 'midedge', 0.125)} at 0.125, morley "
+      f"{es(st, 'cantilever_shear', 'morley', 0.25)} and "
+      f"{es(st, 'cantilever_shear', 'morley', 0.125)} (hinge at 0.125: "
+      f"{em(st, 'cantilever_shear', 'hinge', 0.125)}). The roll-up reaches the full circle "
+      f"({em(st, 'rollup', 'hinge', 0.25)} on the tip's u_x at h = 0.25 with the hinge model, "
+      f"morley {em(st, 'rollup', 'morley', 0.25)}; at 0.125 {em(st, 'rollup', 'hinge', 0.125)} "
+      f"and {em(st, 'rollup', 'morley', 0.125)}; the hinge model's tip 0.006 above "
       "the clamp) only with u_y held on the strip (the benchmark is plane bending): without it, "
       "the unstructured mesh, which is not mirror-symmetric about the strip's midline, lets the "
       "strip twist sideways once the end has turned by about 150 degrees, and Newton fails "
       "there. The slit annular plate (nu = 0, bending and twisting) reaches the full lifting "
-      f"load with {e(st, 'slit_annulus', 'default', 0.5)} on w_B at h = 0.5 (w_A -3.8 %); "
+      f"load with {em(st, 'slit_annulus', 'hinge', 0.5)} on w_B at h = 0.5 (w_A -3.8 %) with the "
+      f"hinge model, {em(st, 'slit_annulus', 'morley', 0.5)} with morley (at h = 1: "
+      f"{em(st, 'slit_annulus', 'hinge', 1)} and {em(st, 'slit_annulus', 'morley', 1)}); "
       "on this thin (t = 0.03) plate Newton needs about 13 iterations per step with the "
       "secant predictor between load steps (-load_predictor secant, the default; 27 per step "
-      "and 3 times the wall time without it), and still cuts back a few steps.\n")
+      "and 3 times the wall time without it), and still cuts back a few steps. Newton "
+      "iterations per load step at h = 0.5: hinge "
+      f"{per_step(st, 'slit_annulus', 'hinge', 0.5)}, morley "
+      f"{per_step(st, 'slit_annulus', 'morley', 0.5)}; total time "
+      f"{val(st, 'slit_annulus', 'hinge', 0.5, 'total_s', '.1f')} s and "
+      f"{val(st, 'slit_annulus', 'morley', 0.5, 'total_s', '.1f')} s.\n")
     tables(["cantilever_shear", "rollup", "slit_annulus"])
 
     w("## 4. Stability at the extremes (ctest, label `verification`)\n")

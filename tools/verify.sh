@@ -1,6 +1,8 @@
 #!/bin/sh
 # The one command that reruns every verification study and regenerates docs/VERIFICATION.md
-# (tables, CSVs and plots in docs/verification/). Runs in about 7 minutes on 2 cores.
+# (tables, CSVs and plots in docs/verification/). Runs in about 16 minutes on 2 cores (the
+# three bending models hinge / midedge / morley side by side; morley, with one extra unknown
+# per edge, takes about 2-3 times the hinge model's time on the same mesh, midedge about 1.4).
 #   tools/verify.sh            # all studies, then the document
 #   tools/verify.sh --doc-only # only regenerate the document from results/study/
 # Needs build/thinshell (./run_tests.sh or cmake --build build) and Debian's python3
@@ -21,6 +23,10 @@ fi
 S="$PY tools/study.py --exe ${TMPD:-.}/thinshell"
 OUT=results/study
 SQ="0.0625,0.03125,0.015625,0.0078125"
+# The bending-model variants; make_verification_doc.py looks these names up (hinge, or
+# hinge_stvk where the membrane variants are also run; midedge; morley).
+MM="--variant midedge:model_bending=midedge --variant morley:model_bending=morley"
+H3="--variant hinge:model_bending=hinge $MM"
 FAIL=0
 run() { "$@" || FAIL=1; }   # a failed run is kept in its table as FAILED; go on with the rest
 
@@ -31,16 +37,17 @@ if [ "$1" != "--doc-only" ]; then
     run $S examples/$c.yaml --sizes $SQ --out $OUT/$c --label $c \
       --variant hinge_stvk:model_membrane=stvk \
       --variant hinge_linear_membrane:model_membrane=linear \
-      --variant model_linear:model_linear \
-      --variant midedge:model_bending=midedge
+      --variant model_linear:model_linear $MM
   done
   for c in plate_ss_point plate_clamped_point; do
     run $S examples/$c.yaml --sizes $SQ --out $OUT/$c --label $c \
-      --variant hinge_stvk:model_membrane=stvk --variant model_linear:model_linear
+      --variant hinge_stvk:model_membrane=stvk --variant model_linear:model_linear $MM
   done
+  # The disks at h = 1/128 are the largest runs: 180 000 unknowns (hinge, midedge), 360 000
+  # (morley: estimated 1 minute and a few GB each).
   for c in disk_clamped disk_clamped_point; do
     run $S examples/$c.yaml --sizes 0.125,$SQ --out $OUT/$c --label $c \
-      --variant hinge_stvk:model_membrane=stvk --variant model_linear:model_linear
+      --variant hinge_stvk:model_membrane=stvk --variant model_linear:model_linear $MM
   done
   # 2 ranks: the same answers, and what the second core buys.
   run $S examples/plate_clamped.yaml --sizes 0.015625,0.0078125,0.00390625 --ranks 2 \
@@ -51,7 +58,7 @@ if [ "$1" != "--doc-only" ]; then
     for p in 0 1 2; do
       run $S examples/$c.yaml --sizes 0.0625,0.03125,0.015625,0.0078125 \
         --set mesh_file=meshes/square_structured.geo --geo-number "n=round(1/h);pattern=$p" \
-        --out $OUT/${c}_structured_p$p --label ${c}_structured_p$p
+        --out $OUT/${c}_structured_p$p --label ${c}_structured_p$p $H3
     done
   done
   # Sliver triangles along the left edge (meshes/square_sliver.geo).
@@ -59,21 +66,25 @@ if [ "$1" != "--doc-only" ]; then
     run $S examples/$c.yaml --sizes 0.03125,0.015625,0.0078125 \
       --set mesh_file=meshes/square_sliver.geo --out $OUT/${c}_sliver --label ${c}_sliver
   done
-  # Section 2: linear shells (hinge model, -model_linear as in the examples).
-  run $S examples/scordelis_lo.yaml --sizes 2,1,0.5,0.25 --out $OUT/scordelis_lo --label scordelis_lo
+  # Section 2: linear shells (-model_linear as in the examples), the three bending models, with
+  # the symmetry planes of the references (quarter, octant, quarter); the full roof checks the
+  # quarter roof's symmetry planes.
+  run $S examples/scordelis_lo.yaml --sizes 2,1,0.5,0.25 --out $OUT/scordelis_lo \
+    --label scordelis_lo $H3
   run $S examples/scordelis_lo_full.yaml --sizes 2,1,0.5 --out $OUT/scordelis_lo_full \
-    --label scordelis_lo_full --variant midedge:model_bending=midedge \
-    --variant hinge:model_bending=hinge
+    --label scordelis_lo_full $H3
   run $S examples/pinched_cylinder.yaml --sizes 20,10,5,2.5 --out $OUT/pinched_cylinder \
-    --label pinched_cylinder
+    --label pinched_cylinder $H3
   run $S examples/pinched_hemisphere.yaml --sizes 1,0.5,0.25 --out $OUT/pinched_hemisphere \
-    --label pinched_hemisphere
+    --label pinched_hemisphere $H3
   # Section 3: large deflection (load steps as in the examples).
   run $S examples/cantilever_shear.yaml --sizes 0.5,0.25,0.125 --out $OUT/cantilever_shear \
-    --label cantilever_shear --variant hinge:model_bending=hinge \
-    --variant midedge:model_bending=midedge
-  run $S examples/rollup.yaml --sizes 0.5,0.25,0.125 --out $OUT/rollup --label rollup
-  run $S examples/slit_annulus.yaml --sizes 1,0.5 --out $OUT/slit_annulus --label slit_annulus
+    --label cantilever_shear $H3
+  run $S examples/rollup.yaml --sizes 0.5,0.25,0.125 --out $OUT/rollup --label rollup \
+    --variant hinge:model_bending=hinge --variant morley:model_bending=morley
+  # The slowest study (20 load steps, about 13 Newton iterations each): morley about 25 s.
+  run $S examples/slit_annulus.yaml --sizes 1,0.5 --out $OUT/slit_annulus --label slit_annulus \
+    --variant hinge:model_bending=hinge --variant morley:model_bending=morley
 fi
 $PY tools/make_verification_doc.py "$OUT" docs
 exit $FAIL
