@@ -266,8 +266,8 @@ void append_step_h5(const std::string &path, int k, const StepRecord &step,
     H5Id group = h5_group(file, name);
     h5_dataset(group, "displacement", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, u.size() / 3, 3, u.data());
     if (!edge_rotation.empty())
-      h5_dataset(group, "edge_rotation", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, edge_rotation.size(),
-                 0, edge_rotation.data());
+      h5_dataset(group, "edge_rotation", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, edge_rotation.size(), 0,
+                 edge_rotation.data());
     const std::int64_t its = step.newton_iterations, steps = k + 1;
     h5_attribute(group, "load_factor", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &step.load_factor);
     h5_attribute(group, "newton_iterations", H5T_STD_I64LE, H5T_NATIVE_INT64, &its);
@@ -660,8 +660,8 @@ PetscErrorCode ResultWriter::write_step(const StepRecord &step, Vec u) {
              ", owned vertices %d, owned edges %d)",
              mesh_->rank, bs, n, mesh_->num_owned, mesh_->num_owned_edges);
 
-  std::vector<double> mine(static_cast<std::size_t>(nvd)), mine_e(static_cast<std::size_t>(n - nvd)),
-      all, all_e;
+  std::vector<double> mine(static_cast<std::size_t>(nvd)),
+      mine_e(static_cast<std::size_t>(n - nvd)), all, all_e;
   const PetscScalar *a;
   PetscCall(VecGetArrayRead(u, &a));
   for (PetscInt i = 0; i < nvd; ++i)
@@ -816,8 +816,7 @@ PetscErrorCode RestartReader::open(const LocalMesh &mesh, const std::string &dir
         if (err.empty() && nsteps == 0)
           err = head + "its solution.h5 holds no converged step to restart from; run from the "
                        "start instead";
-        if (err.empty() && mesh.has_edges() &&
-            H5Lexists(file, "/topology/edges", H5P_DEFAULT) <= 0)
+        if (err.empty() && mesh.has_edges() && H5Lexists(file, "/topology/edges", H5P_DEFAULT) <= 0)
           err = head + "its solution.h5 holds no edge rotations (/topology/edges): it was "
                        "written by a bending model without edge unknowns, and cannot restart "
                        "one with them (-model_bending morley); restart with the bending model "
@@ -887,8 +886,7 @@ PetscErrorCode RestartReader::read_step(int k, Vec u) const {
   PetscScalar *a;
   PetscInt n;
   PetscCall(VecGetLocalSize(u, &n));
-  PetscCheck(n == 3 * mesh_->num_owned + mesh_->num_owned_edges, PETSC_COMM_SELF,
-             PETSC_ERR_ARG_SIZ,
+  PetscCheck(n == 3 * mesh_->num_owned + mesh_->num_owned_edges, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ,
              "RestartReader::read_step: the Vec does not hold 3 values per owned vertex and 1 "
              "per owned edge");
   // Each owned edge's row of /topology/edges (sorted pairs of rows): binary search.

@@ -416,8 +416,8 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
     PetscCall(wait_for_rank_zero(comm));
     for (int r = size - 1; r >= 0; --r) {
       Packer pk;
-      pack_rank(mesh, topo, part, vertex_owner, global_number, rank_begin, edge_owner,
-                edge_number, edge_begin, r, flaps, pk);
+      pack_rank(mesh, topo, part, vertex_owner, global_number, rank_begin, edge_owner, edge_number,
+                edge_begin, r, flaps, pk);
       if (r == 0)
         mine.swap(pk.buf);
       else

@@ -560,7 +560,8 @@ struct Patch {
       }
       const Vec3 a = P[m.tri[t][(i + 1) % 3]], b = P[m.tri[t][(i + 2) % 3]];
       const Vec3 mid = 0.5 * (a + b);
-      const Vec3 nrm = normal(0.5 * (m.p[m.tri[t][(i + 1) % 3]] + m.p[m.tri[t][(i + 2) % 3]]), flat);
+      const Vec3 nrm =
+          normal(0.5 * (m.p[m.tri[t][(i + 1) % 3]] + m.p[m.tri[t][(i + 2) % 3]]), flat);
       Vec3 w = nrm.cross(b - a).normalized();
       if (w.dot(P[m.tri[t][i]] - mid) > 0) w = -w;
       x.segment<3>(9 + 3 * i) = mid + 0.7 * (b - a).norm() * w;
@@ -589,7 +590,8 @@ struct Patch {
     double l = 0;
     for (int i = 0; i < 3; ++i)
       l = std::max(l, (m.p[m.tri[t][(i + 1) % 3]] - m.p[m.tri[t][i]]).norm());
-    const double Hn = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(H).eigenvalues().cwiseAbs().maxCoeff();
+    const double Hn =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(H).eigenvalues().cwiseAbs().maxCoeff();
     return (b - exact_b(t)).cwiseAbs().maxCoeff() / (Hn * l * l);
   }
 };
@@ -656,8 +658,8 @@ MorleyPatchResult morley_patch(const Patch &P) {
   double gz_elem = 0;
   for (int t = 0; t < nt; ++t) {
     const Kinds k = P.kinds(t);
-    res.b_err = std::max(res.b_err, P.b_error(t, morley_second_form(xs[t], local_phi(t),
-                                                                     m.sign[t], k)));
+    res.b_err =
+        std::max(res.b_err, P.b_error(t, morley_second_form(xs[t], local_phi(t), m.sign[t], k)));
     Vec21 g;
     morley_bending(xs[t], local_phi(t), m.sign[t], rest[t], k, E, nu, th, &g, nullptr);
     for (int j = 0; j < 6; ++j) {
@@ -722,8 +724,9 @@ TEST(MorleyPatch, JitteredMeshIsConsistent) {
 // edge-director b is the exact constant curvature -E^T H E. The deviation is the geometric
 // nonlinearity, not a consistency error: b of the surface z = x^T H x / 2 differs from its
 // Hessian by factors 1 + O(|grad z|^2), so the relative deviation shrinks like |H|^2 (tested with
-// two amplitudes) down to round-off; a consistency error would not shrink at all. The constant-moment field is in equilibrium:
-// dW/dz at interior vertices vanishes to the same order relative to an element's gradient.
+// two amplitudes) down to round-off; a consistency error would not shrink at all. The
+// constant-moment field is in equilibrium: dW/dz at interior vertices vanishes to the same order
+// relative to an element's gradient.
 TEST(MorleyPatch, EdgeDirectorReproducesConstantCurvatureOnJitteredMesh) {
   const PatchMesh m = grid_mesh(6, 0.25, true, 901);
   double err[2], eq[2];

@@ -153,9 +153,10 @@ TEST(Jacobian, AllTermsCloth) {
 // The mid-edge models (triangle + flaps; morley: + one rotation per edge): clamped, free and
 // symmetry edges (a mirrored flap), displaced supports, pressure.
 const std::string kMidedgeSupports =
-    kMesh + "-material_E 1e4 -material_nu 0.3 -material_thickness 0.05 "
-            "-bc_clamped arc0 -bc_symmetry_x side0 -bc_displace arc1 -bc_displace_arc1 0.01,0.02,-0.03 "
-            "-load_traction 0.1,0.2,-1 -load_force crown -load_force_crown 0,0,-1 ";
+    kMesh +
+    "-material_E 1e4 -material_nu 0.3 -material_thickness 0.05 "
+    "-bc_clamped arc0 -bc_symmetry_x side0 -bc_displace arc1 -bc_displace_arc1 0.01,0.02,-0.03 "
+    "-load_traction 0.1,0.2,-1 -load_force crown -load_force_crown 0,0,-1 ";
 const std::string kMidedge = kMidedgeSupports + "-model_bending midedge ";
 const std::string kMorley = kMidedgeSupports + "-model_bending morley ";
 

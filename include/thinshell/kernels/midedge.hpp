@@ -146,7 +146,8 @@ inline Vec12 midedge_stencil(const Vec18 &x, int i) {
 // does not enter (the clamp's director is fixed): its derivatives are zero.
 template <int N>
 inline double midedge_edge_II(const Vec18 &x, int i, EdgeKind kind, double phi, double s,
-                              Eigen::Matrix<double, N, 1> *grad, Eigen::Matrix<double, N, N> *hess) {
+                              Eigen::Matrix<double, N, 1> *grad,
+                              Eigen::Matrix<double, N, N> *hess) {
   static_assert(N == 12 || N == 13, "12 stencil dofs, plus the edge angle");
   constexpr bool with_phi = N == 13;
   if (!with_phi) phi = 0.0;

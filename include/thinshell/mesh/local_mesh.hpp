@@ -63,11 +63,11 @@ struct LocalMesh {
   // rank of its first triangle; global edge numbers are contiguous per rank.
   PetscInt edge_begin = 0;
   int num_owned_edges = 0;
-  std::vector<PetscInt> edge_global;            ///< global number of each local edge
-  std::vector<std::array<int, 2>> edge_vertex;  ///< its two local vertices
-  std::vector<std::array<int, 3>> tri_edge;     ///< per local triangle, the local edge opposite
-                                                ///< vertex k (empty without edges)
-  std::vector<int> owned_edges_per_rank;        ///< on every rank (empty without edges)
+  std::vector<PetscInt> edge_global;           ///< global number of each local edge
+  std::vector<std::array<int, 2>> edge_vertex; ///< its two local vertices
+  std::vector<std::array<int, 3>> tri_edge;    ///< per local triangle, the local edge opposite
+                                               ///< vertex k (empty without edges)
+  std::vector<int> owned_edges_per_rank;       ///< on every rank (empty without edges)
 
   std::vector<int> owned_per_rank, ghosts_per_rank, triangles_per_rank; ///< on every rank
 

@@ -94,7 +94,7 @@ private:
     std::array<int, 6> v; ///< q0, q1, q2, f0, f1, f2 (local ids; -1 where no flap dof)
     std::array<kernels::EdgeKind, 3> kinds;
     std::array<std::array<double, 3>, 3> ghost;
-    std::array<int, 3> mirror;  ///< per edge: axis normal to its symmetry plane, or -1
+    std::array<int, 3> mirror;   ///< per edge: axis normal to its symmetry plane, or -1
     std::array<double, 3> plane; ///< that plane's coordinate
     std::array<int, 3> e;        ///< local edge with a rotation unknown, or -1
     std::array<double, 3> s;     ///< side of edge k the triangle lies on (+1 / -1)
