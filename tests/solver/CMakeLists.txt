@@ -117,6 +117,12 @@ solver_case(rollup_quarter_morley "solver;morley" 0.01 ${CMAKE_CURRENT_SOURCE_DI
             ${MORLEY} -bc_fix_y strip)
 solver_case(disk_clamped_morley "solver;morley" 0.01 ${EX}/disk_clamped.yaml ${MORLEY})
 solver_case(disk_clamped_point_morley "solver;morley" 0.01 ${EX}/disk_clamped_point.yaml ${MORLEY})
+# Large deflection with morley: the full roll-up (tip back at the clamp: 1e-4 of the length) and
+# the slit annular plate at h = 0.5 (-1.1 %; the hinge model -2.9 %; 1.5 % as the CI time allows:
+# about 25 s on one core).
+solver_case(rollup_morley "solver;morley" 0.01 ${EX}/rollup.yaml ${MORLEY})
+solver_case(slit_annulus_morley "solver;morley" 0.015 ${EX}/slit_annulus.yaml ${MORLEY})
+set_tests_properties(slit_annulus_morley PROPERTIES TIMEOUT 600)
 # The mid-edge model with the quarter model's two symmetry planes (mirrored flaps): -0.69 %.
 solver_case(scordelis_lo_midedge "solver;morley" 0.01 ${EX}/scordelis_lo.yaml
             -model_bending midedge)
