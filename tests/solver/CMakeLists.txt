@@ -133,6 +133,7 @@ solver_case(scordelis_lo_midedge "solver;morley" 0.01 ${EX}/scordelis_lo.yaml
 # averaged mid-edge model fails on alternating diagonals (-40 % SS, -23 % clamped).
 find_program(GMSH_EXE gmsh)
 if(GMSH_EXE)
+  file(MAKE_DIRECTORY ${RUN}) # gmsh writes its .msh there before any thinshell run creates it
   foreach(pattern 0 1 2)
     set(msh ${RUN}/square_structured_n64_p${pattern}.msh)
     add_test(NAME mesh_structured_p${pattern}
