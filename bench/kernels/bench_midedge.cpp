@@ -60,38 +60,15 @@ const std::vector<MidedgeCase> &midedge_cases() {
   return v;
 }
 
-void BM_Midedge_Energy(benchmark::State &state) {
-  const auto &c = midedge_cases();
-  size_t i = 0;
-  for (auto _ : state) {
-    double W = tsk::midedge_bending(c[i].x, c[i].r, kInterior, 1e5, 0.3, 0.01, nullptr, nullptr);
-    benchmark::DoNotOptimize(W);
-    i = (i + 1) & (kMidedgeCount - 1);
-  }
-  state.SetItemsProcessed(state.iterations());
-}
-
-void BM_Midedge_Gradient(benchmark::State &state) {
-  const auto &c = midedge_cases();
-  size_t i = 0;
-  tsk::Vec18 g;
-  for (auto _ : state) {
-    double W = tsk::midedge_bending(c[i].x, c[i].r, kInterior, 1e5, 0.3, 0.01, &g, nullptr);
-    benchmark::DoNotOptimize(W);
-    benchmark::DoNotOptimize(g.data());
-    benchmark::ClobberMemory();
-    i = (i + 1) & (kMidedgeCount - 1);
-  }
-  state.SetItemsProcessed(state.iterations());
-}
-
-void BM_Midedge_Hessian(benchmark::State &state) {
+// kind: 0 energy, 1 + gradient, 2 + gradient + Hessian.
+template <int kind> void BM_Midedge(benchmark::State &state) {
   const auto &c = midedge_cases();
   size_t i = 0;
   tsk::Vec18 g;
   tsk::Mat18 H;
   for (auto _ : state) {
-    double W = tsk::midedge_bending(c[i].x, c[i].r, kInterior, 1e5, 0.3, 0.01, &g, &H);
+    double W = tsk::midedge_bending(c[i].x, c[i].r, kInterior, 1e5, 0.3, 0.01,
+                                    kind >= 1 ? &g : nullptr, kind >= 2 ? &H : nullptr);
     benchmark::DoNotOptimize(W);
     benchmark::DoNotOptimize(g.data());
     benchmark::DoNotOptimize(H.data());
@@ -103,7 +80,6 @@ void BM_Midedge_Hessian(benchmark::State &state) {
 
 constexpr std::array<double, 3> kSigns = {1.0, -1.0, 1.0};
 
-// kind: 0 energy, 1 + gradient, 2 + gradient + Hessian.
 template <int kind> void BM_Morley(benchmark::State &state) {
   const auto &c = midedge_cases();
   size_t i = 0;
@@ -123,9 +99,9 @@ template <int kind> void BM_Morley(benchmark::State &state) {
 
 } // namespace
 
-BENCHMARK(BM_Midedge_Energy);
-BENCHMARK(BM_Midedge_Gradient);
-BENCHMARK(BM_Midedge_Hessian);
+BENCHMARK(BM_Midedge<0>)->Name("BM_Midedge_Energy");
+BENCHMARK(BM_Midedge<1>)->Name("BM_Midedge_Gradient");
+BENCHMARK(BM_Midedge<2>)->Name("BM_Midedge_Hessian");
 BENCHMARK(BM_Morley<0>)->Name("BM_Morley_Energy");
 BENCHMARK(BM_Morley<1>)->Name("BM_Morley_Gradient");
 BENCHMARK(BM_Morley<2>)->Name("BM_Morley_Hessian");

@@ -126,7 +126,6 @@ PetscErrorCode local_parts(Mat J, Mat *Ad, Mat *Ao, const PetscInt **garray) {
 Assembler::~Assembler() {
   VecDestroy(&work_);
   MatDestroy(&J_);
-  ISLocalToGlobalMappingDestroy(&l2g_);
 }
 
 PetscErrorCode Assembler::setup(const Model &model) {

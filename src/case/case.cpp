@@ -280,9 +280,12 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
   PetscOptionsBegin(comm, nullptr, "thinshell: model and material", "thinshell");
   {
     std::vector<std::pair<const char *, BendingModel>> choices;
-    for (const auto &b : bending_models())
+    std::string help = "bending model";
+    for (const auto &b : bending_models()) {
       choices.push_back({b.name, b.model});
-    PetscCall(opt_choice<BendingModel>(PetscOptionsObject, comm, "-model_bending", "bending model",
+      help += std::string(choices.size() == 1 ? ": " : "; ") + b.name + " = " + b.description;
+    }
+    PetscCall(opt_choice<BendingModel>(PetscOptionsObject, comm, "-model_bending", help.c_str(),
                                        choices, c.model.bending));
   }
   PetscCall(opt_choice<HingeEnergyKind>(PetscOptionsObject, comm, "-model_hinge_energy",

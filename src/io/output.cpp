@@ -488,6 +488,15 @@ PetscErrorCode gather_to_root(MPI_Comm comm, const std::vector<T> &send, int per
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/// Local edge e as its two vertices' rows of /geometry/coordinates (file order), smaller first:
+/// the rank-independent name of an edge in solution.h5.
+using FileEdge = std::pair<std::int64_t, std::int64_t>;
+FileEdge file_edge(const LocalMesh &mesh, int e) {
+  const std::int64_t a = mesh.file_index[mesh.edge_vertex[e][0]],
+                     b = mesh.file_index[mesh.edge_vertex[e][1]];
+  return {std::min(a, b), std::max(a, b)};
+}
+
 /// Rank 0: the gathered geometry in gmsh order, or a message saying what is inconsistent.
 std::string arrange_geometry(PetscInt nv_expected, const std::vector<PetscInt> &index,
                              const std::vector<double> &x, const std::vector<std::uint64_t> &ntag,
@@ -579,9 +588,8 @@ PetscErrorCode ResultWriter::open(const LocalMesh &mesh, const std::string &dir)
   // Owned edges (edge unknowns only) as pairs of file indices, smaller first.
   std::vector<std::int64_t> edges, all_edges;
   for (int e = 0; e < mesh.num_owned_edges; ++e) {
-    const std::int64_t a = mesh.file_index[mesh.edge_vertex[e][0]],
-                       b = mesh.file_index[mesh.edge_vertex[e][1]];
-    edges.insert(edges.end(), {std::min(a, b), std::max(a, b)});
+    const FileEdge fe = file_edge(mesh, e);
+    edges.insert(edges.end(), {fe.first, fe.second});
   }
   PetscCall(gather_to_root(comm, edges, 2, MPI_INT64_T, all_edges));
 
@@ -857,14 +865,8 @@ PetscErrorCode RestartReader::read_step(int k, Vec u) const {
       if (d.size() != all.size() || cols != 3)
         throw H5Failure(name + " is not " + std::to_string(mesh_->global_vertices) + " x 3");
       all = std::move(d);
-      if (mesh_->has_edges()) {
+      if (mesh_->has_edges()) { // open() checked that the file has edge unknowns
         const std::string rname = "/steps/" + std::to_string(k) + "/edge_rotation";
-        if (H5Lexists(file, rname.c_str(), H5P_DEFAULT) <= 0 ||
-            H5Lexists(file, "/topology/edges", H5P_DEFAULT) <= 0)
-          throw H5Failure("it holds no edge rotations (" + rname +
-                          "): it was written by a bending model without edge unknowns, and "
-                          "cannot restart one with them (-model_bending morley); restart with "
-                          "the bending model of that run");
         h5_read_dataset(file, "/topology/edges", H5T_NATIVE_INT64, edges, rows, cols);
         if (cols != 2) throw H5Failure("/topology/edges is not ne x 2");
         h5_read_dataset(file, rname, H5T_NATIVE_DOUBLE, rotation, rows, cols);
@@ -889,23 +891,17 @@ PetscErrorCode RestartReader::read_step(int k, Vec u) const {
   PetscCheck(n == 3 * mesh_->num_owned + mesh_->num_owned_edges, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ,
              "RestartReader::read_step: the Vec does not hold 3 values per owned vertex and 1 "
              "per owned edge");
-  // Each owned edge's row of /topology/edges (sorted pairs of rows): binary search.
+  // Each owned edge's row of /topology/edges (sorted pairs of rows).
+  std::vector<FileEdge> table(static_cast<std::size_t>(ne));
+  for (int i = 0; i < ne; ++i)
+    table[i] = {edges[2 * i], edges[2 * i + 1]};
   std::vector<PetscInt> row(mesh_->num_owned_edges, -1);
   int missing = 0, any_missing = 0;
   for (int e = 0; e < mesh_->num_owned_edges; ++e) {
-    const std::int64_t p = mesh_->file_index[mesh_->edge_vertex[e][0]],
-                       q = mesh_->file_index[mesh_->edge_vertex[e][1]];
-    const std::pair<std::int64_t, std::int64_t> key(std::min(p, q), std::max(p, q));
-    int lo = 0, hi = ne;
-    while (lo < hi) {
-      const int mid = (lo + hi) / 2;
-      if (std::make_pair(edges[2 * mid], edges[2 * mid + 1]) < key)
-        lo = mid + 1;
-      else
-        hi = mid;
-    }
-    if (lo < ne && edges[2 * lo] == key.first && edges[2 * lo + 1] == key.second)
-      row[e] = lo;
+    const FileEdge key = file_edge(*mesh_, e);
+    const auto it = std::lower_bound(table.begin(), table.end(), key);
+    if (it != table.end() && *it == key)
+      row[e] = static_cast<PetscInt>(it - table.begin());
     else
       ++missing;
   }

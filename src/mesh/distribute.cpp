@@ -139,6 +139,21 @@ struct GlobalInfo {
   int components, reoriented;
 };
 
+// Contiguous global numbers by owner rank: the items of rank r get begin[r] .. begin[r + 1] - 1,
+// in their order.
+void number_by_owner(const std::vector<int> &owner, int size, std::vector<PetscInt> &begin,
+                     std::vector<PetscInt> &number) {
+  begin.assign(size + 1, 0);
+  for (int o : owner)
+    ++begin[o + 1];
+  for (int r = 0; r < size; ++r)
+    begin[r + 1] += begin[r];
+  std::vector<PetscInt> next(begin.begin(), begin.end() - 1);
+  number.resize(owner.size());
+  for (std::size_t i = 0; i < owner.size(); ++i)
+    number[i] = next[owner[i]]++;
+}
+
 // Build the package of rank r. vertex_owner and global_number are over all vertices.
 void pack_rank(const SurfaceMesh &mesh, const Topology &topo, const std::vector<int> &part,
                const std::vector<int> &vertex_owner, const std::vector<PetscInt> &global_number,
@@ -377,30 +392,16 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
     for (int t = 0; t < mesh.num_triangles(); ++t)
       for (int v : mesh.tri[t])
         if (vertex_owner[v] < 0) vertex_owner[v] = part[t];
-    std::vector<PetscInt> rank_begin(size + 1, 0);
-    for (int v = 0; v < nv; ++v)
-      ++rank_begin[vertex_owner[v] + 1];
-    for (int r = 0; r < size; ++r)
-      rank_begin[r + 1] += rank_begin[r];
-    std::vector<PetscInt> next(rank_begin.begin(), rank_begin.end() - 1), global_number(nv);
-    for (int v = 0; v < nv; ++v)
-      global_number[v] = next[vertex_owner[v]]++;
+    std::vector<PetscInt> rank_begin, global_number;
+    number_by_owner(vertex_owner, size, rank_begin, global_number);
     // Edge unknowns: an edge belongs to the rank of its first triangle; contiguous numbers.
     std::vector<int> edge_owner;
     std::vector<PetscInt> edge_begin(size + 1, 0), edge_number;
     if (edges) {
-      const int ne = topo.num_edges();
-      edge_owner.resize(ne);
-      edge_number.resize(ne);
-      for (int e = 0; e < ne; ++e) {
+      edge_owner.resize(topo.num_edges());
+      for (int e = 0; e < topo.num_edges(); ++e)
         edge_owner[e] = part[topo.edge_tris[e][0]];
-        ++edge_begin[edge_owner[e] + 1];
-      }
-      for (int r = 0; r < size; ++r)
-        edge_begin[r + 1] += edge_begin[r];
-      std::vector<PetscInt> enext(edge_begin.begin(), edge_begin.end() - 1);
-      for (int e = 0; e < ne; ++e)
-        edge_number[e] = enext[edge_owner[e]]++;
+      number_by_owner(edge_owner, size, edge_begin, edge_number);
     }
     PetscInt cut = 0;
     for (const auto &h : topo.hinges)

@@ -456,7 +456,6 @@ PetscErrorCode Model::add_midedge(const Case &c) {
 
 double Model::midedge_term(const MidedgeTerm &m, const double *u, double *grad,
                            ElementSink *hess) const {
-  constexpr int N = 21;
   kernels::Vec18 x;
   const int nl = mesh_->num_local();
   for (int k = 0; k < 6; ++k) {
@@ -470,24 +469,31 @@ double Model::midedge_term(const MidedgeTerm &m, const double *u, double *grad,
       x[9 + 3 * k + m.mirror[k]] = 2 * m.plane[k] - x[3 * k + m.mirror[k]];
     }
   const double E = material_.E, nu = material_.nu, t = material_.thickness;
-  Eigen::Matrix<double, N, 1> g = Eigen::Matrix<double, N, 1>::Zero();
-  Eigen::Matrix<double, N, N> H = Eigen::Matrix<double, N, N>::Zero();
-  double e;
   if (edge_dofs_) {
     Eigen::Vector3d phi;
     for (int k = 0; k < 3; ++k)
       phi[k] = m.e[k] >= 0 ? u[3 * nl + m.e[k]] : 0.0;
-    e = kernels::morley_bending(x, phi, m.s, m.rest, m.kinds, E, nu, t, grad ? &g : nullptr,
-                                hess ? &H : nullptr);
-  } else {
-    kernels::Vec18 g18;
-    kernels::Mat18 H18;
-    e = kernels::midedge_bending(x, m.rest, m.kinds, E, nu, t, grad ? &g18 : nullptr,
-                                 hess ? &H18 : nullptr);
-    if (grad) g.head<18>() = g18;
-    if (hess) H.topLeftCorner<18, 18>() = H18;
+    kernels::Vec21 g;
+    kernels::Mat21 H;
+    const double e = kernels::morley_bending(x, phi, m.s, m.rest, m.kinds, E, nu, t,
+                                             grad ? &g : nullptr, hess ? &H : nullptr);
+    midedge_scatter<21>(m, g, H, grad, hess);
+    return e;
   }
-  if (!grad && !hess) return e;
+  kernels::Vec18 g;
+  kernels::Mat18 H;
+  const double e = kernels::midedge_bending(x, m.rest, m.kinds, E, nu, t, grad ? &g : nullptr,
+                                            hess ? &H : nullptr);
+  midedge_scatter<18>(m, g, H, grad, hess);
+  return e;
+}
+
+// One mid-edge term's gradient and Hessian (N = 18: the stencil's vertices; 21: and the three
+// edge angles) into grad and hess (each skipped when null, g and H then unset).
+template <int N>
+void Model::midedge_scatter(const MidedgeTerm &m, Eigen::Matrix<double, N, 1> &g,
+                            Eigen::Matrix<double, N, N> &H, double *grad, ElementSink *hess) const {
+  if (!grad && !hess) return;
   // A mirror flap f_k = R q_k + c (R = diag with -1 on the plane's axis): fold its derivatives
   // into q_k's, g_q += R g_f and H -> T^T H T.
   for (int k = 0; k < 3; ++k) {
@@ -495,19 +501,20 @@ double Model::midedge_term(const MidedgeTerm &m, const double *u, double *grad,
     const int q = 3 * k, f = 9 + 3 * k, ax = m.mirror[k];
     if (grad) {
       g[f + ax] = -g[f + ax];
-      g.segment<3>(q) += g.segment<3>(f);
-      g.segment<3>(f).setZero();
+      g.template segment<3>(q) += g.template segment<3>(f);
+      g.template segment<3>(f).setZero();
     }
     if (hess) {
       H.row(f + ax) *= -1.0;
       H.col(f + ax) *= -1.0;
-      H.block<3, N>(q, 0) += H.block<3, N>(f, 0);
-      H.block<N, 3>(0, q) += H.block<N, 3>(0, f);
-      H.block<3, N>(f, 0).setZero();
-      H.block<N, 3>(0, f).setZero();
+      H.template block<3, N>(q, 0) += H.template block<3, N>(f, 0);
+      H.template block<N, 3>(0, q) += H.template block<N, 3>(0, f);
+      H.template block<3, N>(f, 0).setZero();
+      H.template block<N, 3>(0, f).setZero();
     }
   }
-  // Scatter to nodes: the vertices with dofs, then the edges with rotation unknowns.
+  // Scatter to nodes: the vertices with dofs, then (N = 21) the edges with rotation unknowns.
+  const int nl = mesh_->num_local();
   int pos[9], nodes[9], width[9], n = 0;
   for (int k = 0; k < 6; ++k)
     if (m.v[k] >= 0) {
@@ -516,12 +523,13 @@ double Model::midedge_term(const MidedgeTerm &m, const double *u, double *grad,
       nodes[n++] = m.v[k];
     }
   const int nv = n;
-  for (int k = 0; k < 3; ++k)
-    if (m.e[k] >= 0) {
-      pos[n] = 18 + k;
-      width[n] = 1;
-      nodes[n++] = nl + m.e[k];
-    }
+  if (N == 21)
+    for (int k = 0; k < 3; ++k)
+      if (m.e[k] >= 0) {
+        pos[n] = 18 + k;
+        width[n] = 1;
+        nodes[n++] = nl + m.e[k];
+      }
   if (grad) {
     for (int a = 0; a < nv; ++a)
       for (int d = 0; d < 3; ++d)
@@ -540,7 +548,6 @@ double Model::midedge_term(const MidedgeTerm &m, const double *u, double *grad,
         buf[i * w + j] = H(idx[i], idx[j]);
     hess->add(n, nodes, buf);
   }
-  return e;
 }
 
 void Model::apply_constraints(double *u, double lambda) const {

@@ -11,6 +11,12 @@ set(BAD_NOISE "PETSC ERROR|[Cc]ore dumped|WARNING! There are options you set|Seg
 #               [ALLOW_OUTPUT] [ARGS extra...])
 function(thinshell_bad name)
   cmake_parse_arguments(B "NO_OUTPUT_ARG;ALLOW_OUTPUT" "EXIT_CODE;MATCH;CASE" "ARGS" ${ARGN})
+  # A ';' in MATCH would split it into a list and silently drop all but its first piece: match
+  # a semicolon with '.' instead.
+  if(B_UNPARSED_ARGUMENTS)
+    message(FATAL_ERROR "thinshell_bad(${name}): unexpected arguments ${B_UNPARSED_ARGUMENTS} "
+                        "(a ';' in MATCH? write '.' for it)")
+  endif()
   if(NOT B_CASE)
     set(B_CASE ${name})
   endif()
@@ -47,12 +53,12 @@ thinshell_bad(three_on_edge EXIT_CODE 2 MATCH "shared by more than two triangles
 thinshell_bad(moebius EXIT_CODE 2 MATCH "cannot be oriented.*Moebius")
 thinshell_bad(no_triangles EXIT_CODE 2 MATCH "lines_only.msh' has no triangles")
 thinshell_bad(unknown_group EXIT_CODE 2
-  MATCH "option -bc_clamped: [^\n]*no physical group 'boundry'; its groups are: bottom, boundary, center, left, plate, right, top")
+  MATCH "option -bc_clamped: [^\n]*no physical group 'boundry'. its groups are: bottom, boundary, center, left, plate, right, top")
 thinshell_bad(zero_thickness EXIT_CODE 2 MATCH "-material_thickness: the thickness must be positive, got 0")
 thinshell_bad(negative_E EXIT_CODE 2 MATCH "-material_E: Young's modulus must be positive, got -1.092e")
 thinshell_bad(nu_half EXIT_CODE 2 MATCH "-material_nu: the Poisson ratio must lie in \\(-1, 0.5\\), got 0.5")
 thinshell_bad(nu_below EXIT_CODE 2 MATCH "-material_nu: [^\n]*got -1.2")
-thinshell_bad(unknown_model EXIT_CODE 2 MATCH "option -model_bending: unknown value 'kirchhoff'; known: hinge, none")
+thinshell_bad(unknown_model EXIT_CODE 2 MATCH "option -model_bending: unknown value 'kirchhoff'. known: hinge, midedge, morley, none")
 thinshell_bad(misspelled EXIT_CODE 2 MATCH "unknown or unused option\\(s\\): -load_presure")
 thinshell_bad(malformed_number EXIT_CODE 2 MATCH "option -load_pressure: '1.0e-4.5' is not a number")
 thinshell_bad(unwritable_output EXIT_CODE 2 NO_OUTPUT_ARG
@@ -61,4 +67,4 @@ thinshell_bad(probe_off_surface EXIT_CODE 2
   MATCH "probe 'center' at \\(0.5, 0.5, 0.3\\) is 0.3 from the surface [^\n]*nearest surface point \\(0.5, 0.5, 0\\)")
 # Not enough memory for the direct solver: stops before assembly, says what to try.
 thinshell_bad(memory_limit CASE good EXIT_CODE 2 ARGS -memory_limit 0.001
-  MATCH "not enough memory: the run would need about [0-9.e+-]+ GB [^\n]*0.001 GB is the limit \\(-memory_limit\\); try a coarser mesh[^\n]*-ksp_type cg -pc_type hypre")
+  MATCH "not enough memory: the run would need about [0-9.e+-]+ GB [^\n]*0.001 GB is the limit \\(-memory_limit\\). try a coarser mesh[^\n]*-ksp_type cg -pc_type hypre")

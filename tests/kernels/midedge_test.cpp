@@ -11,6 +11,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "midedge_reference.hpp"
 #include "quad_fd.hpp"
 #include "thinshell/kernels/midedge.hpp"
 
@@ -25,26 +26,8 @@ using thinshell::kernels::Vec18;
 
 namespace {
 
-using Kinds = std::array<EdgeKind, 3>;
-
-// All 27 combinations of Interior / Free / Fixed.
-std::vector<Kinds> all_kinds() {
-  const EdgeKind k[3] = {EdgeKind::Interior, EdgeKind::Free, EdgeKind::Fixed};
-  std::vector<Kinds> v;
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b)
-      for (int c = 0; c < 3; ++c)
-        v.push_back({k[a], k[b], k[c]});
-  return v;
-}
 bool all_free(const Kinds &k) {
   return k[0] == EdgeKind::Free && k[1] == EdgeKind::Free && k[2] == EdgeKind::Free;
-}
-std::string kinds_name(const Kinds &k) {
-  std::string s;
-  for (EdgeKind e : k)
-    s += e == EdgeKind::Interior ? 'I' : e == EdgeKind::Free ? 'F' : 'C';
-  return s;
 }
 
 // Reference energy on any scalar type: theta by the determinant form of kernel_reference.hpp,
@@ -69,17 +52,7 @@ T ref_midedge(const T *x, const MidedgeRest &r, const Kinds &kinds, double E, do
     const double c = kinds[i] == EdgeKind::Interior ? 0.5 : 1.0;
     II[i] = T(2) * h * sin(T(c) * theta);
   }
-  T D[2][2] = {{II[0] + II[1] - T(r.b_rest(0, 0)), II[0] - T(r.b_rest(0, 1))},
-               {II[0] - T(r.b_rest(1, 0)), II[0] + II[2] - T(r.b_rest(1, 1))}};
-  T M[2][2];
-  for (int a = 0; a < 2; ++a)
-    for (int b = 0; b < 2; ++b)
-      M[a][b] = T(r.a_inv(a, 0)) * D[0][b] + T(r.a_inv(a, 1)) * D[1][b];
-  const T tr = M[0][0] + M[1][1];
-  const T tr2 = M[0][0] * M[0][0] + M[0][1] * M[1][0] + M[1][0] * M[0][1] + M[1][1] * M[1][1];
-  const double lambda = E * nu / (1 - nu * nu), mu = E / (2 * (1 + nu));
-  const double k = t * t * t * r.area / 12.0;
-  return T(k) * (T(0.5 * lambda) * tr * tr + T(mu) * tr2);
+  return ref_energy_of_II(II, r, E, nu, t);
 }
 
 // Mask of the dofs the kernel differentiates: 0 for the flaps of Free and Fixed edges.
@@ -88,35 +61,6 @@ Vec18 dof_mask(const Kinds &k) {
   for (int i = 0; i < 3; ++i)
     if (k[i] != EdgeKind::Interior) m.segment<3>(9 + 3 * i).setZero();
   return m;
-}
-
-// A random triangle (reasonable shape) with its three flaps, folded by random angles in
-// (-amax, amax) (or nearly flat angles if flat), then a random rotation, translation, scale.
-Vec18 random_stencil(std::mt19937_64 &rng, double scale, double amax, bool flat = false) {
-  std::uniform_real_distribution<double> U(0.0, 1.0);
-  auto u = [&](double a, double b) { return a + (b - a) * U(rng); };
-  Vec3 q[3] = {Vec3(0, 0, 0), Vec3(u(0.8, 1.2), u(-0.2, 0.2), 0),
-               Vec3(u(-0.2, 1.0), u(0.5, 1.2), 0)};
-  const Vec3 n(0, 0, 1);
-  Vec18 x;
-  for (int i = 0; i < 3; ++i)
-    x.segment<3>(3 * i) = q[i];
-  for (int i = 0; i < 3; ++i) {
-    const Vec3 a = q[(i + 1) % 3], b = q[(i + 2) % 3];
-    const Vec3 t = (b - a).normalized();
-    Vec3 w = n.cross(t); // in-plane normal of the edge; outward = away from q_i
-    if (w.dot(q[i] - a) > 0) w = -w;
-    double phi = u(-amax, amax);
-    if (flat) phi = (U(rng) < 0.5 ? -1 : 1) * std::pow(10.0, -u(4.0, 12.0));
-    const double d = u(0.5, 1.2) * (b - a).norm();
-    x.segment<3>(9 + 3 * i) =
-        a + u(0.1, 0.9) * (b - a) + d * (std::cos(phi) * w + std::sin(phi) * n);
-  }
-  const Mat3 R = random_rotation(rng);
-  const Vec3 tr(u(-1, 1), u(-1, 1), u(-1, 1));
-  for (int i = 0; i < 6; ++i)
-    x.segment<3>(3 * i) = scale * (R * x.segment<3>(3 * i) + tr);
-  return x;
 }
 
 // Jet2<18> evaluation of the reference energy: value, gradient, Hessian.
@@ -140,8 +84,8 @@ Case random_case(std::mt19937_64 &rng, const Kinds &k, bool flat = false) {
   Case c;
   c.k = k;
   c.scale = std::pow(10.0, -3.0 + 6.0 * U(rng));
-  c.x = random_stencil(rng, c.scale, 2.5, flat);
-  c.r = midedge_rest(random_stencil(rng, c.scale, 1.0), k);
+  c.x = random_stencil(rng, c.scale, flat ? Shape::Flat : Shape::Generic, 2.5);
+  c.r = midedge_rest(random_stencil(rng, c.scale, Shape::Generic, 1.0), k);
   c.E = std::pow(10.0, 3.0 * U(rng));
   c.nu = 0.49 * U(rng);
   c.t = c.scale * (0.01 + 0.1 * U(rng));
@@ -256,7 +200,7 @@ TEST(Midedge, ZeroAtRestSymmetricHessian) {
   std::mt19937_64 rng(704);
   for (const Kinds &k : all_kinds())
     for (int rep = 0; rep < 4; ++rep) {
-      const Vec18 X = random_stencil(rng, std::pow(10.0, rep - 2.0), 2.0);
+      const Vec18 X = random_stencil(rng, std::pow(10.0, rep - 2.0), Shape::Generic, 2.0);
       const MidedgeRest r = midedge_rest(X, k);
       Vec18 g;
       Mat18 H;

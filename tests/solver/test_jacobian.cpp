@@ -179,9 +179,10 @@ TEST(Jacobian, MorleyBending) {
   EXPECT_LT(err, 1e-6);
 }
 
-TEST(Jacobian, MorleyExactPreallocation) {
+// After a Jacobian: no mallocs, and every preallocated nonzero used (exact, not an upper bound).
+void expect_exact_preallocation(const std::string &options) {
   Problem p;
-  build(p, kMorley + "-load_pressure 5");
+  build(p, options);
   jacobian_error(p, 0.5);
   MatInfo info;
   MatGetInfo(p.assembler.matrix(), MAT_GLOBAL_SUM, &info);
@@ -189,15 +190,12 @@ TEST(Jacobian, MorleyExactPreallocation) {
   EXPECT_EQ(info.nz_unneeded, 0.0);
 }
 
+TEST(Jacobian, MorleyExactPreallocation) {
+  expect_exact_preallocation(kMorley + "-load_pressure 5");
+}
+
 TEST(Jacobian, ExactPreallocationNoMallocs) {
-  Problem p;
-  build(p, kAllTerms + "-load_pressure 5");
-  jacobian_error(p, 0.5);
-  MatInfo info;
-  MatGetInfo(p.assembler.matrix(), MAT_GLOBAL_SUM, &info);
-  EXPECT_EQ(info.mallocs, 0.0);
-  // Every preallocated nonzero is used (exact, not an upper bound).
-  EXPECT_EQ(info.nz_unneeded, 0.0);
+  expect_exact_preallocation(kAllTerms + "-load_pressure 5");
 }
 
 TEST(Jacobian, SymmetricWhenConservative) {

@@ -1,6 +1,6 @@
-// Energy, gradient (Vec) and Hessian (MatMPIAIJ, block size 3) of a Model over all ranks, with
-// exact preallocation from the stencil graph. The only layer that sees PETSc vectors and
-// matrices of the whole problem.
+// Energy, gradient (Vec) and Hessian (MatMPIAIJ; block size 3 without edge unknowns, else 1) of a
+// Model over all ranks, with exact preallocation from the stencil graph. The only layer that
+// sees PETSc vectors and matrices of the whole problem.
 //
 // Dof layout: each rank owns the dofs of its owned vertices (3 each: x, y, z, in the order of
 // their global numbers), followed, with edge unknowns, by those of its owned edges (1 each);
@@ -82,7 +82,6 @@ private:
   const Model *model_ = nullptr;
   Vec work_ = nullptr; ///< ghosted work vector
   Mat J_ = nullptr;
-  ISLocalToGlobalMapping l2g_ = nullptr;
   std::vector<double> ulocal_, glocal_;
   std::vector<char> constrained_; ///< per local dof
   CsrLayout layout_;

@@ -13,8 +13,9 @@ namespace thinshell {
 
 enum class BendingModel { Hinge, Midedge, Morley, None };
 
-/// The bending models, chosen by name with -model_bending: one line each in kBendingModels
-/// (src/case/case.cpp), with the stencil data the mesh layer must distribute for it.
+/// The bending models, chosen by name with -model_bending: one line each in bending_models()
+/// (src/case/case.cpp), with the stencil data the mesh layer must distribute for it and the
+/// description -help shows.
 struct BendingModelInfo {
   const char *name;
   BendingModel model;

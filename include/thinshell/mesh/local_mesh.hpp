@@ -73,7 +73,7 @@ struct LocalMesh {
 
   int num_local() const { return static_cast<int>(global.size()); }
   int num_ghost() const { return num_local() - num_owned; }
-  bool has_edges() const { return !tri_edge.empty() || !owned_edges_per_rank.empty(); }
+  bool has_edges() const { return !owned_edges_per_rank.empty(); }
   int num_local_edges() const { return static_cast<int>(edge_global.size()); }
   /// The group called name, or a PETSc user error that names it (with `what`, e.g. the option)
   /// and lists the groups the mesh has.

@@ -132,6 +132,9 @@ private:
   bool edge_dofs_ = false;
   PetscErrorCode add_midedge(const Case &c);
   double midedge_term(const MidedgeTerm &m, const double *u, double *grad, ElementSink *hess) const;
+  template <int N>
+  void midedge_scatter(const MidedgeTerm &m, Eigen::Matrix<double, N, 1> &g,
+                       Eigen::Matrix<double, N, N> &H, double *grad, ElementSink *hess) const;
   // Dead loads: force per local dof at load factor 1 (only on rows this rank adds).
   std::vector<double> dead_force_;
   double pressure_ = 0.0;        ///< follower pressure (0 when it became a dead load)
