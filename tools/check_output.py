@@ -14,14 +14,26 @@ Reads solution.xdmf with xml.etree, follows its HDF5 references with h5py and ch
     edges and every step has a finite /steps/<k>/edge_rotation, one value per edge;
   * one time grid and one /steps/<k>/displacement (nv x 3, finite) per converged step of
     summary.json, in order, with Time Value == load_factor attribute == summary load_factor;
+  * fields: every other Attribute of a grid is Center Node or Cell, AttributeType Scalar, Vector
+    or Tensor, and its dataset has the matching shape (n, n x 3, n x 3 x 3; n vertices or
+    triangles) and finite values; every dataset of /steps/<k> is an Attribute of grid k (so
+    ParaView shows everything solution.h5 holds);
+  * stress resultants (membrane_force, moment, stress_top, stress_bottom, von_mises_top,
+    von_mises_bottom; all six or none): tensors symmetric and tangent to the deformed triangles
+    (to the rest triangles with -model_linear); the face stresses are N/t +- 6 M/t^2 with one
+    thickness t for the whole mesh; the von Mises values are those of the face stresses;
+  * with edge unknowns: /topology/triangle_edges names each triangle's three edges and
+    /steps/<k>/triangle_edge_rotation is exactly edge_rotation of those edges;
   * every probe of every converged step: the h5 displacement interpolated in Python at the probe
     point, on the nearest triangle (closest point), matches summary.json to --probe-tol relative
     to the largest displacement component of the step; so does the probe's distance (relative
-    to 1 + distance), when summary.json gives one.
+    to 1 + distance), when summary.json gives one; a probe's cell values ("moment",
+    "membrane_force", ...) are those of the field on the triangle under the point (one of the
+    nearest triangles) to --probe-tol relative to the field's largest component.
 With --compare OTHER_DIR, OTHER_DIR is checked the same way and then compared: same mesh arrays
 (exactly), same load factors, converged flags and step counts; displacements, edge rotations,
-probe values and energies equal to --rtol (relative to the largest displacement component of the step, or to the
-energy's magnitude).
+fields, probe values and energies equal to --rtol (relative to the largest component of the
+step's displacement or field, or to the energy's magnitude).
 Exits 0 when everything holds, 1 with a message naming the file and the mismatch otherwise.
 """
 
@@ -98,6 +110,13 @@ def check_summary_schema(s):
                 if len(v) != 3 or not all(isinstance(c, NUM_OR_NULL) and not isinstance(c, bool)
                                           for c in v):
                     fail(f"summary.json: {w}.probes.{name}.{k} = {v!r} is not 3 numbers")
+            for k, v in probe_cells(p).items():
+                if not isinstance(v, list) or not all(
+                        isinstance(c, NUM_OR_NULL) and not isinstance(c, bool)
+                        for c in np.asarray(v, dtype=object).ravel()) or np.shape(v) not in (
+                            (3, 3), (3,), (1,)):
+                    fail(f"summary.json: {w}.probes.{name}.{k} = {v!r} is not a 3 x 3 matrix, 3 "
+                         "numbers or 1 number")
     need(s, "converged", (bool,), "top")
     need(s, "message", (str,), "top")
     timing = need(s, "timing", (dict,), "top")
@@ -107,6 +126,40 @@ def check_summary_schema(s):
         for k, v in need(s, "extra", (dict,), "top").items():
             if not isinstance(v, NUM_OR_NULL) or isinstance(v, bool):
                 fail(f"summary.json: extra.{k} = {v!r} is not a number or null")
+
+
+PROBE_KEYS = ("point", "displacement", "distance")
+RESULTANTS = ("membrane_force", "moment", "stress_top", "stress_bottom", "von_mises_top",
+              "von_mises_bottom")
+
+
+def probe_cells(p):
+    """A probe's cell values: every member besides point, displacement and distance."""
+    return {k: v for k, v in p.items() if k not in PROBE_KEYS}
+
+
+def field_shape(atype, n):
+    return {"Scalar": (n,), "Vector": (n, 3), "Tensor": (n, 3, 3)}[atype]
+
+
+def triangle_normals(x, tri):
+    n = np.cross(x[tri[:, 1]] - x[tri[:, 0]], x[tri[:, 2]] - x[tri[:, 0]])
+    return n / np.linalg.norm(n, axis=1)[:, None]
+
+
+def von_mises(s):
+    tr = np.trace(s, axis1=1, axis2=2)
+    return np.sqrt(np.maximum(0.0, 1.5 * np.einsum("tij,tij->t", s, s) - 0.5 * tr * tr))
+
+
+def proportional(a, b, tol):
+    """c with a == c b to tol (relative to max |a|), or None when b is zero; fails otherwise."""
+    scale = float(np.abs(a).max()) if a.size else 0.0
+    bb = float(np.sum(b * b))
+    if bb == 0.0:
+        return None if scale <= tol * max(scale, 1e-300) else False
+    c = float(np.sum(a * b)) / bb
+    return c if float(np.abs(a - c * b).max()) <= tol * max(scale, 1e-300) else False
 
 
 def data_item(elem, where, h5files, folder):
@@ -236,7 +289,7 @@ class Output:
             fail(f"{path}: {len(grids)} top-level grids, expected 1")
         top = grids[0]
         self.h5files, self.x, self.tri = {}, None, None
-        self.times, self.disp = [], []
+        self.times, self.disp, self.fields = [], [], []
         if top.get("GridType") == "Collection":
             if top.get("CollectionType") != "Temporal":
                 fail(f"{path}: collection is not Temporal")
@@ -247,6 +300,7 @@ class Output:
                 _, _, u, t = self._check_grid(g, f"grid {i}", timed=True)
                 self.times.append(t)
                 self.disp.append(u)
+                self.fields.append(self._grid_fields(g, f"grid {i}"))
             if any(b <= a for a, b in zip(self.times, self.times[1:])):
                 self.log(f"note: {path}: time values are not increasing: {self.times}")
         else:
@@ -290,6 +344,34 @@ class Output:
             u = data_item(a, f"{where} displacement", self.h5files, self.folder)
         return x, tri, u, t
 
+    def _grid_fields(self, g, where):
+        """Every Attribute of a timed grid besides displacement: name -> center, type, array,
+        dataset path."""
+        fields = {}
+        for a in g.findall("Attribute"):
+            name = a.get("Name")
+            if name == "displacement":
+                continue
+            w = f"{where} Attribute {name!r}"
+            if name in fields:
+                fail(f"solution.xdmf: {w} appears twice")
+            center, atype = a.get("Center"), a.get("AttributeType")
+            if center not in ("Node", "Cell"):
+                fail(f"solution.xdmf: {w}: Center={center!r}, expected Node or Cell")
+            if atype not in ("Scalar", "Vector", "Tensor"):
+                fail(f"solution.xdmf: {w}: AttributeType={atype!r}, expected Scalar, Vector or "
+                     "Tensor")
+            arr = data_item(a, w, self.h5files, self.folder)
+            n = len(self.x) if center == "Node" else len(self.tri)
+            if arr.shape != field_shape(atype, n):
+                fail(f"solution.xdmf: {w}: a {center} {atype} needs shape "
+                     f"{field_shape(atype, n)}, its dataset has {arr.shape}")
+            if not np.all(np.isfinite(arr)):
+                fail(f"solution.xdmf: {w}: values are not finite")
+            path = a.find("DataItem").text.strip().split(":", 1)[1]
+            fields[name] = {"center": center, "type": atype, "array": arr, "path": path}
+        return fields
+
     def _check_h5(self):
         path = os.path.join(self.folder, "solution.h5")
         with h5py.File(path, "r") as f:
@@ -321,6 +403,20 @@ class Output:
                     fail(f"{path}: /topology/edges ({edges.shape}) is not the sorted list of the "
                          f"{len(mesh_edges)} mesh edges")
                 self.edges = edges
+                if "triangle_edges" not in f["/topology"]:
+                    fail(f"{path}: /topology/edges but no /topology/triangle_edges")
+                te = f["/topology/triangle_edges"][()]
+                if te.shape != (nt, 3) or te.min() < 0 or te.max() >= len(edges):
+                    fail(f"{path}: /topology/triangle_edges has shape {te.shape} or rows outside "
+                         f"0..{len(edges) - 1}")
+                for k in range(3):
+                    want = np.sort(tri[:, [(k + 1) % 3, (k + 2) % 3]], axis=1)
+                    if not np.array_equal(edges[te[:, k]], want):
+                        fail(f"{path}: /topology/triangle_edges column {k} does not name the edges "
+                             f"opposite vertex {k} of /topology/triangles")
+                self.tri_edges = te
+            elif "triangle_edges" in f["/topology"]:
+                fail(f"{path}: /topology/triangle_edges without /topology/edges")
             steps = f["/steps"]
             n = len(steps)
             if int(f.attrs["num_steps"]) != n or sorted(steps.keys(), key=int) != [
@@ -347,6 +443,22 @@ class Output:
                     self.rotations.append(r)
                 elif "edge_rotation" in g:
                     fail(f"{path}: /steps/{k}/edge_rotation without /topology/edges")
+                # Everything in the step is in the XDMF (and so in ParaView).
+                shown = {v["path"] for v in self.fields[k].values()}
+                for name in g.keys():
+                    if name in ("displacement", "edge_rotation"):
+                        continue
+                    if f"/steps/{k}/{name}" not in shown:
+                        fail(f"{path}: /steps/{k}/{name} is not an Attribute of solution.xdmf's "
+                             f"grid {k} (ParaView would not show it)")
+                if self.edges is not None:
+                    te = self.fields[k].get("triangle_edge_rotation")
+                    if te is None or te["center"] != "Cell" or te["type"] != "Vector":
+                        fail(f"{path}: step {k} has no cell Vector triangle_edge_rotation")
+                    if not np.array_equal(te["array"], self.rotations[-1][self.tri_edges]):
+                        fail(f"{path}: /steps/{k}/triangle_edge_rotation is not edge_rotation of "
+                             "/topology/triangle_edges")
+                self._check_resultants(k, u, x, tri)
                 if lf != self.times[k]:
                     fail(f"{path}: /steps/{k} load_factor {lf!r} but XDMF Time {self.times[k]!r}")
                 self.load_factors.append(lf)
@@ -355,6 +467,47 @@ class Output:
             fail(f"{path}: arrays differ from what solution.xdmf reads")
         self.log(f"{path}: {nv} vertices, {nt} triangles, {n} steps; tags increasing, "
                  "indices valid")
+
+    def _check_resultants(self, k, u, x, tri):
+        """The stress resultants of step k, when the step has them."""
+        where = f"{os.path.join(self.folder, 'solution.h5')}: step {k}"
+        f = self.fields[k]
+        present = [n for n in RESULTANTS if n in f]
+        if not present:
+            return
+        if len(present) != len(RESULTANTS):
+            fail(f"{where}: has {present} but not {sorted(set(RESULTANTS) - set(present))}")
+        for n in RESULTANTS:
+            want = "Tensor" if n.startswith(("membrane", "moment", "stress")) else "Scalar"
+            if f[n]["center"] != "Cell" or f[n]["type"] != want:
+                fail(f"{where}: {n} is a {f[n]['center']} {f[n]['type']}, expected a Cell {want}")
+        N, M, top, bot = (f[n]["array"] for n in RESULTANTS[:4])
+        linear = bool(self.summary.get("analysis", {}).get("linear", False))
+        normals = triangle_normals(x if linear else x + u, tri)
+        for n, A in zip(RESULTANTS[:4], (N, M, top, bot)):
+            scale = max(float(np.abs(A).max()), 1e-300)
+            asym = float(np.abs(A - A.transpose(0, 2, 1)).max())
+            if asym > 1e-12 * scale:
+                fail(f"{where}: {n} is not symmetric (|A - A^T| = {asym:.3g}, |A| {scale:.3g})")
+            off = float(np.abs(np.einsum("tij,tj->ti", A, normals)).max())
+            if off > 1e-8 * scale:
+                fail(f"{where}: {n} is not tangent to the {'rest' if linear else 'deformed'} "
+                     f"triangles (|A n| = {off:.3g}, |A| {scale:.3g})")
+        for n, s in (("von_mises_top", top), ("von_mises_bottom", bot)):
+            vm = f[n]["array"]
+            err = float(np.abs(vm - von_mises(s)).max())
+            if err > 1e-12 * max(float(np.abs(vm).max()), 1e-300):
+                fail(f"{where}: {n} differs from the von Mises stress of its face by {err:.3g}")
+        # (top + bottom) / 2 = N / t and (top - bottom) / 2 = 6 M / t^2, one t for the mesh.
+        c1 = proportional(0.5 * (top + bot), N, 1e-9)
+        c2 = proportional(0.5 * (top - bot), M, 1e-9)
+        if c1 is False or c2 is False or (c1 is not None and c1 <= 0) or (
+                c2 is not None and c2 <= 0):
+            fail(f"{where}: stress_top and stress_bottom are not N/t +- 6 M/t^2 for one thickness "
+                 f"t ({c1!r}, {c2!r})")
+        if c1 is not None and c2 is not None and abs(c2 - 6 * c1 * c1) > 1e-9 * c2:
+            fail(f"{where}: the faces give t = {1 / c1:.10g} from N but {math.sqrt(6 / c2):.10g} "
+                 "from M")
 
     def _check_against_summary(self, probe_tol):
         s = self.summary
@@ -385,9 +538,34 @@ class Output:
                         1 + dist):
                     fail(f"{where}: step {k} probe {name}: distance {p['distance']!r}, "
                          f"Python finds {dist!r}")
+                self._check_probe_cells(k, name, p, probe_tol, where)
                 nprobes += 1
         self.log(f"{where}: {len(conv)} converged steps match solution.h5 (load factors exact), "
                  f"{nprobes} probe values reproduced to {probe_tol:g}")
+
+
+    def _check_probe_cells(self, k, name, p, probe_tol, where):
+        cells = probe_cells(p)
+        if not cells:
+            return
+        a, b, c = self.x[self.tri[:, 0]], self.x[self.tri[:, 1]], self.x[self.tri[:, 2]]
+        _, d2 = closest_points(np.asarray(p["point"], dtype=float), a, b, c)
+        diag = float(np.linalg.norm(self.x.max(axis=0) - self.x.min(axis=0)))
+        near = np.flatnonzero(d2 <= d2.min() + (1e-12 * diag) ** 2)
+        for key, v in cells.items():
+            fld = self.fields[k].get(key)
+            if fld is None or fld["center"] != "Cell":
+                fail(f"{where}: step {k} probe {name} reports {key!r}, which step {k} has no cell "
+                     "field of")
+            want = np.array([np.nan if e is None else e for e in np.ravel(v)], dtype=float)
+            arr = fld["array"].reshape(len(self.tri), -1)
+            scale = max(float(np.abs(arr).max()), 1e-300)
+            errs = [float(np.max(np.abs(arr[t] - want))) if arr.shape[1] == want.size else np.inf
+                    for t in near]
+            if not min(errs) <= probe_tol * scale:
+                fail(f"{where}: step {k} probe {name}: {key} {want.tolist()} is not the value of "
+                     f"any nearest triangle {near.tolist()} (closest differs by {min(errs):.3g}, "
+                     f"field scale {scale:.3g})")
 
 
 def compare(a, b, rtol, log):
@@ -415,6 +593,19 @@ def compare(a, b, rtol, log):
         if not err <= rtol * scale:
             fail(f"{where}: step {k} edge_rotation differs by {err:.3g} (relative "
                  f"{err / scale:.3g} > {rtol:g})")
+    for k, (fa, fb) in enumerate(zip(a.fields, b.fields)):
+        if set(fa) != set(fb):
+            fail(f"{where}: step {k} fields differ: {sorted(fa)} vs {sorted(fb)}")
+        for name in fa:
+            xa, xb = fa[name]["array"], fb[name]["array"]
+            if fa[name]["center"] != fb[name]["center"] or xa.shape != xb.shape:
+                fail(f"{where}: step {k} field {name}: center or shape differs")
+            scale = max(float(np.abs(xa).max()), float(np.abs(xb).max()), 1e-300)
+            err = float(np.abs(xa - xb).max())
+            worst = max(worst, err / scale)
+            if not err <= rtol * scale:
+                fail(f"{where}: step {k} field {name} differs by {err:.3g} (relative "
+                     f"{err / scale:.3g} > {rtol:g})")
     sa, sb = a.summary, b.summary
     for key in ("vertices", "triangles", "hinges", "unknowns"):
         if sa["mesh"][key] != sb["mesh"][key]:
@@ -422,6 +613,7 @@ def compare(a, b, rtol, log):
     if len(sa["steps"]) != len(sb["steps"]) or sa["converged"] != sb["converged"]:
         fail(f"{where}: {len(sa['steps'])} vs {len(sb['steps'])} summary steps, converged "
              f"{sa['converged']} vs {sb['converged']}")
+    conv_ids = [i for i, st in enumerate(sa["steps"]) if st["converged"]]
     for k, (ta, tb) in enumerate(zip(sa["steps"], sb["steps"])):
         if ta["load_factor"] != tb["load_factor"] or ta["converged"] != tb["converged"]:
             fail(f"{where}: summary step {k}: load factor / converged differ")
@@ -438,6 +630,22 @@ def compare(a, b, rtol, log):
             err = float(np.abs(pa[n] - pb[n]).max())
             if not err <= rtol * scale:
                 fail(f"{where}: summary step {k} probe {n}: {pa[n].tolist()} vs {pb[n].tolist()}")
+            ca, cb = probe_cells(ta["probes"][n]), probe_cells(tb["probes"][n])
+            if set(ca) != set(cb):
+                fail(f"{where}: summary step {k} probe {n}: cell values {sorted(ca)} vs "
+                     f"{sorted(cb)}")
+            for key in ca:
+                va = np.array(ca[key], dtype=float)
+                vb = np.array(cb[key], dtype=float)
+                # Relative to the field over the whole step (the probe's triangle may carry a
+                # small value of a large field).
+                j = conv_ids.index(k) if k in conv_ids else -1
+                field = a.fields[j][key]["array"] if 0 <= j < len(a.fields) and key in a.fields[
+                    j] else va
+                fscale = max(float(np.abs(field).max()), 1e-300)
+                if va.shape != vb.shape or not float(np.abs(va - vb).max()) <= rtol * fscale:
+                    fail(f"{where}: summary step {k} probe {n} {key}: {va.tolist()} vs "
+                         f"{vb.tolist()}")
         if ta["newton_iterations"] != tb["newton_iterations"]:
             log(f"note: step {k}: newton iterations {ta['newton_iterations']} vs "
                 f"{tb['newton_iterations']}")

@@ -4,6 +4,7 @@
 #include "thinshell/solver/interrupt.hpp"
 
 #include <cmath>
+#include <memory>
 #include <sstream>
 
 namespace thinshell {
@@ -68,10 +69,16 @@ PetscErrorCode Analysis::record_step(Vec u, double lambda, const NewtonResult &n
   rec.energy = model_->conservative() ? e : std::nan("");
   std::vector<double> local;
   PetscCall(assembler_->local_values(u, lambda, local));
+  // The stress resultants of the state: written with the step, and reported by the probes.
+  rec.fields = std::make_shared<const std::vector<Field>>(model_->fields(local.data()));
+  std::vector<const Field *> probe_fields;
+  for (const Field &f : *rec.fields)
+    if (f.probe) probe_fields.push_back(&f);
   for (const auto &p : case_->output.probes) {
     ProbeResult pr{p.name, p.point, {0, 0, 0}};
     double dist;
-    PetscCall(probe_displacement(model_->mesh(), local.data(), p.point, pr.displacement, &dist));
+    PetscCall(probe_displacement(model_->mesh(), local.data(), p.point, pr.displacement, &dist,
+                                 &probe_fields, &pr.cells));
     pr.distance = dist;
     rec.probes.push_back(pr);
   }
@@ -162,6 +169,7 @@ PetscErrorCode Analysis::save_step(const StepRecord &rec, Vec u, ResultWriter *w
   PetscFunctionBeginUser;
   if (writer) PetscCall(writer->write_step(rec, u));
   out.steps.push_back(rec);
+  out.steps.back().fields.reset(); // written; summary.json keeps the probes' values
   load_rate_.resize(out.steps.size(), std::nan(""));
   load_rate_.back() = rec.load_rate;
   const std::size_t before = out.events.size();

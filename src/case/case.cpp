@@ -207,7 +207,9 @@ bool Loads::any() const {
 // The registry of bending models: to add one, add its line here and its terms in the model layer.
 const std::vector<BendingModelInfo> &bending_models() {
   static const std::vector<BendingModelInfo> models = {
-      {"hinge", BendingModel::Hinge, false, false,
+      // The hinge model's stencils are its hinges; it takes the flaps for its curvature field
+      // (the moments of src/model/fields.cpp).
+      {"hinge", BendingModel::Hinge, true, false,
        "discrete shells: one term per interior edge (fast; effective nu = -1/3, mesh bias)"},
       {"midedge", BendingModel::Midedge, true, false,
        "averaged mid-edge normals, Kirchhoff-Love energy with nu (exact on regular meshes)"},

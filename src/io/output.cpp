@@ -195,16 +195,30 @@ H5Id h5_group(hid_t loc, const std::string &name) {
               "cannot create group " + name);
 }
 
+/// A dataset of the given shape, written whole.
+void h5_dataset(hid_t loc, const std::string &name, hid_t file_type, hid_t mem_type,
+                const std::vector<hsize_t> &dims, const void *data) {
+  H5Id space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose,
+             "cannot create dataspace");
+  H5Id set(H5Dcreate2(loc, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+           H5Dclose, "cannot create dataset " + name);
+  if (dims[0] > 0)
+    h5_check(H5Dwrite(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
+             "cannot write dataset " + name);
+}
+
 /// A 1-d (cols == 0) or 2-d dataset, written whole.
 void h5_dataset(hid_t loc, const std::string &name, hid_t file_type, hid_t mem_type, hsize_t rows,
                 hsize_t cols, const void *data) {
-  const hsize_t dims[2] = {rows, cols};
-  H5Id space(H5Screate_simple(cols ? 2 : 1, dims, nullptr), H5Sclose, "cannot create dataspace");
-  H5Id set(H5Dcreate2(loc, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-           H5Dclose, "cannot create dataset " + name);
-  if (rows > 0)
-    h5_check(H5Dwrite(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
-             "cannot write dataset " + name);
+  h5_dataset(loc, name, file_type, mem_type,
+             cols ? std::vector<hsize_t>{rows, cols} : std::vector<hsize_t>{rows}, data);
+}
+
+/// The shape of a field's dataset: n, n x 3 or n x 3 x 3 (n items).
+std::vector<hsize_t> field_shape(const Field &f, hsize_t n) {
+  if (f.type == FieldType::Scalar) return {n};
+  if (f.type == FieldType::Vector) return {n, 3};
+  return {n, 3, 3};
 }
 
 /// A scalar attribute (replaced when it exists).
@@ -233,6 +247,7 @@ struct Geometry {
   std::vector<std::int64_t> tri;       // nt x 3
   std::vector<std::uint64_t> tri_tag;  // nt
   std::vector<std::int64_t> edges;     // ne x 2 (only with edge unknowns)
+  std::vector<std::int64_t> tri_edges; // nt x 3 (only with edge unknowns)
   std::string source;
 };
 
@@ -253,16 +268,20 @@ void write_geometry_h5(const std::string &path, const Geometry &g) {
     h5_dataset(topology, "triangles", H5T_STD_I64LE, H5T_NATIVE_INT64, nt, 3, g.tri.data());
     h5_dataset(topology, "triangle_tags", H5T_STD_U64LE, H5T_NATIVE_UINT64, nt, 0,
                g.tri_tag.data());
-    if (!g.edges.empty())
+    if (!g.edges.empty()) {
       h5_dataset(topology, "edges", H5T_STD_I64LE, H5T_NATIVE_INT64, g.edges.size() / 2, 2,
                  g.edges.data());
+      h5_dataset(topology, "triangle_edges", H5T_STD_I64LE, H5T_NATIVE_INT64, nt, 3,
+                 g.tri_edges.data());
+    }
     H5Id steps_group = h5_group(file, "/steps");
   }
   file.close("cannot close the file");
 }
 
 void append_step_h5(const std::string &path, int k, const StepRecord &step,
-                    const std::vector<double> &u, const std::vector<double> &edge_rotation) {
+                    const std::vector<double> &u, const std::vector<double> &edge_rotation,
+                    const std::vector<Field> &fields) {
   H5Id file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "cannot open the file");
   {
     const std::string name = "/steps/" + std::to_string(k);
@@ -271,6 +290,10 @@ void append_step_h5(const std::string &path, int k, const StepRecord &step,
     if (!edge_rotation.empty())
       h5_dataset(group, "edge_rotation", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, edge_rotation.size(), 0,
                  edge_rotation.data());
+    for (const Field &f : fields)
+      h5_dataset(group, f.name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                 field_shape(f, f.values.size() / static_cast<std::size_t>(f.components())),
+                 f.values.data());
     const std::int64_t its = step.newton_iterations, steps = k + 1;
     h5_attribute(group, "load_factor", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &step.load_factor);
     h5_attribute(group, "newton_iterations", H5T_STD_I64LE, H5T_NATIVE_INT64, &its);
@@ -383,7 +406,15 @@ std::string summary_json(const SummaryInfo &info, const std::vector<StepRecord> 
       j += p ? ",\n       " : "\n       ";
       j += json_string(q.name) + ": {\"point\": " + json_vec3(q.point) +
            ", \"displacement\": " + json_vec3(q.displacement) +
-           ", \"distance\": " + json_number(q.distance) + "}";
+           ", \"distance\": " + json_number(q.distance);
+      for (const auto &c : q.cells) {
+        std::array<double, 9> m{};
+        const bool tensor = c.second.size() == 9;
+        if (tensor) std::copy(c.second.begin(), c.second.end(), m.begin());
+        j +=
+            ", " + json_string(c.first) + ": " + (tensor ? json::mat3(m) : json::numbers(c.second));
+      }
+      j += "}";
     }
     j += r.probes.empty() ? "}}" : "\n     }}";
   }
@@ -415,10 +446,10 @@ std::string xdmf_item(const std::string &dims, bool integer, const std::string &
          h5_path + "</DataItem>";
 }
 
-/// One Uniform grid: the rest mesh, with the displacement of step k when k >= 0 and the
-/// buckling modes mode_1 ... mode_<modes> (node vectors) when there are any.
+/// One Uniform grid: the rest mesh, with the displacement and the fields of step k when k >= 0
+/// and the buckling modes mode_1 ... mode_<modes> (node vectors) when there are any.
 std::string xdmf_grid(PetscInt nv, PetscInt nt, int k, double load_factor, int modes,
-                      const char *indent) {
+                      const std::vector<Field> &fields, const char *indent) {
   const std::string in = indent;
   const std::string nv3 = std::to_string(nv) + " 3", nt3 = std::to_string(nt) + " 3";
   std::string g = in + "<Grid Name=\"" + (k >= 0 ? "step_" + std::to_string(k) : "mesh") +
@@ -437,6 +468,16 @@ std::string xdmf_grid(PetscInt nv, PetscInt nt, int k, double load_factor, int m
         in + "    " + xdmf_item(nv3, false, "/steps/" + std::to_string(k) + "/displacement") + "\n";
     g += in + "  </Attribute>\n";
   }
+  for (const Field &f : fields) {
+    const PetscInt n = f.center == FieldCenter::Cell ? nt : nv;
+    std::string dims;
+    for (hsize_t d : field_shape(f, static_cast<hsize_t>(n)))
+      dims += (dims.empty() ? "" : " ") + std::to_string(d);
+    g += in + "  <Attribute Name=\"" + f.name + "\" AttributeType=\"" + to_string(f.type) +
+         "\" Center=\"" + to_string(f.center) + "\">\n";
+    g += in + "    " + xdmf_item(dims, false, "/steps/" + std::to_string(k) + "/" + f.name) + "\n";
+    g += in + "  </Attribute>\n";
+  }
   for (int m = 0; m < modes; ++m) {
     g += in + "  <Attribute Name=\"mode_" + std::to_string(m + 1) +
          "\" AttributeType=\"Vector\" Center=\"Node\">\n";
@@ -447,17 +488,19 @@ std::string xdmf_grid(PetscInt nv, PetscInt nt, int k, double load_factor, int m
   return g + in + "</Grid>\n";
 }
 
+/// fields[k]: the fields of step k (names, centers and types; no values needed).
 std::string xdmf_text(PetscInt nv, PetscInt nt, const std::vector<double> &load_factors,
-                      int modes = 0) {
+                      const std::vector<std::vector<Field>> &fields = {}, int modes = 0) {
   std::string x = "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
                   "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n"
                   "  <Domain>\n";
   if (load_factors.empty()) {
-    x += xdmf_grid(nv, nt, -1, 0, modes, "    ");
+    x += xdmf_grid(nv, nt, -1, 0, modes, {}, "    ");
   } else {
     x += "    <Grid Name=\"thinshell\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     for (std::size_t k = 0; k < load_factors.size(); ++k)
-      x += xdmf_grid(nv, nt, static_cast<int>(k), load_factors[k], modes, "      ");
+      x += xdmf_grid(nv, nt, static_cast<int>(k), load_factors[k], modes,
+                     k < fields.size() ? fields[k] : std::vector<Field>(), "      ");
     x += "    </Grid>\n";
   }
   return x + "  </Domain>\n</Xdmf>\n";
@@ -510,10 +553,12 @@ FileEdge file_edge(const LocalMesh &mesh, int e) {
 }
 
 /// Rank 0: the gathered geometry in gmsh order, or a message saying what is inconsistent.
+/// tri_slot[i]: the row of the i-th gathered triangle in the file.
 std::string arrange_geometry(PetscInt nv_expected, const std::vector<PetscInt> &index,
                              const std::vector<double> &x, const std::vector<std::uint64_t> &ntag,
                              const std::vector<std::int64_t> &tri,
-                             const std::vector<std::uint64_t> &ttag, Geometry &g) {
+                             const std::vector<std::uint64_t> &ttag, Geometry &g,
+                             std::vector<PetscInt> &tri_slot) {
   const std::size_t nv = index.size(), nt = ttag.size();
   if (static_cast<PetscInt>(nv) != nv_expected)
     return "owned vertices add up to " + std::to_string(nv) + ", the mesh has " +
@@ -536,8 +581,10 @@ std::string arrange_geometry(PetscInt nv_expected, const std::vector<PetscInt> &
             [&](std::size_t a, std::size_t b) { return ttag[a] < ttag[b]; });
   g.tri.resize(3 * nt);
   g.tri_tag.resize(nt);
+  tri_slot.assign(nt, 0);
   for (std::size_t i = 0; i < nt; ++i) {
     const std::size_t t = order[i];
+    tri_slot[t] = static_cast<PetscInt>(i);
     if (i > 0 && ttag[t] == g.tri_tag[i - 1])
       return "triangle tag " + std::to_string(ttag[t]) + " is owned twice";
     g.tri_tag[i] = ttag[t];
@@ -548,6 +595,27 @@ std::string arrange_geometry(PetscInt nv_expected, const std::vector<PetscInt> &
       g.tri[3 * i + k] = v;
     }
   }
+  return "";
+}
+
+/// Rank 0, with edge unknowns: g.tri_edges, the row of g.edges (sorted pairs) of the edge
+/// opposite each vertex of each triangle; or a message when an edge is missing.
+std::string arrange_triangle_edges(Geometry &g) {
+  const std::size_t nt = g.tri_tag.size(), ne = g.edges.size() / 2;
+  std::vector<FileEdge> table(ne);
+  for (std::size_t i = 0; i < ne; ++i)
+    table[i] = {g.edges[2 * i], g.edges[2 * i + 1]};
+  g.tri_edges.assign(3 * nt, -1);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const std::int64_t a = g.tri[3 * t + (k + 1) % 3], b = g.tri[3 * t + (k + 2) % 3];
+      const FileEdge key{std::min(a, b), std::max(a, b)};
+      const auto it = std::lower_bound(table.begin(), table.end(), key);
+      if (it == table.end() || *it != key)
+        return "edge (" + std::to_string(key.first) + ", " + std::to_string(key.second) +
+               ") of triangle " + std::to_string(g.tri_tag[t]) + " has no edge unknown";
+      g.tri_edges[3 * t + k] = it - table.begin();
+    }
   return "";
 }
 
@@ -562,6 +630,7 @@ PetscErrorCode ResultWriter::open(const LocalMesh &mesh, const std::string &dir)
   steps_written_ = 0;
   num_modes_ = 0;
   load_factors_.clear();
+  step_fields_.clear();
   dir_ = dir;
 
   std::string err;
@@ -624,8 +693,11 @@ PetscErrorCode ResultWriter::open(const LocalMesh &mesh, const std::string &dir)
       g.edges[2 * i] = all_edges[2 * order[i]];
       g.edges[2 * i + 1] = all_edges[2 * order[i] + 1];
     }
-    err = arrange_geometry(mesh.global_vertices, all_index, all_x, all_ntag, all_tri, all_ttag, g);
+    err = arrange_geometry(mesh.global_vertices, all_index, all_x, all_ntag, all_tri, all_ttag, g,
+                           tri_slot_);
+    if (err.empty() && ne > 0) err = arrange_triangle_edges(g);
     if (!err.empty()) err = "output to '" + dir + "': inconsistent distributed mesh: " + err;
+    tri_edges_ = g.tri_edges;
     nv_ = static_cast<PetscInt>(g.node_tag.size());
     nt_ = static_cast<PetscInt>(g.tri_tag.size());
     if (err.empty())
@@ -663,7 +735,8 @@ PetscErrorCode ResultWriter::write_xdmf() const {
   std::string err;
   PetscFunctionBeginUser;
   if (mesh_->rank == 0)
-    err = write_text_atomic(join(dir_, kXdmfName), xdmf_text(nv_, nt_, load_factors_, num_modes_));
+    err = write_text_atomic(join(dir_, kXdmfName),
+                            xdmf_text(nv_, nt_, load_factors_, step_fields_, num_modes_));
   PetscCall(raise_from_root(mesh_->comm, err, PETSC_ERR_FILE_WRITE));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -711,6 +784,32 @@ PetscErrorCode ResultWriter::gather_ordered(Vec u, std::vector<double> &ordered,
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode ResultWriter::gather_field(const Field &f, Field &ordered) const {
+  PetscFunctionBeginUser;
+  const int nc = f.components();
+  const bool cell = f.center == FieldCenter::Cell;
+  const std::size_t items = cell ? mesh_->tri.size() : static_cast<std::size_t>(mesh_->num_owned);
+  // Collective check, so that a wrong field on one rank does not leave the others in the gather.
+  int ok = f.values.size() == items * static_cast<std::size_t>(nc), all_ok = 0;
+  PetscCallMPI(MPI_Allreduce(&ok, &all_ok, 1, MPI_INT, MPI_MIN, mesh_->comm));
+  PetscCheck(all_ok, mesh_->comm, PETSC_ERR_ARG_SIZ,
+             "ResultWriter: field '%s' must hold %d value(s) per %s of every rank (rank %d: %zu "
+             "values for %zu %s)",
+             f.name.c_str(), nc, cell ? "triangle" : "owned vertex", mesh_->rank, f.values.size(),
+             items, cell ? "triangles" : "owned vertices");
+  std::vector<double> all;
+  PetscCall(gather_to_root(mesh_->comm, f.values, nc, MPI_DOUBLE, all));
+  ordered = Field{f.name, f.center, f.type, {}, f.probe};
+  if (mesh_->rank == 0) {
+    const std::vector<PetscInt> &slot = cell ? tri_slot_ : gathered_index_;
+    ordered.values.assign(all.size(), 0.0);
+    for (std::size_t i = 0; i < slot.size(); ++i)
+      for (int c = 0; c < nc; ++c)
+        ordered.values[static_cast<std::size_t>(slot[i]) * nc + c] = all[i * nc + c];
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode ResultWriter::write_step(const StepRecord &step, Vec u) {
   MPI_Comm comm;
   PetscFunctionBeginUser;
@@ -723,14 +822,32 @@ PetscErrorCode ResultWriter::write_step(const StepRecord &step, Vec u) {
              "ResultWriter::write_step: load factor %g is not finite", step.load_factor);
   std::vector<double> ordered, rotation;
   PetscCall(gather_ordered(u, ordered, rotation));
+  std::vector<Field> fields;
+  if (step.fields)
+    for (const Field &f : *step.fields) {
+      fields.emplace_back();
+      PetscCall(gather_field(f, fields.back()));
+    }
+  if (mesh_->has_edges()) {
+    // The edge rotations as a cell field (ParaView has no edges on this grid): each triangle's
+    // three edges' values.
+    Field te{"triangle_edge_rotation", FieldCenter::Cell, FieldType::Vector, {}, false};
+    te.values.resize(tri_edges_.size());
+    for (std::size_t i = 0; i < tri_edges_.size(); ++i)
+      te.values[i] = rotation[tri_edges_[i]];
+    fields.push_back(std::move(te));
+  }
   std::string err;
   const int k = steps_written_;
   if (mesh_->rank == 0)
-    err =
-        append_h5([&](const std::string &tmp) { append_step_h5(tmp, k, step, ordered, rotation); });
+    err = append_h5(
+        [&](const std::string &tmp) { append_step_h5(tmp, k, step, ordered, rotation, fields); });
   PetscCall(raise_from_root(mesh_->comm, err, PETSC_ERR_FILE_WRITE));
   ++steps_written_;
   load_factors_.push_back(step.load_factor);
+  for (Field &f : fields)
+    f.values = std::vector<double>(); // the XDMF needs names and types only
+  step_fields_.push_back(std::move(fields));
   PetscCall(write_xdmf());
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -11,7 +11,9 @@
 namespace thinshell {
 
 PetscErrorCode probe_displacement(const LocalMesh &mesh, const double *u_local, const Vec3 &point,
-                                  Vec3 &disp, double *distance) {
+                                  Vec3 &disp, double *distance,
+                                  const std::vector<const Field *> *cell_fields,
+                                  std::vector<std::pair<std::string, std::vector<double>>> *cells) {
   PetscFunctionBeginUser;
   PetscCheck(mesh.global_triangles > 0, mesh.comm, PETSC_ERR_ARG_WRONG,
              "probe at (%g, %g, %g): the mesh has no triangles", point[0], point[1], point[2]);
@@ -55,16 +57,41 @@ PetscErrorCode probe_displacement(const LocalMesh &mesh, const double *u_local, 
              "probe at (%g, %g, %g): no nearest triangle found (distance %g)", point[0], point[1],
              point[2], global_d2);
 
-  double out[3] = {0, 0, 0};
+  // The displacement, then the cell fields' values of the winning triangle.
+  std::vector<double> out(3, 0.0);
+  if (cell_fields)
+    for (const Field *f : *cell_fields) {
+      PetscCheck(f->center == FieldCenter::Cell &&
+                     f->values.size() == mesh.tri.size() * f->components(),
+                 PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ,
+                 "probe_displacement: field '%s' is not a cell field of this rank's triangles",
+                 f->name.c_str());
+      out.resize(out.size() + static_cast<std::size_t>(f->components()), 0.0);
+    }
   if (mesh.rank == root) {
     const auto &v = mesh.tri[best_t];
     for (int d = 0; d < 3; ++d)
       out[d] = best_cp.bary[0] * u_local[3 * v[0] + d] + best_cp.bary[1] * u_local[3 * v[1] + d] +
                best_cp.bary[2] * u_local[3 * v[2] + d];
+    std::size_t at = 3;
+    if (cell_fields)
+      for (const Field *f : *cell_fields)
+        for (int c = 0; c < f->components(); ++c)
+          out[at++] = f->values[static_cast<std::size_t>(best_t) * f->components() + c];
   }
-  PetscCallMPI(MPI_Bcast(out, 3, MPI_DOUBLE, root, mesh.comm));
+  PetscCallMPI(MPI_Bcast(out.data(), static_cast<int>(out.size()), MPI_DOUBLE, root, mesh.comm));
   for (int d = 0; d < 3; ++d)
     disp[d] = out[d];
+  if (cells) {
+    cells->clear();
+    std::size_t at = 3;
+    if (cell_fields)
+      for (const Field *f : *cell_fields) {
+        cells->emplace_back(
+            f->name, std::vector<double>(out.begin() + at, out.begin() + at + f->components()));
+        at += f->components();
+      }
+  }
   if (distance) *distance = std::sqrt(global_d2);
   PetscFunctionReturn(PETSC_SUCCESS);
 }

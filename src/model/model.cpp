@@ -115,8 +115,11 @@ PetscErrorCode Model::setup(const Case &c, const LocalMesh &mesh) {
   }
   PetscCall(add_supports(c));
   midedge_.clear();
+  curvature_.clear();
   if (c.model.bending == BendingModel::Midedge || c.model.bending == BendingModel::Morley)
-    PetscCall(add_midedge(c));
+    PetscCall(add_midedge(c, midedge_));
+  else if (c.model.bending == BendingModel::Hinge)
+    PetscCall(add_midedge(c, curvature_));
   PetscCall(add_loads(c));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -369,7 +372,7 @@ PetscErrorCode Model::add_loads(const Case &c) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode Model::add_midedge(const Case &c) {
+PetscErrorCode Model::add_midedge(const Case &c, std::vector<MidedgeTerm> &terms) {
   const LocalMesh &m = *mesh_;
   PetscFunctionBeginUser;
   PetscCheck(m.tri_flap.size() == m.tri.size(), m.comm, PETSC_ERR_PLIB,
@@ -399,7 +402,7 @@ PetscErrorCode Model::add_midedge(const Case &c) {
   }
   const int nl = m.num_local();
   std::set<int> fixed_edges; // local edges whose rotation is held at 0
-  midedge_.reserve(m.tri.size());
+  terms.reserve(m.tri.size());
   for (int t = 0; t < static_cast<int>(m.tri.size()); ++t) {
     MidedgeTerm term{};
     kernels::Vec18 X;
@@ -445,7 +448,7 @@ PetscErrorCode Model::add_midedge(const Case &c) {
       X.segment<3>(9 + 3 * k) = pos;
     }
     term.rest = kernels::midedge_rest(X, term.kinds);
-    midedge_.push_back(term);
+    terms.push_back(term);
   }
   for (int e : fixed_edges) {
     fixed_dofs_.push_back(3 * nl + e);
@@ -454,25 +457,30 @@ PetscErrorCode Model::add_midedge(const Case &c) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-double Model::midedge_term(const MidedgeTerm &m, const double *u, double *grad,
-                           ElementSink *hess) const {
-  kernels::Vec18 x;
+void Model::midedge_stencil(const MidedgeTerm &m, const double *u, kernels::Vec18 &x,
+                            Eigen::Vector3d &phi) const {
   const int nl = mesh_->num_local();
   for (int k = 0; k < 6; ++k) {
     const int v = m.v[k];
     for (int d = 0; d < 3; ++d)
-      x[3 * k + d] = v >= 0 ? mesh_->x[v][d] + u[3 * v + d] : m.ghost[k - 3][d];
+      x[3 * k + d] = v >= 0 ? mesh_->x[v][d] + (u ? u[3 * v + d] : 0.0) : m.ghost[k - 3][d];
   }
   for (int k = 0; k < 3; ++k)
     if (m.mirror[k] >= 0) {
       x.segment<3>(9 + 3 * k) = x.segment<3>(3 * k);
       x[9 + 3 * k + m.mirror[k]] = 2 * m.plane[k] - x[3 * k + m.mirror[k]];
     }
+  for (int k = 0; k < 3; ++k)
+    phi[k] = u && edge_dofs_ && m.e[k] >= 0 ? u[3 * nl + m.e[k]] : 0.0;
+}
+
+double Model::midedge_term(const MidedgeTerm &m, const double *u, double *grad,
+                           ElementSink *hess) const {
+  kernels::Vec18 x;
+  Eigen::Vector3d phi;
+  midedge_stencil(m, u, x, phi);
   const double E = material_.E, nu = material_.nu, t = material_.thickness;
   if (edge_dofs_) {
-    Eigen::Vector3d phi;
-    for (int k = 0; k < 3; ++k)
-      phi[k] = m.e[k] >= 0 ? u[3 * nl + m.e[k]] : 0.0;
     kernels::Vec21 g;
     kernels::Mat21 H;
     const double e = kernels::morley_bending(x, phi, m.s, m.rest, m.kinds, E, nu, t,

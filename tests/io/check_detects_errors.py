@@ -2,7 +2,10 @@
 """tools/check_output.py must reject broken output: copy a good folder, break one thing at a time,
 and expect exit status 1 with a message.
 
-    check_detects_errors.py CHECK_OUTPUT_PY GOOD_DIR WORK_DIR
+    check_detects_errors.py CHECK_OUTPUT_PY GOOD_DIR WORK_DIR [--resultants]
+
+GOOD_DIR is the folder of tests/io's writer test (generic fields), or with --resultants a
+thinshell run with -model_bending morley and probes (the stress resultants and edge rotations).
 """
 
 import json
@@ -12,8 +15,10 @@ import subprocess
 import sys
 
 import h5py
+import numpy as np
 
 check, good, work = sys.argv[1:4]
+resultants = "--resultants" in sys.argv[4:]
 
 
 def edit_json(d, fn):
@@ -66,7 +71,55 @@ def nan_text(d):
     edit_text(d, "summary.json", '"energy": -0.2', '"energy": NaN')
 
 
-cases = {
+def set_h5(path, fn):
+    """Replace dataset `path` by fn(its values)."""
+    def edit(f):
+        v = fn(f[path][()])
+        del f[path]
+        f[path] = v
+    return edit
+
+
+def probe_cell_off(key):
+    def edit(s):
+        p = next(p for p in s["steps"][-1]["probes"].values() if key in p)
+        v = p[key]
+        if isinstance(v[0], list):
+            v[0][0] += 1e-6 * max(abs(c) for row in v for c in row)
+        else:
+            v[0] += 1e-6 * max(abs(c) for c in v)
+    return edit
+
+
+def drop_attribute(d, name):
+    p = os.path.join(d, "solution.xdmf")
+    with open(p) as f:
+        t = f.read()
+    start = t.index(f'<Attribute Name="{name}"')
+    end = t.index("</Attribute>", start) + len("</Attribute>")
+    with open(p, "w") as f:
+        f.write(t[:start] + t[end:])
+
+
+def asymmetric(a):
+    a = a.copy()
+    a[:, 0, 1] += 1e-6 * np.abs(a).max()
+    return a
+
+
+def off_plane(a):
+    # Symmetric, but not tangent: a normal-tangent component (the plates lie in z = 0).
+    a = a.copy()
+    a[:, 0, 2] += 1e-6 * np.abs(a).max()
+    a[:, 2, 0] = a[:, 0, 2]
+    return a
+
+
+def scaled(c):
+    return lambda a: a * c
+
+
+generic_cases = {
     "probe value off by 1e-9": lambda d: edit_json(d, probe_off),
     "summary step unconverged": lambda d: edit_json(
         d, lambda s: s["steps"][2].__setitem__("converged", False)),
@@ -83,7 +136,33 @@ cases = {
     "h5 triangle index out of range": lambda d: edit_h5(d, bad_index),
     "h5 load factor attribute": lambda d: edit_h5(d, lf_attr),
     "temporary file left": lambda d: open(os.path.join(d, "solution.h5.tmp"), "w").close(),
+    "h5 field not in the XDMF": lambda d: drop_attribute(d, "cell_scalar"),
+    "probe cell value off": lambda d: edit_json(d, probe_cell_off("cell_tensor")),
+    "cell field non-finite": lambda d: edit_h5(d, set_h5("/steps/1/cell_scalar",
+                                                         lambda a: a * np.nan)),
 }
+
+# A thinshell run's stress resultants and edge rotations (-model_bending morley).
+resultant_cases = {
+    "moment not symmetric": lambda d: edit_h5(d, set_h5("/steps/0/moment", asymmetric)),
+    "membrane force not tangent": lambda d: edit_h5(d, set_h5("/steps/0/membrane_force",
+                                                              off_plane)),
+    "von Mises off": lambda d: edit_h5(d, set_h5("/steps/0/von_mises_top", scaled(1 + 1e-6))),
+    # (von Mises scaled with it, so that only the relation to N and M is wrong)
+    "top stress not N/t + 6M/t^2": lambda d: (
+        edit_h5(d, set_h5("/steps/0/stress_top", scaled(1 + 1e-6))),
+        edit_h5(d, set_h5("/steps/0/von_mises_top", scaled(1 + 1e-6)))),
+    "one resultant missing": lambda d: (drop_attribute(d, "stress_bottom"),
+                                        edit_h5(d, lambda f: f.__delitem__(
+                                            "/steps/0/stress_bottom"))),
+    "probe moment off": lambda d: edit_json(d, probe_cell_off("moment")),
+    "probe membrane force off": lambda d: edit_json(d, probe_cell_off("membrane_force")),
+    "triangle edge rotation differs": lambda d: edit_h5(d, set_h5(
+        "/steps/0/triangle_edge_rotation", lambda a: a + 1e-9)),
+    "triangle edges wrong": lambda d: edit_h5(d, set_h5("/topology/triangle_edges",
+                                                        lambda a: a[:, [1, 2, 0]])),
+}
+cases = resultant_cases if resultants else generic_cases
 
 failures = 0
 for name, breaker in cases.items():
@@ -96,11 +175,18 @@ for name, breaker in cases.items():
     print(f"{'ok ' if ok else 'MISSED'} {name}: exit {r.returncode}: {r.stderr.strip()}")
     failures += not ok
 
-# --compare must see a moved vertex and a changed displacement.
-for name, breaker in {"compare: moved vertex": lambda d: edit_h5(d, move_vertex),
-                      "compare: displacement": lambda d: edit_h5(
-                          d, lambda f: f["/steps/0/displacement"].__setitem__(
-                              (5, 1), f["/steps/0/displacement"][5, 1] + 1e-6))}.items():
+# --compare must see a moved vertex, a changed displacement and a changed field.
+field = "/steps/0/moment" if resultants else "/steps/0/cell_scalar"
+compare_cases = {
+    "compare: moved vertex": lambda d: edit_h5(d, move_vertex),
+    "compare: displacement": lambda d: edit_h5(
+        d, lambda f: f["/steps/0/displacement"].__setitem__(
+            (5, 1), f["/steps/0/displacement"][5, 1] + 1e-6)),
+    "compare: field": lambda d: edit_h5(d, set_h5(field, scaled(1 + 1e-6))),
+}
+if resultants:  # every resultant is cross-checked within a folder; the generic run covers this
+    compare_cases = {}
+for name, breaker in compare_cases.items():
     d = os.path.join(work, "broken")
     shutil.rmtree(d, ignore_errors=True)
     shutil.copytree(good, d)
@@ -112,5 +198,5 @@ for name, breaker in {"compare: moved vertex": lambda d: edit_h5(d, move_vertex)
     failures += not ok
 
 shutil.rmtree(os.path.join(work, "broken"), ignore_errors=True)
-print(f"{len(cases) + 2 - failures} passed, {failures} failed")
+print(f"{len(cases) + len(compare_cases) - failures} passed, {failures} failed")
 sys.exit(1 if failures else 0)

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <string>
 
 namespace fs = std::filesystem;
@@ -32,6 +33,29 @@ int rank() {
 /// The test displacement field, a function of the rest position.
 Vec3 field(const std::array<double, 3> &x, double s) {
   return {s * x[0] * x[1], s * std::sin(x[1]), s * (x[0] + x[2])};
+}
+
+/// Test fields of a step at load factor s: a probe cell tensor and a cell scalar (functions of the
+/// triangle's centroid) and a node vector on the owned vertices: the same values on any number of
+/// ranks.
+std::vector<Field> test_fields(double s) {
+  Field tensor{"cell_tensor", FieldCenter::Cell, FieldType::Tensor, {}, true};
+  Field scalar{"cell_scalar", FieldCenter::Cell, FieldType::Scalar, {}, false};
+  Field node{"node_vector", FieldCenter::Node, FieldType::Vector, {}, false};
+  for (const auto &t : g_mesh.tri) {
+    std::array<double, 3> c{0, 0, 0};
+    for (int k = 0; k < 3; ++k)
+      for (int d = 0; d < 3; ++d)
+        c[d] += g_mesh.x[t[k]][d] / 3;
+    tensor.values.insert(tensor.values.end(),
+                         {c[0], c[1], s, c[1], c[0] * c[1], 0.0, s, 0.0, -c[0]});
+    scalar.values.push_back(s * (c[0] + 2 * c[1]));
+  }
+  for (int v = 0; v < g_mesh.num_owned; ++v) {
+    const Vec3 w = field(g_mesh.x[v], 2 * s);
+    node.values.insert(node.values.end(), w.begin(), w.end());
+  }
+  return {tensor, scalar, node};
 }
 
 /// A linear field u = A x + b.
@@ -210,12 +234,21 @@ TEST(Writer, TwoStepsAndSummary) {
     r.newton_iterations = conv[k] ? 3 + k : 50;
     r.energy = k == 0 ? std::numeric_limits<double>::quiet_NaN() : -0.1 * k;
     const std::vector<double> u = local_values([&](const auto &x) { return field(x, lf[k]); });
+    if (conv[k]) r.fields = std::make_shared<const std::vector<Field>>(test_fields(lf[k]));
+    std::vector<const Field *> probe_fields;
+    if (r.fields) probe_fields.push_back(&r.fields->front());
     for (const auto &pt : points) {
       ProbeResult pr;
       pr.name = pt.first;
       pr.point = pt.second;
-      ASSERT_EQ(probe_displacement(g_mesh, u.data(), pt.second, pr.displacement, &pr.distance),
+      ASSERT_EQ(probe_displacement(g_mesh, u.data(), pt.second, pr.displacement, &pr.distance,
+                                   &probe_fields, &pr.cells),
                 PETSC_SUCCESS);
+      if (r.fields) {
+        EXPECT_EQ(pr.cells.size(), 1u);
+        EXPECT_EQ(pr.cells.at(0).first, "cell_tensor");
+        EXPECT_EQ(pr.cells.at(0).second.size(), 9u);
+      }
       r.probes.push_back(pr);
     }
     steps.push_back(r);
@@ -310,6 +343,17 @@ TEST_F(ReturnErrors, BadStepsAreRefused) {
             PETSC_SUCCESS);
   EXPECT_TRUE(all_ranks(w.write_step(StepRecord{1.0, true, 1, 0, {}}, wrong) == PETSC_ERR_ARG_SIZ));
   VecDestroy(&wrong);
+  // A field with a wrong number of values on one rank: refused on every rank.
+  {
+    StepRecord r{1.0, true, 1, 0, {}};
+    std::vector<Field> f = test_fields(1.0);
+    if (rank() == g_mesh.size - 1) f[0].values.push_back(1.0);
+    r.fields = std::make_shared<const std::vector<Field>>(f);
+    const PetscErrorCode e = w.write_step(r, v);
+    EXPECT_TRUE(all_ranks(e == PETSC_ERR_ARG_SIZ)) << e;
+    EXPECT_NE(last_error_message(e).find("field 'cell_tensor'"), std::string::npos)
+        << last_error_message(e);
+  }
 
   // A solution.h5 that is not HDF5: an HDF5 error naming the file, on every rank; the old file
   // is left as it was and no temporary file remains.

@@ -148,3 +148,78 @@ if(GMSH_EXE)
     endforeach()
   endforeach()
 endif()
+
+# Stress resultants (README "Stress resultants"). The bending moment of the square plates with the
+# morley model (nu = 0.3, q a^2 = 1e-4), from the probes' "moment" (the triangle under the point),
+# at the examples' mesh h = a/64: within MOMENT_TOL of Timoshenko's tabulated values (simply
+# supported M_x = M_y = 0.0479 q a^2 at the center, the example's morley run above; clamped
+# 0.0231 q a^2 at the center, -0.0513 q a^2 at the middle of an edge), and converging: the
+# largest error of the triangles around the point against the exact series (plate_series.py:
+# 0.0478864, 0.0229051, -0.0513337) is smaller than at h = a/32. Measured: simply supported
+# center -0.07 % (exact -0.04 %); clamped center -0.84 % (exact +0.00 %: Timoshenko's 0.0231 is
+# 0.85 % above the series value), edge -0.09 % (exact -0.15 %).
+set(MOMENT_TOL 0.03)
+set(CHECK_M ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_moments.py)
+set(EDGE_PROBE -probe center,edge -probe_edge 0,0.5,0)
+add_test(NAME moments_ss_h32
+         COMMAND $<TARGET_FILE:thinshell_exe> ${EX}/plate_simply_supported.yaml ${MORLEY}
+                 -mesh_size 0.03125 -output ${RUN}/moments_ss_h32)
+set_tests_properties(moments_ss_h32 PROPERTIES TIMEOUT 300 LABELS "solver;resultants"
+                     FIXTURES_SETUP moments_ss_h32)
+foreach(h 32 64)
+  if(h EQUAL 32)
+    set(size 0.03125)
+  else()
+    set(size 0.015625)
+  endif()
+  add_test(NAME moments_clamped_h${h}
+           COMMAND $<TARGET_FILE:thinshell_exe> ${EX}/plate_clamped.yaml ${MORLEY} -mesh_size ${size}
+                   ${EDGE_PROBE} -output ${RUN}/moments_clamped_h${h})
+  set_tests_properties(moments_clamped_h${h} PROPERTIES TIMEOUT 300 LABELS "solver;resultants"
+                       FIXTURES_SETUP moments_clamped_h${h})
+endforeach()
+foreach(comp xx yy)
+  add_test(NAME moments_ss_center_${comp}
+           COMMAND ${CHECK_M} ${RUN}/plate_simply_supported_morley_np1 ${RUN}/moments_ss_h32 center
+                   ${comp} simply_supported 0.3 1e-4 0.0479 ${MOMENT_TOL})
+  set_tests_properties(moments_ss_center_${comp} PROPERTIES TIMEOUT 60 LABELS "solver;resultants"
+                       FIXTURES_REQUIRED "plate_simply_supported_morley_np1;moments_ss_h32")
+endforeach()
+add_test(NAME moments_clamped_center
+         COMMAND ${CHECK_M} ${RUN}/moments_clamped_h64 ${RUN}/moments_clamped_h32 center xx clamped
+                 0.3 1e-4 0.0231 ${MOMENT_TOL})
+add_test(NAME moments_clamped_edge
+         COMMAND ${CHECK_M} ${RUN}/moments_clamped_h64 ${RUN}/moments_clamped_h32 edge xx clamped
+                 0.3 1e-4 -0.0513 ${MOMENT_TOL})
+set_tests_properties(moments_clamped_center moments_clamped_edge PROPERTIES TIMEOUT 60
+                     LABELS "solver;resultants"
+                     FIXTURES_REQUIRED "moments_clamped_h32;moments_clamped_h64")
+add_test(NAME moments_clamped_output COMMAND ${CHECK_OUT} ${RUN}/moments_clamped_h64)
+set_tests_properties(moments_clamped_output PROPERTIES TIMEOUT 120 LABELS "solver;resultants"
+                     FIXTURES_REQUIRED moments_clamped_h64)
+
+# The membrane force of a plate in uniform biaxial tension, exact (1e-10) with the StVK membrane
+# (Cauchy force per deformed length at strains of 5 %) and the small-strain one (t S).
+foreach(membrane stvk linear)
+  set(name tension_${membrane})
+  add_test(NAME ${name}
+           COMMAND $<TARGET_FILE:thinshell_exe> ${CMAKE_CURRENT_SOURCE_DIR}/cases/tension.yaml
+                   -model_membrane ${membrane} -output ${RUN}/${name})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;resultants"
+                       FIXTURES_SETUP ${name})
+  add_test(NAME ${name}_exact
+           COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_tension.py
+                   ${RUN}/${name} 1e4 0.3 0.01 5 2 ${membrane})
+  add_test(NAME ${name}_output COMMAND ${CHECK_OUT} ${RUN}/${name})
+  set_tests_properties(${name}_exact ${name}_output PROPERTIES TIMEOUT 60
+                       LABELS "solver;resultants" FIXTURES_REQUIRED ${name})
+endforeach()
+
+# tools/check_output.py rejects broken stress resultants and edge rotations of a morley run.
+add_test(NAME resultants_check_detects_errors
+         COMMAND ${THINSHELL_PYTHON} ${PROJECT_SOURCE_DIR}/tests/io/check_detects_errors.py
+                 ${PROJECT_SOURCE_DIR}/tools/check_output.py
+                 ${RUN}/plate_simply_supported_morley_np1 ${RUN}/resultants_broken --resultants)
+set_tests_properties(resultants_check_detects_errors PROPERTIES TIMEOUT 300
+                     LABELS "solver;resultants;io"
+                     FIXTURES_REQUIRED plate_simply_supported_morley_np1)

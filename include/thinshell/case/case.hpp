@@ -20,7 +20,8 @@ enum class BendingModel { Hinge, Midedge, Morley, None };
 struct BendingModelInfo {
   const char *name;
   BendingModel model;
-  bool flaps; ///< needs each triangle's three neighbours (triangle-based models)
+  bool flaps; ///< needs each triangle's three neighbours (triangle-based models, and the hinge
+              ///< model's curvature field)
   bool edges; ///< has one unknown per edge
   const char *description;
 };

@@ -1,9 +1,11 @@
-// Results on disk: solution.h5 (rest coordinates, triangles, displacement of every converged load
-// step, all in gmsh node order), solution.xdmf (opens in ParaView; the load steps are its time
-// series) and summary.json. Every file is written atomically (temporary name, then rename).
+// Results on disk: solution.h5 (rest coordinates, triangles, displacement and the fields of every
+// converged load step, in gmsh node order and triangle tag order), solution.xdmf (opens in
+// ParaView; the load steps are its time series) and summary.json. Every file is written
+// atomically (temporary name, then rename).
 #pragma once
 
 #include "thinshell/case/case.hpp"
+#include "thinshell/io/field.hpp"
 #include "thinshell/mesh/local_mesh.hpp"
 
 #include <petscvec.h>
@@ -11,6 +13,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -22,6 +25,9 @@ struct ProbeResult {
   Vec3 displacement; ///< interpolated on the nearest triangle
   double distance = std::numeric_limits<double>::quiet_NaN(); ///< of the point from the rest
                                                               ///< surface (NaN: not known)
+  /// The probe fields (Field::probe) of the triangle under the point: (name, its values), e.g.
+  /// "moment" and "membrane_force" (9 values, a 3 x 3 tensor row by row).
+  std::vector<std::pair<std::string, std::vector<double>>> cells = {};
 };
 
 struct StepRecord {
@@ -47,6 +53,9 @@ struct StepRecord {
   std::vector<ProbeResult> probes;
   /// Further members of this step's object in summary.json: (key, raw JSON value).
   std::vector<std::pair<std::string, std::string>> json;
+  /// The fields of this state (the stress resultants) for ResultWriter::write_step; dropped once
+  /// the step is written (summary.json keeps only the probes' values).
+  std::shared_ptr<const std::vector<Field>> fields;
 };
 
 struct Timing {
@@ -88,13 +97,26 @@ struct SummaryInfo {
 ///                                              (boundary edge: from its triangle's normal),
 ///                                              signed for the edge oriented from its first
 ///                                              vertex to its second (MIDEDGE_MATH.md)
+///   /topology/triangle_edges   nt x 3 int64    with edge unknowns: per triangle, the row of
+///                                              /topology/edges of its edge opposite each of its
+///                                              three vertices (in /topology/triangles' order)
 ///   /steps/<k>/displacement    nv x 3 float64  converged step k = 0, 1, ... (decimal, no padding)
+///   /steps/<k>/<field>         the fields of the step (StepRecord::fields, Field): a Cell field
+///                              nt, nt x 3 or nt x 3 x 3 float64 in /topology/triangles' order, a
+///                              Node field nv, nv x 3 or nv x 3 x 3 in /geometry/coordinates'
+///                              order. From Model::fields: membrane_force, moment, stress_top,
+///                              stress_bottom (nt x 3 x 3), von_mises_top, von_mises_bottom (nt)
+///   /steps/<k>/triangle_edge_rotation  nt x 3 float64  with edge unknowns: edge_rotation of
+///                              the three edges of each triangle (/topology/triangle_edges), the
+///                              edge rotations as a cell field that ParaView shows
 ///   /steps/<k> attributes      load_factor (float64), newton_iterations (int64), energy (float64),
 ///                              load_increment (float64: the load step taken, after cutbacks)
 ///   / attributes               format = "thinshell", format_version = 1, mesh_source, num_steps
 /// solution.xdmf (XDMF 3): a temporal collection, one Uniform grid per converged step with
-/// <Time Value=load_factor>, the triangles, the coordinates and a node Vector "displacement"
-/// (before the first step: one Uniform grid of the rest geometry, no time).
+/// <Time Value=load_factor>, the triangles, the coordinates, a node Vector "displacement" and
+/// one Attribute per field of the step (Center Cell or Node, AttributeType Scalar, Vector or
+/// Tensor; triangle_edge_rotation a cell Vector), each referencing its dataset (before the first
+/// step: one Uniform grid of the rest geometry, no time).
 /// summary.json: see write_summary. Every file is written under "<name>.tmp" and renamed.
 class ResultWriter {
 public:
@@ -107,13 +129,17 @@ public:
   /// Append one converged load step (step.converged must be true): u is the displacement Vec
   /// with the mesh's owned vertices as its local part, in local order (3 * num_owned values:
   /// ux, uy, uz of owned vertex 0, 1, ...; block size 3), followed with edge unknowns by the
-  /// rotations of the owned edges (num_owned_edges values). Rewrites solution.h5 (a copy
-  /// with the step added, renamed over the old one) and solution.xdmf.
+  /// rotations of the owned edges (num_owned_edges values); step.fields (may be null) are the
+  /// step's fields, the same names on every rank, each with its values for this rank's
+  /// triangles (Cell) or owned vertices (Node). Rewrites solution.h5 (a copy with the step
+  /// added, renamed over the old one) and solution.xdmf.
   PetscErrorCode write_step(const StepRecord &step, Vec u);
   /// (Re)write summary.json with all steps written so far (converged or not):
   ///   {"case", "ranks", "mesh": {"vertices", "triangles", "hinges", "unknowns"},
   ///    "steps": [{"load_factor", "converged", "newton_iterations", "energy",
-  ///               "probes": {NAME: {"point": [x,y,z], "displacement": [ux,uy,uz]}}}],
+  ///               "probes": {NAME: {"point": [x,y,z], "displacement": [ux,uy,uz], "distance",
+  ///                                 FIELD: [[.,.,.],[.,.,.],[.,.,.]] for each probe field,
+  ///                                 e.g. "moment", "membrane_force"}}}],
   ///    "converged", "message", "interrupted", "restarted_from", "timing": {"setup_s",
   ///    "assembly_s", "solve_s", "total_s"}, "extra": {NAME: number}, "solution": {"h5", "xdmf",
   ///    "steps_written"}}
@@ -133,6 +159,8 @@ public:
 
 private:
   PetscErrorCode write_xdmf() const;
+  /// Rank 0: one field in file order (Cell: /topology/triangles' rows; Node: the vertices').
+  PetscErrorCode gather_field(const Field &f, Field &ordered) const;
   /// Rank 0: u in gmsh order (nv x 3) and the edge rotations in canonical edge order.
   PetscErrorCode gather_ordered(Vec u, std::vector<double> &ordered,
                                 std::vector<double> &rotation) const;
@@ -143,6 +171,7 @@ private:
   std::string dir_;
   int steps_written_ = 0;
   std::vector<double> load_factors_;
+  std::vector<std::vector<Field>> step_fields_; ///< per written step: its fields (no values)
   int num_modes_ = 0;
   PetscInt nv_ = 0, nt_ = 0;
   // Gather of the owned vertices to rank 0: counts and offsets per rank (in vertices), and on
@@ -151,6 +180,10 @@ private:
   std::vector<PetscInt> gathered_index_;
   // On rank 0, with edge unknowns: the row of /topology/edges of each gathered owned edge.
   std::vector<PetscInt> edge_slot_;
+  // On rank 0: the row of /topology/triangles of each gathered triangle (in rank order), and
+  // with edge unknowns /topology/triangle_edges (nt x 3).
+  std::vector<PetscInt> tri_slot_;
+  std::vector<std::int64_t> tri_edges_;
 };
 
 /// One converged step of an earlier run, as its solution.h5 records it.
@@ -205,10 +238,14 @@ private:
 PetscErrorCode check_probes(const LocalMesh &mesh, const std::vector<Probe> &probes);
 
 /// Interpolate the displacement at a rest point: the nearest triangle over all ranks (distance
-/// from the point to the triangle), linear interpolation with the closest point's barycentric
-/// coordinates. u_local holds 3 values per local vertex (owned, then ghosts, as in LocalMesh).
-/// Collective. Sets *distance to the distance of the point from the rest surface.
-PetscErrorCode probe_displacement(const LocalMesh &mesh, const double *u_local, const Vec3 &point,
-                                  Vec3 &disp, double *distance);
+/// from the point to the triangle; among equal distances the smallest gmsh tag), linear
+/// interpolation with the closest point's barycentric coordinates. u_local holds 3 values per
+/// local vertex (owned, then ghosts, as in LocalMesh). Collective. Sets *distance to the
+/// distance of the point from the rest surface. With cell_fields (Cell fields of this rank's
+/// triangles, the same list on every rank), *cells receives each one's values on that triangle.
+PetscErrorCode
+probe_displacement(const LocalMesh &mesh, const double *u_local, const Vec3 &point, Vec3 &disp,
+                   double *distance, const std::vector<const Field *> *cell_fields = nullptr,
+                   std::vector<std::pair<std::string, std::vector<double>>> *cells = nullptr);
 
 } // namespace thinshell

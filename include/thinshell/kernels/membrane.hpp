@@ -37,6 +37,29 @@ inline MembraneRest membrane_rest(const Vec9 &X) {
   return r;
 }
 
+// Plane-stress Lame constants: lambda = E nu / (1 - nu^2), mu = E / (2 (1 + nu)).
+inline void plane_stress_lame(double E, double nu, double *lambda, double *mu) {
+  *lambda = E * nu / (1.0 - nu * nu);
+  *mu = E / (2.0 * (1.0 + nu));
+}
+
+// The strain of the membrane formulation below, in the rest frame (2 x 2): Green-Lagrange G =
+// (frame^T Hu + Hu^T frame + Hu^T Hu) / 2 (Linear = false) or the small strain without Hu^T Hu
+// (Linear = true), Hu = [u1-u0, u2-u0] Dm_inv the displacement gradient (returned when not null).
+template <bool Linear>
+inline Eigen::Matrix2d membrane_strain(const MembraneRest &r, const Vec9 &u,
+                                       Eigen::Matrix<double, 3, 2> *Hu_out = nullptr) {
+  Eigen::Matrix<double, 3, 2> Du;
+  Du.col(0) = u.segment<3>(3) - u.segment<3>(0);
+  Du.col(1) = u.segment<3>(6) - u.segment<3>(0);
+  const Eigen::Matrix<double, 3, 2> Hu = Du * r.Dm_inv;
+  const Eigen::Matrix2d FtH = r.frame.transpose() * Hu;
+  Eigen::Matrix2d G = 0.5 * (FtH + FtH.transpose());
+  if constexpr (!Linear) G.noalias() += 0.5 * Hu.transpose() * Hu;
+  if (Hu_out) *Hu_out = Hu;
+  return G;
+}
+
 namespace detail {
 
 // Shared body of membrane_stvk (Linear = false) and membrane_linear (Linear = true).
@@ -62,15 +85,10 @@ namespace detail {
 template <bool Linear>
 inline double membrane_energy(const MembraneRest &r, const Vec9 &u, double E, double nu, double t,
                               Vec9 *grad, Mat9 *hess) {
-  Eigen::Matrix<double, 3, 2> Du;
-  Du.col(0) = u.segment<3>(3) - u.segment<3>(0);
-  Du.col(1) = u.segment<3>(6) - u.segment<3>(0);
-  const Eigen::Matrix<double, 3, 2> Hu = Du * r.Dm_inv;
-  const Eigen::Matrix2d FtH = r.frame.transpose() * Hu;
-  Eigen::Matrix2d G = 0.5 * (FtH + FtH.transpose());
-  if constexpr (!Linear) G.noalias() += 0.5 * Hu.transpose() * Hu;
-
-  const double lambda = E * nu / (1.0 - nu * nu), mu = E / (2.0 * (1.0 + nu));
+  Eigen::Matrix<double, 3, 2> Hu;
+  const Eigen::Matrix2d G = membrane_strain<Linear>(r, u, &Hu);
+  double lambda, mu;
+  plane_stress_lame(E, nu, &lambda, &mu);
   const double tA = t * r.area;
   const double trG = G(0, 0) + G(1, 1);
   const double G2 = G(0, 0) * G(0, 0) + 2.0 * G(0, 1) * G(0, 1) + G(1, 1) * G(1, 1);

@@ -358,4 +358,32 @@ inline Eigen::Matrix2d morley_second_form(const Vec18 &x, const Eigen::Vector3d 
   return detail::midedge_b_of(II);
 }
 
+// The change of either model's second fundamental form (edge basis) linearized about the rest
+// stencil X, for small-deflection theory (-model_linear):
+//   db = sum_i dII_i B_i,   dII_i = grad II_i(X, phi = 0) . (dx of edge i's hinge stencil, phi_i),
+// dx the displacement of the stencil from X in the same ordering (a Fixed ghost does not move, so
+// its block of dx is zero; a mirror flap moves with its vertex's mirror image). With with_phi the
+// edge-director model (phi the edge angles, s their sides), otherwise the averaged one (phi and s
+// ignored). Equals b(X + dx, phi) - b(X, 0) to first order in (dx, phi).
+inline Eigen::Matrix2d midedge_second_form_linearized(const Vec18 &X, const Vec18 &dx,
+                                                      const Eigen::Vector3d &phi,
+                                                      const std::array<double, 3> &s,
+                                                      const std::array<EdgeKind, 3> &kinds,
+                                                      bool with_phi) {
+  double dII[3];
+  for (int i = 0; i < 3; ++i) {
+    const Vec12 d = detail::midedge_stencil(dx, i);
+    if (with_phi) {
+      Eigen::Matrix<double, 13, 1> g;
+      detail::midedge_edge_II<13>(X, i, kinds[i], 0.0, s[i], &g, nullptr);
+      dII[i] = g.head<12>().dot(d) + g[12] * phi[i];
+    } else {
+      Vec12 g;
+      detail::midedge_edge_II<12>(X, i, kinds[i], 0.0, 0.0, &g, nullptr);
+      dII[i] = g.dot(d);
+    }
+  }
+  return detail::midedge_b_of(dII);
+}
+
 } // namespace thinshell::kernels

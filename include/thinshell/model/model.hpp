@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include "thinshell/case/case.hpp"
+#include "thinshell/io/field.hpp"
 #include "thinshell/kernels/hinge_energy.hpp"
 #include "thinshell/kernels/membrane.hpp"
 #include "thinshell/kernels/midedge.hpp"
@@ -66,6 +67,13 @@ public:
   bool conservative() const { return pressure_ == 0.0 || pressure_volume_; }
   /// Accept the state u (local) as converged: unwraps the end rotations of moment loads.
   void accept(const double *u);
+  /// The stress resultants of this rank's triangles at the state u (local, as evaluate takes it,
+  /// constraints applied), one value per triangle in mesh().tri order (FieldCenter::Cell):
+  /// "membrane_force" and "moment" (3 x 3 tensors in the global frame, tangent to the surface;
+  /// both reported by the probes), "stress_top", "stress_bottom" (the stresses at the faces
+  /// +t/2 n and -t/2 n) and "von_mises_top", "von_mises_bottom". Measures and sign conventions:
+  /// kernels/resultants.hpp; how each bending model gives its curvature: src/model/fields.cpp.
+  std::vector<Field> fields(const double *u) const;
   const LocalMesh &mesh() const { return *mesh_; }
 
 private:
@@ -111,6 +119,11 @@ private:
   };
 
   void stencil_x(const std::array<int, 3> &v, const double *u, kernels::Vec9 &x) const;
+  /// The current stencil of a mid-edge term (u null: the rest stencil) and its edge angles.
+  void midedge_stencil(const MidedgeTerm &m, const double *u, kernels::Vec18 &x,
+                       Eigen::Vector3d &phi) const;
+  /// b - b_rest of one mid-edge term at u (linearized under -model_linear).
+  Eigen::Matrix2d bending_change(const MidedgeTerm &m, const double *u) const;
   double wing_term(const WingTerm &w, const double *u, double lambda, double *grad,
                    ElementSink *hess) const;
   PetscErrorCode add_supports(const Case &c);
@@ -128,9 +141,12 @@ private:
   std::vector<HingeTerm> hinges_;
   std::vector<WingTerm> wings_;
   std::vector<MidedgeTerm> midedge_;
+  /// The hinge model's triangles with the same flaps and edge kinds, for its curvature field only
+  /// (no energy): the averaged mid-edge second fundamental form of its hinge angles.
+  std::vector<MidedgeTerm> curvature_;
   std::vector<SymmetryEdge> symmetry_edges_;
   bool edge_dofs_ = false;
-  PetscErrorCode add_midedge(const Case &c);
+  PetscErrorCode add_midedge(const Case &c, std::vector<MidedgeTerm> &terms);
   double midedge_term(const MidedgeTerm &m, const double *u, double *grad, ElementSink *hess) const;
   template <int N>
   void midedge_scatter(const MidedgeTerm &m, Eigen::Matrix<double, N, 1> &g,

@@ -1,0 +1,127 @@
+// Stress resultants of one triangle, the quantities engineers read: the membrane force N and the
+// bending moment M (symmetric 3 x 3 tensors in the global frame, tangent to the surface), the
+// stresses at the two faces and their von Mises values. From the triangle's rest data, its
+// displacement and the change of its discrete second fundamental form (midedge.hpp).
+//
+// Pure functions: no PETSc, no MPI, no mesh.
+//
+// Conventions (README "Stress resultants"):
+//   - n is the triangle's unit normal, (X1 - X0) x (X2 - X0) normalized (the mesh orientation);
+//     zeta is the coordinate through the thickness along n, "top" the face zeta = +t/2 and
+//     "bottom" the face zeta = -t/2.
+//   - N = integral of the stress over the thickness, force per unit length; M = integral of
+//     zeta times the stress, moment per unit length. So the stress is
+//         sigma(zeta) = N / t + 12 M zeta / t^3,   sigma_top = N/t + 6 M/t^2,
+//                                                  sigma_bottom = N/t - 6 M/t^2,
+//     and M > 0 stretches the top face. For a plate with n = +z and deflection w along n,
+//     M = -D (w_,ab + nu w_,cc delta_ab): Timoshenko's sign (sagging positive) when the load
+//     pushes along +n (a pressure p > 0), so the center of a simply supported square plate has
+//     M_xx = M_yy = +0.0479 q a^2.
+//   - Material: plane stress, lambda = E nu / (1 - nu^2), mu = E / (2 (1 + nu)).
+//
+// Mathematics. T = [t1 t2] the rest frame of membrane_rest (orthonormal, t1 along X1 - X0),
+// Dm its rest edge matrix, Hu the displacement gradient (membrane.hpp).
+//   Membrane: G the strain of the membrane formulation (Green-Lagrange, or small strain), and
+//     S = lambda tr(G) I + 2 mu G (second Piola-Kirchhoff, rest frame). t S is the force per unit
+//     rest length in the rest frame; it is pushed to the deformed surface as the Cauchy membrane
+//     force, per unit deformed length:
+//         N = F (t S) F^T / J,   F = T + Hu (3 x 2),   J = sqrt(det(F^T F)) (area ratio),
+//     exact for uniform tension at any stretch.
+//   Bending: db = b - b_rest, the change of the second fundamental form in the edge basis
+//     (e1 = X1 - X0, e2 = X2 - X0; midedge.hpp, b < 0 where the surface curves toward n). In the
+//     rest frame the curvature change is
+//         K = Dm^-T db Dm^-1   (K = -grad grad w for a plate),
+//     whose energy density is midedge.hpp's (t^3 / 12) [(lambda / 2) tr(K)^2 + mu tr(K^2)]; its
+//     conjugate m = (t^3 / 12) (lambda tr(K) I + 2 mu K) = D [(1 - nu) K + nu tr(K) I] is pushed
+//     forward as N is: M = F m F^T / J.
+//     With b = sum_i II_i B_i (midedge.hpp), Dm^-T B_i Dm^-1 = n_i n_i^T / h_i^2 (n_i the in-plane
+//     unit normal of edge i, h_i the altitude onto it, |e_i| h_i = 2 A), so
+//         K = sum_i dII_i n_i n_i^T / h_i^2 ~= (1 / A) sum_i (dtheta_i / 2) |e_i| n_i n_i^T
+//     for the averaged mid-edge normals (dII_i = 2 h_i (sin(theta_i/2) - sin(theta_rest_i/2))):
+//     the triangle curvature gathered from its three hinge angles. The hinge model's moments use
+//     this K.
+//   Kinematics: Finite (Green-Lagrange strain, pushed forward as above); SmallStrain (the
+//     small-strain membrane of -model_membrane linear, whose force is t S per rest length: t S and
+//     m are turned onto the deformed surface by the rotation R of F = R U, its polar
+//     decomposition, N = R (t S) R^T, M = R m R^T); Linear (small-deflection theory,
+//     -model_linear: small strain, db linearized by the caller, R = T: tensors in the rest plane).
+//   von Mises of a plane stress state s (3 x 3, tangent): sqrt(3/2 s:s - 1/2 tr(s)^2), which is
+//   sqrt(s11^2 + s22^2 - s11 s22 + 3 s12^2) in any tangent frame.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+
+#include "thinshell/kernels/common.hpp"
+#include "thinshell/kernels/membrane.hpp"
+
+namespace thinshell::kernels {
+
+enum class Kinematics { Finite, SmallStrain, Linear };
+
+struct Resultants {
+  Mat3 N = Mat3::Zero();      ///< membrane force (force per unit length)
+  Mat3 M = Mat3::Zero();      ///< bending moment (moment per unit length)
+  Mat3 top = Mat3::Zero();    ///< stress at zeta = +t/2 (the face n points to)
+  Mat3 bottom = Mat3::Zero(); ///< stress at zeta = -t/2
+  double von_mises_top = 0, von_mises_bottom = 0;
+};
+
+// lambda tr(A) I + 2 mu A, the plane-stress law applied to a strain-like 2 x 2 tensor.
+inline Eigen::Matrix2d plane_stress(const Eigen::Matrix2d &A, double E, double nu) {
+  double lambda, mu;
+  plane_stress_lame(E, nu, &lambda, &mu);
+  return lambda * A.trace() * Eigen::Matrix2d::Identity() + 2.0 * mu * A;
+}
+
+// K = Dm^-T db Dm^-1: the curvature change in the rest frame of r from the change db of the
+// second fundamental form in the edge basis (r from membrane_rest of the same rest triangle).
+inline Eigen::Matrix2d curvature_change(const MembraneRest &r, const Eigen::Matrix2d &db) {
+  return r.Dm_inv.transpose() * db * r.Dm_inv;
+}
+
+// von Mises equivalent stress of a plane stress state given as a 3 x 3 tensor (any frame).
+inline double von_mises(const Mat3 &s) {
+  const double tr = s.trace();
+  return std::sqrt(std::max(0.0, 1.5 * s.cwiseProduct(s).sum() - 0.5 * tr * tr));
+}
+
+// The resultants of one triangle. r: membrane_rest of its rest positions; u: the displacements
+// [u0; u1; u2] from them; db: b - b_rest of its bending model (edge basis; zero without bending);
+// with_membrane: false when the case has no membrane energy (then N = 0). E, nu, t: material.
+inline Resultants triangle_resultants(const MembraneRest &r, const Vec9 &u,
+                                      const Eigen::Matrix2d &db, double E, double nu, double t,
+                                      Kinematics kin, bool with_membrane) {
+  Eigen::Matrix<double, 3, 2> Hu;
+  const Eigen::Matrix2d G = kin == Kinematics::Finite ? membrane_strain<false>(r, u, &Hu)
+                                                      : membrane_strain<true>(r, u, &Hu);
+  // Push-forward: F / sqrt(J) (Finite), or the rotation R of F, or the rest frame (Linear).
+  Eigen::Matrix<double, 3, 2> P = r.frame;
+  if (kin != Kinematics::Linear) {
+    const Eigen::Matrix<double, 3, 2> F = r.frame + Hu;
+    const Eigen::Matrix2d C = F.transpose() * F;
+    const double J = std::sqrt(C.determinant());
+    if (kin == Kinematics::Finite) {
+      P = F / std::sqrt(J);
+    } else {
+      // U = sqrt(C) = (C + J I) / sqrt(tr C + 2 J) for a 2 x 2 SPD C; R = F U^-1.
+      const Eigen::Matrix2d U =
+          (C + J * Eigen::Matrix2d::Identity()) / std::sqrt(C.trace() + 2.0 * J);
+      P = F * U.inverse();
+    }
+  }
+  Resultants out;
+  if (with_membrane) out.N = t * P * plane_stress(G, E, nu) * P.transpose();
+  const Eigen::Matrix2d m = (t * t * t / 12.0) * plane_stress(curvature_change(r, db), E, nu);
+  out.M = P * m * P.transpose();
+  out.top = out.N / t + (6.0 / (t * t)) * out.M;
+  out.bottom = out.N / t - (6.0 / (t * t)) * out.M;
+  out.von_mises_top = von_mises(out.top);
+  out.von_mises_bottom = von_mises(out.bottom);
+  return out;
+}
+
+} // namespace thinshell::kernels

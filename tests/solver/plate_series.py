@@ -1,0 +1,91 @@
+#!/usr/bin/env python3
+"""Kirchhoff square plates under a uniform load, by series: the exact moments that the moment
+tests compare with (Timoshenko's tables give three digits).
+
+    plate_series.py            prints the center deflection and moments (q = D = a = 1)
+
+Square of side 1 centred at the origin, load q = 1, D = 1. Simply supported: Levy's single series
+(Timoshenko & Woinowsky-Krieger section 30). Clamped: the simply supported plate plus the
+deflections of symmetric edge moments on x = +-1/2 and y = +-1/2 (Levy series in cos(m pi x) and
+cos(n pi y), m, n odd), whose amplitudes make the edge slopes vanish, projected on cos(m pi s)
+(Timoshenko section 44, solved here as a linear system with N terms instead of by hand).
+Checks: w_center = 0.00406235 (simply supported) and 0.00126532 (clamped) q a^4/D, the values of
+BENCHMARKS.md. Results with N = 100: simply supported M_x = M_y = 0.0478864 q a^2 at the center;
+clamped 0.0229051 q a^2 at the center and M_x = -0.0513337 q a^2 at the middle of an edge
+(Timoshenko's table: 0.0479, 0.0231, -0.0513).
+"""
+import numpy as np
+
+
+def _scaled(z, a):
+    """sinh(z) / cosh(a) and cosh(z) / cosh(a) without overflow (|z| <= a)."""
+    e = np.exp(-2 * a)
+    return ((np.exp(z - a) - np.exp(-z - a)) / (1 + e), (np.exp(z - a) + np.exp(-z - a)) / (1 + e))
+
+
+class SquarePlate:
+    """w(x, y) and its second derivatives, (x, y) in [-1/2, 1/2]^2, q = D = 1."""
+
+    def __init__(self, support, nu, N=100):
+        if support not in ("simply_supported", "clamped"):
+            raise ValueError(f"support {support!r}: simply_supported or clamped")
+        self.nu = nu
+        m = np.arange(1, 2 * N, 2).astype(float)
+        self.m, self.al = m, m * np.pi / 2
+        self.c = 4 * (-1) ** ((m - 1) / 2) / (np.pi ** 5 * m ** 5)
+        self.b = np.zeros_like(m)
+        if support == "clamped":
+            self.b = self._edge_moments()
+
+    def _G(self, t):
+        """(T sinh T - al tanh al cosh T) / cosh al, T = m pi t, and its second derivative."""
+        T = self.m * np.pi * t
+        s, k = _scaled(np.abs(T), self.al)
+        s = s * np.sign(T)
+        kt = self.al * np.tanh(self.al)
+        mp2 = (self.m * np.pi) ** 2
+        return T * s - kt * k, mp2 * (2 * k + T * s - kt * k)
+
+    def _edge_moments(self):
+        m, al = self.m, self.al
+        xg, wg = np.polynomial.legendre.leggauss(4000)
+        xg, wg = 0.5 * xg, 0.5 * wg
+        g = np.array([self._G(x)[0] for x in xg]).T  # (n, quadrature points)
+        I = 2 * (np.cos(np.pi * np.outer(m, xg)) * wg) @ g.T  # projections on cos(m pi x)
+        sech2 = np.exp(-2 * al) * 4 / (1 + np.exp(-2 * al)) ** 2  # 1 / cosh^2
+        diag = m * np.pi * (np.tanh(al) + al * sech2)
+        rhs = -self.c * (m * np.pi / 2) * (al * sech2 - np.tanh(al))
+        A = np.diag(diag) - (m * np.pi * (-1) ** ((m - 1) / 2))[None, :] * I
+        return np.linalg.solve(A, rhs)
+
+    def derivatives(self, x, y):
+        """w, w_xx, w_yy at (x, y)."""
+        mp, al, c, b = self.m * np.pi, self.al, self.c, self.b
+        Y = mp * y
+        sY, kY = _scaled(np.abs(Y), al)
+        sY = sY * np.sign(Y)
+        P, Q = (al * np.tanh(al) + 2) / 2, 0.5  # times 1 / cosh al, folded into sY, kY
+        F = 1 - P * kY + Q * Y * sY
+        Fyy = mp ** 2 * (-P * kY + Q * (2 * kY + Y * sY))
+        cx, cy = np.cos(mp * x), np.cos(mp * y)
+        gy, gyy = self._G(y)
+        gx, gxx = self._G(x)
+        w = np.sum(c * cx * F + b * cx * gy + b * cy * gx)
+        wxx = np.sum(-c * mp ** 2 * cx * F - b * mp ** 2 * cx * gy + b * cy * gxx)
+        wyy = np.sum(c * cx * Fyy + b * cx * gyy - b * mp ** 2 * cy * gx)
+        return w, wxx, wyy
+
+    def moments(self, x, y):
+        """M_x, M_y (sagging positive: M = -D (w_,xx + nu w_,yy), ...)."""
+        _, wxx, wyy = self.derivatives(x, y)
+        return -(wxx + self.nu * wyy), -(wyy + self.nu * wxx)
+
+
+if __name__ == "__main__":
+    for support in ("simply_supported", "clamped"):
+        p = SquarePlate(support, 0.3)
+        w = p.derivatives(0, 0)[0]
+        mc = p.moments(0, 0)
+        me = p.moments(0.5, 0)
+        print(f"{support}: w_center {w:.8f} q a^4/D, center M_x {mc[0]:.7f} M_y {mc[1]:.7f}, "
+              f"edge middle M_x {me[0]:.7f} M_y {me[1]:.7f} q a^2")
