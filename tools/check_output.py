@@ -19,7 +19,7 @@ Reads solution.xdmf with xml.etree, follows its HDF5 references with h5py and ch
     triangles) and finite values; every dataset of /steps/<k> is an Attribute of grid k (so
     ParaView shows everything solution.h5 holds);
   * stress resultants (membrane_force, moment, stress_top, stress_bottom, von_mises_top,
-    von_mises_bottom; all six or none): tensors symmetric and tangent to the deformed triangles
+    von_mises_bottom; all six or none): tensors exactly symmetric and tangent to the deformed triangles
     (to the rest triangles with -model_linear); the face stresses are N/t +- 6 M/t^2 with one
     thickness t for the whole mesh; the von Mises values are those of the face stresses;
   * with edge unknowns: /topology/triangle_edges names each triangle's three edges and
@@ -487,7 +487,7 @@ class Output:
         for n, A in zip(RESULTANTS[:4], (N, M, top, bot)):
             scale = max(float(np.abs(A).max()), 1e-300)
             asym = float(np.abs(A - A.transpose(0, 2, 1)).max())
-            if asym > 1e-12 * scale:
+            if asym > 0:  # written exactly symmetric
                 fail(f"{where}: {n} is not symmetric (|A - A^T| = {asym:.3g}, |A| {scale:.3g})")
             off = float(np.abs(np.einsum("tij,tj->ti", A, normals)).max())
             if off > 1e-8 * scale:
@@ -554,6 +554,9 @@ class Output:
         near = np.flatnonzero(d2 <= d2.min() + (1e-12 * diag) ** 2)
         for key, v in cells.items():
             fld = self.fields[k].get(key)
+            if fld is None and key in RESULTANTS and not any(n in self.fields[k]
+                                                             for n in RESULTANTS):
+                continue  # -output_resultants false: the probes only
             if fld is None or fld["center"] != "Cell":
                 fail(f"{where}: step {k} probe {name} reports {key!r}, which step {k} has no cell "
                      "field of")
@@ -576,23 +579,22 @@ def compare(a, b, rtol, log):
     if a.load_factors != b.load_factors:
         fail(f"{where}: load factors differ: {a.load_factors} vs {b.load_factors}")
     worst = 0.0
-    for k, (ua, ub) in enumerate(zip(a.disp, b.disp)):
-        scale = max(float(np.abs(ua).max()), float(np.abs(ub).max()), 1e-300)
-        err = float(np.abs(ua - ub).max())
-        worst = max(worst, err / scale)
+
+    def agree(xa, xb, what):
+        """xa == xb to rtol relative to their largest component; the relative difference."""
+        scale = max(float(np.abs(xa).max()), float(np.abs(xb).max()), 1e-300)
+        err = float(np.abs(xa - xb).max())
         if not err <= rtol * scale:
-            fail(f"{where}: step {k} displacement differs by {err:.3g} (relative {err / scale:.3g}"
-                 f" > {rtol:g})")
+            fail(f"{where}: {what} differs by {err:.3g} (relative {err / scale:.3g} > {rtol:g})")
+        return err / scale
+
+    for k, (ua, ub) in enumerate(zip(a.disp, b.disp)):
+        worst = max(worst, agree(ua, ub, f"step {k} displacement"))
     if (a.edges is None) != (b.edges is None) or (
             a.edges is not None and not np.array_equal(a.edges, b.edges)):
         fail(f"{where}: /topology/edges differ (or only one has edge unknowns)")
     for k, (ra, rb) in enumerate(zip(a.rotations, b.rotations)):
-        scale = max(float(np.abs(ra).max()), float(np.abs(rb).max()), 1e-300)
-        err = float(np.abs(ra - rb).max())
-        worst = max(worst, err / scale)
-        if not err <= rtol * scale:
-            fail(f"{where}: step {k} edge_rotation differs by {err:.3g} (relative "
-                 f"{err / scale:.3g} > {rtol:g})")
+        worst = max(worst, agree(ra, rb, f"step {k} edge_rotation"))
     for k, (fa, fb) in enumerate(zip(a.fields, b.fields)):
         if set(fa) != set(fb):
             fail(f"{where}: step {k} fields differ: {sorted(fa)} vs {sorted(fb)}")
@@ -600,12 +602,7 @@ def compare(a, b, rtol, log):
             xa, xb = fa[name]["array"], fb[name]["array"]
             if fa[name]["center"] != fb[name]["center"] or xa.shape != xb.shape:
                 fail(f"{where}: step {k} field {name}: center or shape differs")
-            scale = max(float(np.abs(xa).max()), float(np.abs(xb).max()), 1e-300)
-            err = float(np.abs(xa - xb).max())
-            worst = max(worst, err / scale)
-            if not err <= rtol * scale:
-                fail(f"{where}: step {k} field {name} differs by {err:.3g} (relative "
-                     f"{err / scale:.3g} > {rtol:g})")
+            worst = max(worst, agree(xa, xb, f"step {k} field {name}"))
     sa, sb = a.summary, b.summary
     for key in ("vertices", "triangles", "hinges", "unknowns"):
         if sa["mesh"][key] != sb["mesh"][key]:

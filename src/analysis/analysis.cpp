@@ -82,6 +82,7 @@ PetscErrorCode Analysis::record_step(Vec u, double lambda, const NewtonResult &n
     pr.distance = dist;
     rec.probes.push_back(pr);
   }
+  if (!case_->output.resultants) rec.fields.reset();
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -1,5 +1,6 @@
 #include "thinshell/case/case.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -65,6 +66,26 @@ PetscErrorCode opt_real(PetscOptionItems *PetscOptionsObject, MPI_Comm comm, con
                "option %s: '%s' is not a number (expected a finite real such as 0.25 or 1e6)", name,
                s.c_str());
     value = v;
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// A boolean: true, false, yes, no, on, off, 1, 0 (any case), or the bare option (true).
+PetscErrorCode opt_bool(PetscOptionItems *PetscOptionsObject, MPI_Comm comm, const char *name,
+                        const char *help, bool &value) {
+  std::string s;
+  PetscBool set;
+  PetscFunctionBeginUser;
+  PetscCall(opt_string(PetscOptionsObject, name, help, value ? "true" : "false", s, &set));
+  if (set) {
+    std::string l;
+    for (char ch : s)
+      l += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    const bool t = l.empty() || l == "true" || l == "yes" || l == "on" || l == "1";
+    const bool f = l == "false" || l == "no" || l == "off" || l == "0";
+    PetscCheck(t || f, comm, PETSC_ERR_USER_INPUT,
+               "option %s: '%s' is not a boolean (expected true or false)", name, s.c_str());
+    value = t;
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -445,6 +466,10 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
   PetscCall(opt_string(PetscOptionsObject, "-output",
                        "output folder (solution.h5, solution.xdmf, summary.json)", default_dir,
                        c.output.dir, &out_set));
+  PetscCall(opt_bool(PetscOptionsObject, comm, "-output_resultants",
+                     "write the stress resultants of every step to solution.h5 and solution.xdmf "
+                     "(38 values per triangle and step; the probes report them either way)",
+                     c.output.resultants));
   PetscCall(opt_list(PetscOptionsObject, "-probe",
                      "probe names N (each with -probe_N x,y,z: a rest point)", probes));
   c.output.probes.clear();

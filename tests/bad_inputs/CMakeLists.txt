@@ -68,3 +68,5 @@ thinshell_bad(probe_off_surface EXIT_CODE 2
 # Not enough memory for the direct solver: stops before assembly, says what to try.
 thinshell_bad(memory_limit CASE good EXIT_CODE 2 ARGS -memory_limit 0.001
   MATCH "not enough memory: the run would need about [0-9.e+-]+ GB [^\n]*0.001 GB is the limit \\(-memory_limit\\). try a coarser mesh[^\n]*-ksp_type cg -pc_type hypre")
+thinshell_bad(output_resultants_not_bool CASE good EXIT_CODE 2 ARGS -output_resultants maybe
+  MATCH "option -output_resultants: 'maybe' is not a boolean \\(expected true or false\\)")

@@ -101,4 +101,20 @@ inline Vec18 random_stencil(std::mt19937_64 &rng, double scale, Shape shape, dou
   return x;
 }
 
+// Equilateral triangle of side s centred at the origin, rotated by psi in the plane, with the
+// point-symmetric flaps f_i = q_{i+1} + q_{i+2} - q_i (a regular mesh), lifted to z = p^T H p / 2.
+inline Vec18 regular_patch(double s, double psi, const Eigen::Matrix2d &H) {
+  Eigen::Vector2d p[6];
+  for (int i = 0; i < 3; ++i) {
+    const double a = psi + M_PI / 2 + 2 * M_PI * i / 3;
+    p[i] = (s / std::sqrt(3.0)) * Eigen::Vector2d(std::cos(a), std::sin(a));
+  }
+  for (int i = 0; i < 3; ++i)
+    p[3 + i] = p[(i + 1) % 3] + p[(i + 2) % 3] - p[i];
+  Vec18 x;
+  for (int i = 0; i < 6; ++i)
+    x.segment<3>(3 * i) << p[i], 0.5 * p[i].dot(H * p[i]);
+  return x;
+}
+
 } // namespace tk

@@ -254,25 +254,7 @@ TEST(Midedge, RigidMotionInvariance) {
   }
 }
 
-namespace {
-
-// Equilateral triangle of side s centred at the origin, rotated by psi in the plane, with the
-// point-symmetric flaps f_i = q_{i+1} + q_{i+2} - q_i (a regular mesh), lifted to z = p^T H p / 2.
-Vec18 patch(double s, double psi, const Eigen::Matrix2d &H) {
-  Eigen::Vector2d p[6];
-  for (int i = 0; i < 3; ++i) {
-    const double a = psi + M_PI / 2 + 2 * M_PI * i / 3;
-    p[i] = (s / std::sqrt(3.0)) * Eigen::Vector2d(std::cos(a), std::sin(a));
-  }
-  for (int i = 0; i < 3; ++i)
-    p[3 + i] = p[(i + 1) % 3] + p[(i + 2) % 3] - p[i];
-  Vec18 x;
-  for (int i = 0; i < 6; ++i)
-    x.segment<3>(3 * i) << p[i], 0.5 * p[i].dot(H * p[i]);
-  return x;
-}
-
-} // namespace
+using tk::regular_patch;
 
 // Patch test of the second fundamental form: on the regular patch of z = p^T H p / 2, with the
 // normal pointing to +z, b = -E^T H E (E the edge basis [e1 e2] in the plane) up to O(s |H|)
@@ -289,7 +271,7 @@ TEST(Midedge, PatchTestSecondFundamentalForm) {
     H(1, 0) = H(0, 1);
     const double psi = M_PI * U(rng);
     for (int is = 0; is < 3; ++is) {
-      const Vec18 x = patch(ss[is], psi, H);
+      const Vec18 x = regular_patch(ss[is], psi, H);
       Eigen::Matrix<double, 2, 2> Em;
       Em.col(0) = x.segment<2>(3) - x.segment<2>(0);
       Em.col(1) = x.segment<2>(6) - x.segment<2>(0);
@@ -318,13 +300,13 @@ TEST(Midedge, PlateLimitCarriesPoissonRatio) {
     const double D = E * t * t * t / (12 * (1 - nu * nu));
     for (double psi : {0.0, 0.3, 1.1}) {
       const Eigen::Matrix2d Z = Eigen::Matrix2d::Zero();
-      const MidedgeRest r = midedge_rest(patch(s, psi, Z), k);
+      const MidedgeRest r = midedge_rest(regular_patch(s, psi, Z), k);
       // Cylinder with axis at angle phi to the triangle.
       for (double phi : {0.0, 0.7, 2.0}) {
         const Eigen::Vector2d d(std::cos(phi), std::sin(phi));
         const Eigen::Matrix2d Hc = kappa * d * d.transpose();
         const double w =
-            midedge_bending(patch(s, psi, Hc), r, k, E, nu, t, nullptr, nullptr) / r.area;
+            midedge_bending(regular_patch(s, psi, Hc), r, k, E, nu, t, nullptr, nullptr) / r.area;
         const double ex = 0.5 * D * kappa * kappa;
         EXPECT_NEAR(w / ex, 1.0, 0.02) << "cylinder nu " << nu << " psi " << psi << " phi " << phi;
         if (psi == 0.3 && phi == 0.7)
@@ -333,7 +315,7 @@ TEST(Midedge, PlateLimitCarriesPoissonRatio) {
       }
       const Eigen::Matrix2d Hs = kappa * Eigen::Matrix2d::Identity();
       const double w =
-          midedge_bending(patch(s, psi, Hs), r, k, E, nu, t, nullptr, nullptr) / r.area;
+          midedge_bending(regular_patch(s, psi, Hs), r, k, E, nu, t, nullptr, nullptr) / r.area;
       const double ex = D * kappa * kappa * (1 + nu);
       EXPECT_NEAR(w / ex, 1.0, 0.02) << "sphere nu " << nu << " psi " << psi;
       if (psi == 0.3)
@@ -348,7 +330,7 @@ TEST(Midedge, PlateLimitCarriesPoissonRatio) {
 // so II of that edge is 2 h sin(beta) (for the Interior kind it would be 2 h sin(beta / 2)).
 TEST(Midedge, FixedEdgeIsNotHalved) {
   const Eigen::Matrix2d Z = Eigen::Matrix2d::Zero();
-  Vec18 x = patch(1.0, 0.0, Z);
+  Vec18 x = regular_patch(1.0, 0.0, Z);
   // Rotate q0 about edge 0 (the line through q1, q2) by beta.
   const double beta = 0.1;
   const Vec3 a = x.segment<3>(3), b = x.segment<3>(6);

@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 
 #include "kernel_reference.hpp"
+#include "midedge_reference.hpp"
 #include "thinshell/kernels/hinge_angle.hpp"
 #include "thinshell/kernels/midedge.hpp"
 #include "thinshell/kernels/resultants.hpp"
@@ -34,7 +35,6 @@ using thinshell::kernels::von_mises;
 
 namespace {
 
-using Kinds = std::array<EdgeKind, 3>;
 const Kinds kInterior = {EdgeKind::Interior, EdgeKind::Interior, EdgeKind::Interior};
 
 double rel(const Mat3 &a, const Mat3 &b) {
@@ -61,22 +61,6 @@ Tri random_triangle(std::mt19937_64 &rng, double mag, bool rotate) {
         (Q - Mat3::Identity()) * X + t.L * mag * Vec3(u(-1, 1), u(-1, 1), u(-1, 1));
   }
   return t;
-}
-
-// Equilateral triangle of side s rotated by psi, with point-symmetric flaps (a regular mesh),
-// flat (rest) or lifted to z = p^T H p / 2.
-Vec18 patch(double s, double psi, const Eigen::Matrix2d &H) {
-  Eigen::Vector2d p[6];
-  for (int i = 0; i < 3; ++i) {
-    const double a = psi + M_PI / 2 + 2 * M_PI * i / 3;
-    p[i] = (s / std::sqrt(3.0)) * Eigen::Vector2d(std::cos(a), std::sin(a));
-  }
-  for (int i = 0; i < 3; ++i)
-    p[3 + i] = p[(i + 1) % 3] + p[(i + 2) % 3] - p[i];
-  Vec18 x;
-  for (int i = 0; i < 6; ++i)
-    x.segment<3>(3 * i) << p[i], 0.5 * p[i].dot(H * p[i]);
-  return x;
 }
 
 Mat3 embed(const Eigen::Matrix2d &A) {
@@ -127,7 +111,8 @@ TEST(Resultants, MembraneForceGivesTheEnergysNodalForces) {
     worst[linear] = std::max(worst[linear], err / scale);
     // Tangent to the deformed surface, and symmetric.
     EXPECT_LT((res.N * n.normalized()).norm(), 1e-12 * res.N.norm());
-    EXPECT_LT((res.N - res.N.transpose()).norm(), 1e-14 * res.N.norm());
+    EXPECT_EQ(res.N, res.N.transpose()); // exactly
+    EXPECT_EQ(res.top, res.top.transpose());
   }
   std::printf("  grad W = N (n x e)/2: StVK (strain ~0.3, rotated) %.2e, linear %.2e\n", worst[0],
               worst[1]);
@@ -230,7 +215,8 @@ TEST(Resultants, ConstantCurvatureMomentOnRegularPatch) {
     H *= 1e-2;
     const double psi = M_PI * U(rng);
     for (int is = 0; is < 3; ++is) {
-      const Vec18 X = patch(ss[is], psi, Eigen::Matrix2d::Zero()), x = patch(ss[is], psi, H);
+      const Vec18 X = regular_patch(ss[is], psi, Eigen::Matrix2d::Zero()),
+                  x = regular_patch(ss[is], psi, H);
       const Eigen::Matrix2d db =
           midedge_second_form(x, kInterior) - midedge_rest(X, kInterior).b_rest;
       const MembraneRest r = membrane_rest(X.head<9>());
@@ -258,7 +244,8 @@ TEST(Resultants, ConstantCurvatureMomentOnRegularPatch) {
 TEST(Resultants, SignConventionTopFaceInTensionUnderLoadAlongNormal) {
   const double E = 1e7, nu = 0.3, t = 0.01, k = 1e-3;
   const Eigen::Matrix2d H = -k * Eigen::Matrix2d::Identity();
-  const Vec18 X = patch(0.01, 0.4, Eigen::Matrix2d::Zero()), x = patch(0.01, 0.4, H);
+  const Vec18 X = regular_patch(0.01, 0.4, Eigen::Matrix2d::Zero()),
+              x = regular_patch(0.01, 0.4, H);
   const Eigen::Matrix2d db = midedge_second_form(x, kInterior) - midedge_rest(X, kInterior).b_rest;
   const Resultants res = triangle_resultants(membrane_rest(X.head<9>()), x.head<9>() - X.head<9>(),
                                              db, E, nu, t, Kinematics::Linear, true);
@@ -336,7 +323,7 @@ TEST(Resultants, LinearizedSecondFormIsTheDerivative) {
   double worst = 0;
   for (int rep = 0; rep < 200; ++rep) {
     const Kinds kinds = {kk[rep % 3], kk[(rep / 3) % 3], kk[(rep / 9) % 3]};
-    Vec18 X = patch(1.0, U(rng), Eigen::Matrix2d::Zero());
+    Vec18 X = regular_patch(1.0, U(rng), Eigen::Matrix2d::Zero());
     for (int i = 9; i < 18; ++i)
       X[i] += 0.2 * U(rng); // folded flaps
     Vec18 dx;

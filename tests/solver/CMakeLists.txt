@@ -182,7 +182,7 @@ foreach(comp xx yy)
   add_test(NAME moments_ss_center_${comp}
            COMMAND ${CHECK_M} ${RUN}/plate_simply_supported_morley_np1 ${RUN}/moments_ss_h32 center
                    ${comp} simply_supported 0.3 1e-4 0.0479 ${MOMENT_TOL})
-  set_tests_properties(moments_ss_center_${comp} PROPERTIES TIMEOUT 60 LABELS "solver;resultants"
+  set_tests_properties(moments_ss_center_${comp} PROPERTIES TIMEOUT 120 LABELS "solver;resultants"
                        FIXTURES_REQUIRED "plate_simply_supported_morley_np1;moments_ss_h32")
 endforeach()
 add_test(NAME moments_clamped_center
@@ -191,7 +191,7 @@ add_test(NAME moments_clamped_center
 add_test(NAME moments_clamped_edge
          COMMAND ${CHECK_M} ${RUN}/moments_clamped_h64 ${RUN}/moments_clamped_h32 edge xx clamped
                  0.3 1e-4 -0.0513 ${MOMENT_TOL})
-set_tests_properties(moments_clamped_center moments_clamped_edge PROPERTIES TIMEOUT 60
+set_tests_properties(moments_clamped_center moments_clamped_edge PROPERTIES TIMEOUT 120
                      LABELS "solver;resultants"
                      FIXTURES_REQUIRED "moments_clamped_h32;moments_clamped_h64")
 add_test(NAME moments_clamped_output COMMAND ${CHECK_OUT} ${RUN}/moments_clamped_h64)
@@ -215,6 +215,20 @@ foreach(membrane stvk linear)
                        LABELS "solver;resultants" FIXTURES_REQUIRED ${name})
 endforeach()
 
+# -output_resultants false: no fields in the files, the probes still report them.
+add_test(NAME tension_no_fields
+         COMMAND $<TARGET_FILE:thinshell_exe> ${CMAKE_CURRENT_SOURCE_DIR}/cases/tension.yaml
+                 -output_resultants false -output ${RUN}/tension_no_fields)
+set_tests_properties(tension_no_fields PROPERTIES TIMEOUT 300 LABELS "solver;resultants"
+                     FIXTURES_SETUP tension_no_fields)
+add_test(NAME tension_no_fields_output COMMAND ${CHECK_OUT} ${RUN}/tension_no_fields)
+add_test(NAME tension_no_fields_absent
+         COMMAND ${THINSHELL_PYTHON} -c
+                 "import h5py, json, sys; f = h5py.File(sys.argv[1] + '/solution.h5', 'r'); s = json.load(open(sys.argv[1] + '/summary.json')); sys.exit('moment' in f['/steps/0'] or 'moment' not in s['steps'][0]['probes']['inside'])"
+                 ${RUN}/tension_no_fields)
+set_tests_properties(tension_no_fields_output tension_no_fields_absent PROPERTIES TIMEOUT 60
+                     LABELS "solver;resultants" FIXTURES_REQUIRED tension_no_fields)
+
 # tools/check_output.py rejects broken stress resultants and edge rotations of a morley run.
 add_test(NAME resultants_check_detects_errors
          COMMAND ${THINSHELL_PYTHON} ${PROJECT_SOURCE_DIR}/tests/io/check_detects_errors.py
@@ -223,3 +237,14 @@ add_test(NAME resultants_check_detects_errors
 set_tests_properties(resultants_check_detects_errors PROPERTIES TIMEOUT 300
                      LABELS "solver;resultants;io"
                      FIXTURES_REQUIRED plate_simply_supported_morley_np1)
+
+# ParaView itself, where it is installed: its XDMF reader sees the resultants and the morley
+# edge rotations of a 2-rank run (cell arrays identical to solution.h5).
+if(THINSHELL_PVBATCH)
+  add_test(NAME resultants_paraview
+           COMMAND ${THINSHELL_PVBATCH} --force-offscreen-rendering
+                   ${PROJECT_SOURCE_DIR}/tests/io/paraview_check.py
+                   ${RUN}/plate_simply_supported_morley_np2)
+  set_tests_properties(resultants_paraview PROPERTIES TIMEOUT 120 LABELS "io;resultants"
+                       FIXTURES_REQUIRED plate_simply_supported_morley_np2)
+endif()

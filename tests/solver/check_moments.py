@@ -17,8 +17,9 @@ import json
 import os
 import sys
 
-import h5py
-import numpy as np
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # tiny products; threads only thrash
+import h5py  # noqa: E402
+import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))

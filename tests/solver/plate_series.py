@@ -14,7 +14,10 @@ BENCHMARKS.md. Results with N = 100: simply supported M_x = M_y = 0.0478864 q a^
 clamped 0.0229051 q a^2 at the center and M_x = -0.0513337 q a^2 at the middle of an edge
 (Timoshenko's table: 0.0479, 0.0231, -0.0513).
 """
-import numpy as np
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # tiny products; threads only thrash
+import numpy as np  # noqa: E402
 
 
 def _scaled(z, a):
@@ -38,19 +41,21 @@ class SquarePlate:
             self.b = self._edge_moments()
 
     def _G(self, t):
-        """(T sinh T - al tanh al cosh T) / cosh al, T = m pi t, and its second derivative."""
-        T = self.m * np.pi * t
-        s, k = _scaled(np.abs(T), self.al)
+        """(T sinh T - al tanh al cosh T) / cosh al, T = m pi t, and its second derivative (t a
+        number: one value per m; t an array: rows m, columns t)."""
+        al = self.al if np.ndim(t) == 0 else self.al[:, None]
+        T = (self.m * np.pi * t) if np.ndim(t) == 0 else np.pi * np.outer(self.m, t)
+        s, k = _scaled(np.abs(T), al)
         s = s * np.sign(T)
-        kt = self.al * np.tanh(self.al)
-        mp2 = (self.m * np.pi) ** 2
+        kt = al * np.tanh(al)
+        mp2 = ((self.m * np.pi) ** 2) if np.ndim(t) == 0 else ((self.m * np.pi) ** 2)[:, None]
         return T * s - kt * k, mp2 * (2 * k + T * s - kt * k)
 
     def _edge_moments(self):
         m, al = self.m, self.al
-        xg, wg = np.polynomial.legendre.leggauss(4000)
+        xg, wg = np.polynomial.legendre.leggauss(1000)
         xg, wg = 0.5 * xg, 0.5 * wg
-        g = np.array([self._G(x)[0] for x in xg]).T  # (n, quadrature points)
+        g = self._G(xg)[0]  # (n, quadrature points)
         I = 2 * (np.cos(np.pi * np.outer(m, xg)) * wg) @ g.T  # projections on cos(m pi x)
         sech2 = np.exp(-2 * al) * 4 / (1 + np.exp(-2 * al)) ** 2  # 1 / cosh^2
         diag = m * np.pi * (np.tanh(al) + al * sech2)

@@ -101,6 +101,7 @@ struct Probe {
 struct OutputSettings {
   std::string dir; ///< -output (default results/<case name>)
   std::vector<Probe> probes;
+  bool resultants = true; ///< -output_resultants: write the per-triangle resultant fields
 };
 
 /// A reference value to compare one probe component with at the end of the run.

@@ -113,10 +113,12 @@ inline Resultants triangle_resultants(const MembraneRest &r, const Vec9 &u,
       P = F * U.inverse();
     }
   }
+  // Exactly symmetric (the products are symmetric only to round-off), and so are the faces'.
+  auto sym = [](const Mat3 &A) -> Mat3 { return 0.5 * (A + A.transpose()); };
   Resultants out;
-  if (with_membrane) out.N = t * P * plane_stress(G, E, nu) * P.transpose();
+  if (with_membrane) out.N = sym(t * P * plane_stress(G, E, nu) * P.transpose());
   const Eigen::Matrix2d m = (t * t * t / 12.0) * plane_stress(curvature_change(r, db), E, nu);
-  out.M = P * m * P.transpose();
+  out.M = sym(P * m * P.transpose());
   out.top = out.N / t + (6.0 / (t * t)) * out.M;
   out.bottom = out.N / t - (6.0 / (t * t)) * out.M;
   out.von_mises_top = von_mises(out.top);
