@@ -19,9 +19,9 @@ Reads solution.xdmf with xml.etree, follows its HDF5 references with h5py and ch
     triangles) and finite values; every dataset of /steps/<k> is an Attribute of grid k (so
     ParaView shows everything solution.h5 holds);
   * stress resultants (membrane_force, moment, stress_top, stress_bottom, von_mises_top,
-    von_mises_bottom; all six or none): tensors exactly symmetric and tangent to the deformed triangles
-    (to the rest triangles with -model_linear); the face stresses are N/t +- 6 M/t^2 with one
-    thickness t for the whole mesh; the von Mises values are those of the face stresses;
+    von_mises_bottom; all six or none): tensors exactly symmetric and tangent to the deformed
+    triangles (to the rest triangles with -model_linear); the face stresses are N/t +- 6 M/t^2
+    with one thickness t for the whole mesh; the von Mises values are those of the face stresses;
   * with edge unknowns: /topology/triangle_edges names each triangle's three edges and
     /steps/<k>/triangle_edge_rotation is exactly edge_rotation of those edges;
   * every probe of every converged step: the h5 displacement interpolated in Python at the probe
