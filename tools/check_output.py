@@ -152,12 +152,11 @@ def von_mises(s):
     return np.sqrt(np.maximum(0.0, 1.5 * np.einsum("tij,tij->t", s, s) - 0.5 * tr * tr))
 
 
-def proportional(a, b, tol):
-    """c with a == c b to tol (relative to max |a|), or None when b is zero; fails otherwise."""
-    scale = float(np.abs(a).max()) if a.size else 0.0
+def proportional(a, b, tol, scale):
+    """c with a == c b to tol * scale, or None when b is zero (and a is); False otherwise."""
     bb = float(np.sum(b * b))
     if bb == 0.0:
-        return None if scale <= tol * max(scale, 1e-300) else False
+        return None if float(np.abs(a).max()) <= tol * max(scale, 1e-300) else False
     c = float(np.sum(a * b)) / bb
     return c if float(np.abs(a - c * b).max()) <= tol * max(scale, 1e-300) else False
 
@@ -498,9 +497,11 @@ class Output:
             err = float(np.abs(vm - von_mises(s)).max())
             if err > 1e-12 * max(float(np.abs(vm).max()), 1e-300):
                 fail(f"{where}: {n} differs from the von Mises stress of its face by {err:.3g}")
-        # (top + bottom) / 2 = N / t and (top - bottom) / 2 = 6 M / t^2, one t for the mesh.
-        c1 = proportional(0.5 * (top + bot), N, 1e-9)
-        c2 = proportional(0.5 * (top - bot), M, 1e-9)
+        # (top + bottom) / 2 = N / t and (top - bottom) / 2 = 6 M / t^2, one t for the mesh, to
+        # the round-off of the faces (N / t may be tiny beside 6 M / t^2).
+        faces = max(float(np.abs(top).max()), float(np.abs(bot).max()))
+        c1 = proportional(0.5 * (top + bot), N, 1e-9, faces)
+        c2 = proportional(0.5 * (top - bot), M, 1e-9, faces)
         if c1 is False or c2 is False or (c1 is not None and c1 <= 0) or (
                 c2 is not None and c2 <= 0):
             fail(f"{where}: stress_top and stress_bottom are not N/t +- 6 M/t^2 for one thickness "
