@@ -196,8 +196,8 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
     info.timing.assembly_s = assembler.assembly_seconds();
     info.timing.solve_s = out.solve_seconds;
     info.timing.total_s = MPI_Wtime() - t_start;
-    info.sections.emplace_back("memory", memory_json(comm));
     info.sections = analysis->summary_sections();
+    info.sections.emplace_back("memory", memory_json(comm));
     info.sections.emplace_back("events", events_json(out.events));
     for (const auto &sec : out.sections)
       info.sections.push_back(sec);

@@ -95,7 +95,7 @@ void Model::support_point_forces(const double *u, std::vector<PointForce> &out) 
     if (m.group[0] < 0 && m.group[1] < 0 && m.group[2] < 0) continue;
     kernels::Vec18 x;
     Eigen::Vector3d phi;
-    midedge_state(m, u, x, phi);
+    midedge_stencil(m, u, x, phi);
     Vec9 fixed;
     Eigen::Vector3d gf[3], gphi = Eigen::Vector3d::Zero();
     if (edge_dofs_) {

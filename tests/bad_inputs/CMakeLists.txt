@@ -75,3 +75,5 @@ thinshell_bad(malformed_yaml EXIT_CODE 2
   MATCH "case file '[^']*malformed_yaml.yaml' is not valid YAML: did not find expected .,. or ... at line 4, column 1 .while parsing a flow sequence at line 3.")
 thinshell_bad(yaml_not_mapping EXIT_CODE 2
   MATCH "case file '[^']*yaml_not_mapping.yaml' is YAML that PETSc cannot read as options \\(Unsupported YAML node type: expected mapping\\)")
+thinshell_bad(output_resultants_not_bool CASE good EXIT_CODE 2 ARGS -output_resultants maybe
+  MATCH "option -output_resultants: 'maybe' is not a boolean \\(expected true or false\\)")

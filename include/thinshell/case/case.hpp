@@ -20,7 +20,8 @@ enum class BendingModel { Hinge, Midedge, Morley, None };
 struct BendingModelInfo {
   const char *name;
   BendingModel model;
-  bool flaps; ///< needs each triangle's three neighbours (triangle-based models)
+  bool flaps; ///< needs each triangle's three neighbours (triangle-based models, and the hinge
+              ///< model's curvature field)
   bool edges; ///< has one unknown per edge
   const char *description;
 };
@@ -100,6 +101,7 @@ struct Probe {
 struct OutputSettings {
   std::string dir; ///< -output (default results/<case name>)
   std::vector<Probe> probes;
+  bool resultants = true; ///< -output_resultants: write the per-triangle resultant fields
 };
 
 /// A reference value to compare one probe component with at the end of the run.
