@@ -1,5 +1,6 @@
 #include "thinshell/app/app.hpp"
 
+#include "thinshell/analysis/advice.hpp"
 #include "thinshell/analysis/analysis.hpp"
 #include "thinshell/case/case.hpp"
 #include "thinshell/io/json.hpp"
@@ -159,6 +160,9 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
   // -ksp_view, ...): the solver checks for unused options right after it.
   ResultWriter writer;
   PetscCall(writer.open(mesh, c.output.dir));
+  // Model advice: where the scene needs what the chosen model lacks (printed, and in summary.json).
+  Advice advice;
+  PetscCall(advice.before_solve(c, model));
   const double t_setup = MPI_Wtime() - t_start;
 
   auto summary = [&](const SolveOutcome &out, SummaryInfo &info) {
@@ -179,6 +183,7 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
     info.timing.total_s = MPI_Wtime() - t_start;
     info.sections = analysis->summary_sections();
     info.sections.emplace_back("events", events_json(out.events));
+    info.sections.emplace_back("warnings", advice.json());
     for (const auto &sec : out.sections)
       info.sections.push_back(sec);
   };
@@ -193,6 +198,7 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
   };
   SolveOutcome out;
   PetscCall(analysis->run(&writer, out, c.run.restart.empty() ? nullptr : &restart, on_step));
+  PetscCall(advice.after_solve(c, assembler, analysis->solution(), out.steps));
 
   SummaryInfo info;
   summary(out, info);

@@ -67,6 +67,9 @@ public:
   /// Accept the state u (local) as converged: unwraps the end rotations of moment loads.
   void accept(const double *u);
   const LocalMesh &mesh() const { return *mesh_; }
+  /// The boundary edges (indices into mesh().boundary) of group g: a curve's own edges, for
+  /// other groups the boundary edges with both ends in the group.
+  std::vector<int> boundary_edges_of(const LocalGroup &g) const;
 
 private:
   struct HingeTerm {
@@ -118,7 +121,6 @@ private:
   PetscErrorCode setup_pressure(const Case &c);
   PetscErrorCode group_vertices(const std::string &name, const char *option,
                                 std::vector<int> &vertices, const LocalGroup **g) const;
-  std::vector<int> boundary_edges_of(const LocalGroup &g) const;
 
   const LocalMesh *mesh_ = nullptr;
   Material material_;
