@@ -5,6 +5,7 @@
 # (w/t = 5.6e-5: linear regime). The load acts on the embedded center point of square.geo.
 # Kirchhoff theory gives a finite center deflection under a point load (the moment, not w, is
 # log-singular); the discrete model converges to it more slowly than under a uniform load.
+# morley: +9.9e-03 at h = 1/64 (+4.4e-03 at 1/128; the hinge model +5.6e-03 and +3.4e-03).
 mesh:
   file: ../meshes/square.geo
   size: 0.015625            # 1/64
@@ -13,7 +14,7 @@ material:
   nu: 0.3
   thickness: 0.01
 model:
-  bending: hinge
+  bending: morley           # the default: right on any mesh, with the material's nu
   membrane: stvk
 bc:
   clamped: boundary

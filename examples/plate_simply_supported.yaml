@@ -2,7 +2,9 @@
 # Reference (Timoshenko & Woinowsky-Krieger, ../shared/BENCHMARKS.md section 1):
 #   w_center = 0.00406235 q a^4 / D,  D = E t^3 / (12 (1 - nu^2)).
 # With E = 1.092e6, t = 0.01, nu = 0.3: D = 0.1; q = 1e-4, a = 1: w_center = 4.06235e-6
-# (w/t = 4e-4: deep in the linear regime).
+# (w/t = 4e-4: deep in the linear regime). thinshell's default example (./run.sh); with the
+# default morley model it prints a relative error of +6.3e-04 (the hinge model: +1.1e-04, by
+# luck of this mesh: -1.3e-02 at h = 1/32) and no model warning.
 mesh:
   file: ../meshes/square.geo
   size: 0.015625            # 1/64
@@ -11,7 +13,7 @@ material:
   nu: 0.3
   thickness: 0.01
 model:
-  bending: hinge
+  bending: morley           # the default: right on any mesh, with the material's nu
   membrane: stvk
 bc:
   pinned: boundary

@@ -5,6 +5,7 @@
 # (w/t = 1.2e-4: linear regime). The load acts on the embedded center point of square.geo.
 # Kirchhoff theory gives a finite center deflection under a point load (the moment, not w, is
 # log-singular); the discrete model converges to it more slowly than under a uniform load.
+# morley: +3.5e-03 at h = 1/64 (+1.0e-03 at 1/128).
 mesh:
   file: ../meshes/square.geo
   size: 0.015625            # 1/64
@@ -13,7 +14,7 @@ material:
   nu: 0.3
   thickness: 0.01
 model:
-  bending: hinge
+  bending: morley           # the default: right on any mesh, with the material's nu
   membrane: stvk
 bc:
   pinned: boundary

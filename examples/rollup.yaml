@@ -2,13 +2,14 @@
 # BENCHMARKS.md section 3): L = 12, b = 1, t = 0.1, E = 1.2e6, nu = 0, EI = 100; clamped at
 # x = 0, end moment up to Mmax = 2 pi EI / L = 52.36 on the tip edge. Closed form with
 # phi = M L / EI: -u_tip = L (1 - sin(phi)/phi), w_tip = L (1 - cos(phi)) / phi; at Mmax the tip
-# returns to the clamp (u_tip = -12, w_tip = 0).
+# returns to the clamp (u_tip = -12, w_tip = 0). morley: +9.2e-05 on u_tip at h = 0.25.
 # The benchmark is plane bending. u_y is held on the whole strip: without it the unstructured
 # (not mirror-symmetric) mesh lets the strip twist sideways once the end has turned by about
 # 150 degrees, and Newton fails there (tip normal tilting out of the x-z plane, tip drifting by
 # half the width).
 mesh: {file: ../meshes/strip.geo, size: 0.25}
 material: {E: 1.2e6, nu: 0.0, thickness: 0.1}
+model: {bending: morley}
 bc:
   clamped: clamp
   fix_y: strip

@@ -1,10 +1,13 @@
 # Scordelis-Lo roof (MacNeal & Harder 1985; BENCHMARKS.md section 2), quarter model with two
 # symmetry planes. Self-weight 90 per unit area; curved ends on rigid diaphragms (u_x = u_z = 0);
 # straight edges free. Reference: vertical displacement at the midpoint of the free edge,
-# 0.3006 downward (converged Kirchhoff-Love value).
+# 0.3006 downward (converged Kirchhoff-Love value). morley: -2.8e-03 at h = 0.5 (the hinge model
+# +1.1e-01: thinshell warns hinge_nu_curved and hinge_nu_free_edge). The benchmark is the linear
+# answer to a load that deflects the roof by 1.3 t, so thinshell warns linear_large_deflection:
+# the nonlinear path (without -model_linear) gives -0.2524, 16 % less.
 mesh: {file: ../meshes/scordelis_lo_quarter.geo, size: 0.5}
 material: {E: 4.32e8, nu: 0.0, thickness: 0.25}
-model: {linear: true}
+model: {bending: morley, linear: true}
 bc:
   fix_x: diaphragm
   fix_z: diaphragm

@@ -3,8 +3,10 @@
 # clamped, the other carrying a vertical line force of up to 0.8 per unit length (total 3.2 on
 # the side of length 4). Published converged shell-element values at P/Pmax = 1: w_A = 13.891
 # (inner rim), w_B = 17.528 (outer rim); at 0.5: 10.468 and 13.768; at 0.1: 4.277 and 5.876.
+# morley: -1.1e-02 on w_B at h = 0.5 (-1.5e-02 at h = 1).
 mesh: {file: ../meshes/slit_annulus.geo, size: 0.5}
 material: {E: 21.0e6, nu: 0.0, thickness: 0.03}
+model: {bending: morley}   # -1.1 % at h = 0.5 (the hinge model -2.9 %, 3 times faster)
 bc: {clamped: clamped}
 load:
   force: loaded

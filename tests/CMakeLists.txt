@@ -65,6 +65,17 @@ if(MPI_TEST_SOURCES)
   endforeach()
 endif()
 
+# thinshell_expect_warnings(RUN DIR [CODE...]): the test RUN_warnings checks that the run RUN
+# (a fixture) left in DIR/summary.json exactly these model-advice codes; none: no warning (a false
+# alarm fails it). tests/advice has the cases made to trigger each warning.
+function(thinshell_expect_warnings run dir)
+  add_test(NAME ${run}_warnings
+           COMMAND ${THINSHELL_PYTHON} ${PROJECT_SOURCE_DIR}/tests/advice/check_warnings.py ${dir}
+                   ${ARGN})
+  set_tests_properties(${run}_warnings PROPERTIES LABELS advice TIMEOUT 60
+                       FIXTURES_REQUIRED ${run})
+endfunction()
+
 # End-to-end tests of the executable (scripts under tests/e2e).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/CMakeLists.txt)
   add_subdirectory(e2e)
@@ -83,6 +94,11 @@ endif()
 # Verification against published answers and stability at the extremes (tests/verification).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/verification/CMakeLists.txt)
   add_subdirectory(verification)
+endif()
+
+# Model advice (issue 12): the warnings, each triggered by a small case, and the clean cases.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/advice/CMakeLists.txt)
+  add_subdirectory(advice)
 endif()
 
 # Reliability (issue 6): the corpus of bad inputs, failed solves, interrupted and restarted runs.

@@ -103,6 +103,12 @@ def check_summary_schema(s):
     timing = need(s, "timing", (dict,), "top")
     for k in ("setup_s", "assembly_s", "solve_s", "total_s"):
         need(timing, k, NUM_OR_NULL, "timing")
+    # Model advice (thinshell's warnings): each a code, the reason and the remedy.
+    if "warnings" in s:
+        for i, wa in enumerate(need(s, "warnings", (list,), "top")):
+            for k in ("code", "message", "remedy"):
+                if not need(wa, k, (str,), f"warnings[{i}]"):
+                    fail(f"summary.json: warnings[{i}].{k} is empty")
     if "extra" in s:
         for k, v in need(s, "extra", (dict,), "top").items():
             if not isinstance(v, NUM_OR_NULL) or isinstance(v, bool):

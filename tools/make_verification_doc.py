@@ -39,7 +39,7 @@ def e(st, label, variant, h):
 
 # The bending models and the variant names tools/verify.sh gives them (the first one present in
 # a study is used: hinge_stvk in the plate studies that also vary the membrane, hinge in the
-# others; default in studies run without variants, as the hinge model is the default).
+# others; "default" in studies run without variants before the default became morley).
 MODELS = ["hinge", "midedge", "morley"]
 VARIANT_NAMES = {"hinge": ("hinge_stvk", "hinge", "default"), "midedge": ("midedge",),
                  "morley": ("morley",)}
@@ -259,10 +259,11 @@ def main():
       "RSS of the largest rank.\n")
 
     w("## Summary: the three bending models, error against cost\n")
-    w("`hinge` (the default; discrete-shells hinges, effective Poisson ratio -1/3, HINGE_MATH.md), "
+    w("`hinge` (discrete-shells hinges, effective Poisson ratio -1/3, HINGE_MATH.md), "
       "`midedge` (averaged mid-edge normals, the material's nu, no extra unknowns) and `morley` "
-      "(mid-edge edge directors, the material's nu, one rotation unknown per edge; Morley's "
-      "plate element in the flat limit), MIDEDGE_MATH.md; `-model_bending hinge|midedge|morley`, "
+      "(the default; mid-edge edge directors, the material's nu, one rotation unknown per edge; "
+      "Morley's plate element in the flat limit), MIDEDGE_MATH.md; "
+      "`-model_bending hinge|midedge|morley`, "
       "the variants of the same name in the tables below (`hinge_stvk` in the plate studies that "
       "also vary the membrane). Error and total time (thinshell's setup + solve, 1 rank) of each "
       "model on the same mesh; unknowns: hinge and midedge / morley.\n")
@@ -429,17 +430,21 @@ def main():
       f"{pat3('plate_clamped', 'midedge', 0.0078125)}: on pattern 1 the error stays at tens of "
       "percent, more than the hinge model's there. **On structured meshes use the morley "
       "model.**\n")
+    # The sliver studies' hinge variant ("default" in studies run when hinge was the default).
+    sliver = variant(st, "plate_simply_supported_sliver", "hinge") or "hinge"
     w("**Sliver triangles.** meshes/square_sliver.geo puts a strip of width 1.5e-5 along the "
       "left edge (slivers of aspect ratio h/w, about 1e3 at h = 1/64). Newton converges in 2-3 "
       "iterations with the default tolerances. Clamped, the slivers are harmless "
-      f"({e(st, 'plate_clamped_sliver', 'default', 0.015625)} at h = 1/64, "
-      f"{e(st, 'plate_clamped_sliver', 'default', 0.0078125)} at 1/128). Simply supported, "
-      f"the plate is far too stiff ({e(st, 'plate_simply_supported_sliver', 'default', 0.015625)}"
+      f"({e(st, 'plate_clamped_sliver', sliver, 0.015625)} at h = 1/64, "
+      f"{e(st, 'plate_clamped_sliver', sliver, 0.0078125)} at 1/128). Simply supported, "
+      f"the plate is far too stiff ({e(st, 'plate_simply_supported_sliver', sliver, 0.015625)}"
       " at h = 1/64), and refinement does not help: the hinges between two slivers have weight "
       "3|e|^2/A_e ~ 3 h/w, about 1e3 times a normal hinge, and penalize the twist w_xy along "
       "the pinned edge, which the simply supported solution needs (corner reactions). The "
       "slivers act as a partial clamp. This is a property of the hinge model, not of the "
-      "solver; avoid slivers at simply supported or free edges.\n")
+      "solver; avoid slivers at simply supported or free edges. The morley model, where the "
+      "study ran it, is unaffected: simply supported "
+      f"{e(st, 'plate_simply_supported_sliver', 'morley', 0.015625)} at h = 1/64.\n")
     w("**Membrane: stvk against linear, nonlinear against -model_linear.** At w/t ~ 1e-4 the "
       "three variants agree to 6-7 digits (the tables list them side by side), so the "
       "section-1 figures do not depend on the membrane model. The nonlinear path costs 2 "
@@ -597,16 +602,22 @@ def main():
     w("| test | what | tolerance | result (at writing) |")
     w("|---|---|---|---|")
     w("| thickness_1e-1 .. 1e-4, thin_plate_1e-5 | simply supported square, h = 1/64, t/a = "
-      "1e-1 .. 1e-5, load scaled to w = 4e-4 t | 1 % | all +0.011 %, 2 Newton iterations each |")
-    w("| large_deflection_ratio | clamped disk, t = 1e-3, h = 0.05, 10 load steps: w/t = 46.4 "
-      "and 93.0 under q and 8q | w(8q)/w(q) = 2 +- 0.01 (membrane limit w ~ q^(1/3)) | 2.0021 |")
+      "1e-1 .. 1e-5, load scaled to w = 4e-4 t, the default morley model | 1 % | all +0.063 %, "
+      "2 Newton iterations each (the hinge model: all +0.011 %) |")
+    w("| large_deflection_ratio | clamped disk, t = 1e-3, h = 0.05, 10 load steps, the hinge "
+      "model (morley gives the same to 1e-4): w/t = 46.4 and 93.0 under q and 8q | "
+      "w(8q)/w(q) = 2 +- 0.01 (membrane limit w ~ q^(1/3)) | 2.0021 |")
     w("| large_deflection_hencky | the 8q run against Hencky's membrane solution (nu = 0.3) "
       "w0 = 0.662 a (q a/(E t))^(1/3) = 0.09400 (Timoshenko & Woinowsky-Krieger sec. 96) | "
       "2 % | -1.1 % (0.09298); h = 0.025 gives the same to 1e-4 |")
-    w("| sliver_clamped | clamped square with the sliver strip, h = 1/64 | 1 % | +0.31 % |")
-    w("| sliver_ss_converges | simply supported square with the sliver strip | converges "
-      "(35 %: documents the bias) | -30 % (see the reading) |")
-    w("| v_fold_np1, v_fold_np2 | V folded by 179 deg (meshes/v_fold.geo), far edges clamped, "
+    w("| sliver_clamped | clamped square with the sliver strip, h = 1/64, hinge model | 1 % | "
+      "+0.31 % |")
+    w("| sliver_ss_converges | simply supported square with the sliver strip, hinge model | "
+      "converges (35 %: documents the bias) | -30 % (see the reading) |")
+    w("| sliver_ss_morley | the same with the morley model | 1 % | +0.064 % (as without the "
+      "slivers) |")
+    w("| v_fold_np1, v_fold_np2 | V folded by 179 deg (meshes/v_fold.geo), hinge model, far "
+      "edges clamped, "
       "flaps pushed apart | mirror symmetry to 1e-6 relative, fold line u_z = 0 | "
       "symmetric to round-off, 3 Newton iterations |")
     w("")

@@ -24,9 +24,12 @@ S="$PY tools/study.py --exe ${TMPD:-.}/thinshell"
 OUT=results/study
 SQ="0.0625,0.03125,0.015625,0.0078125"
 # The bending-model variants; make_verification_doc.py looks these names up (hinge, or
-# hinge_stvk where the membrane variants are also run; midedge; morley).
+# hinge_stvk where the membrane variants are also run; midedge; morley). Every variant names its
+# model: the default (morley) is not what the hinge_* variants mean.
 MM="--variant midedge:model_bending=midedge --variant morley:model_bending=morley"
 H3="--variant hinge:model_bending=hinge $MM"
+HS="--variant hinge_stvk:model_bending=hinge,model_membrane=stvk"
+HL="--variant model_linear:model_bending=hinge,model_linear"
 FAIL=0
 run() { "$@" || FAIL=1; }   # a failed run is kept in its table as FAILED; go on with the rest
 
@@ -34,25 +37,21 @@ if [ "$1" != "--doc-only" ]; then
   rm -rf "$OUT"
   # Section 1 plates, unstructured (Frontal-Delaunay) meshes: the model variants.
   for c in plate_simply_supported plate_clamped; do
-    run $S examples/$c.yaml --sizes $SQ --out $OUT/$c --label $c \
-      --variant hinge_stvk:model_membrane=stvk \
-      --variant hinge_linear_membrane:model_membrane=linear \
-      --variant model_linear:model_linear $MM
+    run $S examples/$c.yaml --sizes $SQ --out $OUT/$c --label $c $HS \
+      --variant hinge_linear_membrane:model_bending=hinge,model_membrane=linear $HL $MM
   done
   for c in plate_ss_point plate_clamped_point; do
-    run $S examples/$c.yaml --sizes $SQ --out $OUT/$c --label $c \
-      --variant hinge_stvk:model_membrane=stvk --variant model_linear:model_linear $MM
+    run $S examples/$c.yaml --sizes $SQ --out $OUT/$c --label $c $HS $HL $MM
   done
   # The disks at h = 1/128 are the largest runs: 180 000 unknowns (hinge, midedge), 360 000
   # (morley: estimated 1 minute and a few GB each).
   for c in disk_clamped disk_clamped_point; do
-    run $S examples/$c.yaml --sizes 0.125,$SQ --out $OUT/$c --label $c \
-      --variant hinge_stvk:model_membrane=stvk --variant model_linear:model_linear $MM
+    run $S examples/$c.yaml --sizes 0.125,$SQ --out $OUT/$c --label $c $HS $HL $MM
   done
   # 2 ranks: the same answers, and what the second core buys.
   run $S examples/plate_clamped.yaml --sizes 0.015625,0.0078125,0.00390625 --ranks 2 \
     --out $OUT/plate_clamped_2ranks --label plate_clamped_2ranks \
-    --variant hinge_stvk_np2:model_membrane=stvk
+    --variant hinge_stvk_np2:model_bending=hinge,model_membrane=stvk
   # Structured square (meshes/square_structured.geo, right triangles; n = 1/h per side).
   for c in plate_simply_supported plate_clamped; do
     for p in 0 1 2; do
@@ -64,7 +63,8 @@ if [ "$1" != "--doc-only" ]; then
   # Sliver triangles along the left edge (meshes/square_sliver.geo).
   for c in plate_simply_supported plate_clamped; do
     run $S examples/$c.yaml --sizes 0.03125,0.015625,0.0078125 \
-      --set mesh_file=meshes/square_sliver.geo --out $OUT/${c}_sliver --label ${c}_sliver
+      --set mesh_file=meshes/square_sliver.geo --out $OUT/${c}_sliver --label ${c}_sliver \
+      --variant hinge:model_bending=hinge --variant morley:model_bending=morley
   done
   # Section 2: linear shells (-model_linear as in the examples), the three bending models, with
   # the symmetry planes of the references (quarter, octant, quarter); the full roof checks the

@@ -32,7 +32,9 @@ const char kHelp[] =
     "Solver defaults (each a PETSc option that the command line or the case overrides):\n"
     "  -snes_type newtonls, line search on the energy (basic for loads without a potential)\n"
     "  -snes_rtol 1e-9 -snes_stol 1e-10 -snes_max_it 50\n"
-    "  -ksp_type preonly -pc_type lu -pc_factor_mat_solver_type mumps\n";
+    "  -ksp_type preonly -pc_type lu -pc_factor_mat_solver_type mumps\n"
+    "Model advice: before and after the solve, 'thinshell: warning: <why>; <what instead>' where\n"
+    "the case needs what the bending model or -model_linear lacks (also in summary.json).\n";
 
 // User input errors print one line from rank 0; anything else gets PETSc's traceback.
 PetscErrorCode error_handler(MPI_Comm comm, int line, const char *fun, const char *file,

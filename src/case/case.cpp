@@ -208,11 +208,15 @@ bool Loads::any() const {
 const std::vector<BendingModelInfo> &bending_models() {
   static const std::vector<BendingModelInfo> models = {
       {"hinge", BendingModel::Hinge, false, false,
-       "discrete shells: one term per interior edge (fast; effective nu = -1/3, mesh bias)"},
+       "discrete shells: one term per interior edge (fast; effective nu = -1/3 whatever "
+       "-material_nu, biased on structured meshes: for plates whose answer does not depend on "
+       "nu, on near-equilateral meshes)"},
       {"midedge", BendingModel::Midedge, true, false,
-       "averaged mid-edge normals, Kirchhoff-Love energy with nu (exact on regular meshes)"},
+       "averaged mid-edge normals, Kirchhoff-Love energy with nu (no extra unknowns; exact on "
+       "regular meshes, wrong on alternating diagonals)"},
       {"morley", BendingModel::Morley, true, true,
-       "mid-edge directors with one rotation per edge, Kirchhoff-Love energy with nu (any mesh)"},
+       "the default: mid-edge directors with one rotation per edge, Kirchhoff-Love energy with "
+       "nu (right on any mesh; about 2.5 times the hinge model's cost)"},
       {"none", BendingModel::None, false, false, "membrane only"},
   };
   return models;
@@ -307,7 +311,8 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
                                        {"none", MembraneModel::None}},
                                       c.model.membrane));
   PetscCall(PetscOptionsBool("-model_linear",
-                             "one linear solve about the rest state (small deflection)",
+                             "one linear solve about the rest state (small deflection: warned "
+                             "past |w| = t/10 or 0.05 rad)",
                              "thinshell", linear, &linear, nullptr));
   c.model.linear = linear;
   PetscCall(

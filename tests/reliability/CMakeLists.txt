@@ -9,10 +9,11 @@ set(CHECK_OUT ${THINSHELL_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_output.py)
 # A case built to diverge: the right edge pushed onto the clamped left one (-1, 0, 0) in 4 steps
 # with 2 cutbacks. Three substeps converge, then Newton fails for good: exit 1, a message saying
 # what failed and what to try, and the converged steps stay in solution.h5 and summary.json.
+# The hinge model: restart_no_edge_rotations below needs a run without edge unknowns.
 foreach(np 1 2)
   set(name diverge_np${np})
   set(cmd ${THINSHELL_MPIEXEC} -n ${np} $<TARGET_FILE:thinshell_exe> ${REL_CASES}/good.yaml
-          -bc_clamped left -bc_displace right -bc_displace_right -1,0,0 -load_pressure 0
+          -model_bending hinge -bc_clamped left -bc_displace right -bc_displace_right -1,0,0 -load_pressure 0
           -load_steps 4 -load_max_cutbacks 2 -output ${REL_RUN}/${name})
   string(REPLACE ";" "|" cmd "${cmd}")
   add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DCMD=${cmd} -DEXIT_CODE=1

@@ -8,18 +8,19 @@ foreach(np 1 2)
 endforeach()
 
 # The plate examples as verification tests: within 1 % of the analytic center deflection
-# (mesh size 1/64 as in the examples), through the nonlinear path, through -model_linear and
-# with the mid-edge and morley bending models, and the same answer on 1 and 2 ranks (morley:
-# the edge rotations too, rank-independent in the file's canonical edge order).
+# (mesh size 1/64 as in the examples), with the examples' (and the default) morley model through
+# the nonlinear path and through -model_linear, and with the hinge and mid-edge bending models,
+# and the same answer on 1 and 2 ranks (morley: the edge rotations too, rank-independent in the
+# file's canonical edge order).
 set(RUN ${CMAKE_CURRENT_BINARY_DIR}/runs)
 set(CHECK_REF ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_reference.py)
 set(CHECK_OUT ${THINSHELL_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_output.py)
 foreach(plate plate_simply_supported plate_clamped)
-  foreach(variant nonlinear linear midedge morley)
+  foreach(variant morley linear hinge midedge)
     set(extra_args "")
     if(variant STREQUAL linear)
       set(extra_args -model_linear)
-    elseif(variant STREQUAL midedge OR variant STREQUAL morley)
+    elseif(variant STREQUAL hinge OR variant STREQUAL midedge)
       set(extra_args -model_bending ${variant})
     endif()
     foreach(np 1 2)
@@ -34,6 +35,8 @@ foreach(plate plate_simply_supported plate_clamped)
       add_test(NAME ${name}_output COMMAND ${CHECK_OUT} ${RUN}/${name})
       set_tests_properties(${name}_reference ${name}_output PROPERTIES TIMEOUT 120
                            LABELS "solver;examples" FIXTURES_REQUIRED ${name})
+      # Straight held edges, a pressure, a near-equilateral mesh: no warning with any model.
+      thinshell_expect_warnings(${name} ${RUN}/${name})
     endforeach()
     add_test(NAME ${plate}_${variant}_ranks_agree
              COMMAND ${CHECK_OUT} ${RUN}/${plate}_${variant}_np1
@@ -55,7 +58,8 @@ function(solver_case name labels tol)
 endfunction()
 set(EX ${PROJECT_SOURCE_DIR}/examples)
 
-# The thinnest plate of the stability range converges with the default tolerances.
+# The thinnest plate of the stability range converges with the default tolerances (and the
+# default morley model: +0.06 %, as at t/a = 1e-2).
 solver_case(thin_plate_1e-5 solver 0.01 ${CMAKE_CURRENT_SOURCE_DIR}/cases/thin_plate_1e-5.yaml)
 
 # Large rotations under a moment load: a quarter of the roll-up, against the elastica (3 %).
@@ -65,45 +69,61 @@ solver_case(rollup_quarter solver 0.03 ${CMAKE_CURRENT_SOURCE_DIR}/cases/rollup_
 # stated mesh (the hinge model's effective Poisson ratio -1/3 limits the others: see
 # docs/VERIFICATION.md). Pinched cylinder (octant, three symmetry planes), h = 5: 2 %.
 # Cantilever under end shear, h = 0.25, tip deflection at P L^2/EI = 4: 2 %.
-solver_case(pinched_cylinder "solver;examples" 0.02 ${EX}/pinched_cylinder.yaml)
-solver_case(cantilever_shear "solver;examples" 0.02 ${EX}/cantilever_shear.yaml)
+set(HINGE -model_bending hinge)
+solver_case(pinched_cylinder "solver;examples" 0.02 ${EX}/pinched_cylinder.yaml ${HINGE})
+solver_case(cantilever_shear "solver;examples" 0.02 ${EX}/cantilever_shear.yaml ${HINGE})
+# ... and the model advice says why (the cylinder is curved, the strip has free edges).
+thinshell_expect_warnings(pinched_cylinder ${RUN}/pinched_cylinder hinge_nu_curved)
+thinshell_expect_warnings(cantilever_shear ${RUN}/cantilever_shear hinge_nu_free_edge)
 
 # Symmetry supports: the Scordelis-Lo quarter model (two symmetry planes) and the full roof on
 # its own mesh give the same vertical free-edge deflection (1e-3; the meshes differ, and the full
-# roof's unstructured mesh is not symmetric, so its u_y at midspan is not exactly zero).
-add_test(NAME scordelis_lo_quarter
-         COMMAND $<TARGET_FILE:thinshell_exe> ${EX}/scordelis_lo.yaml -mesh_size 1
-                 -output ${RUN}/scordelis_lo_quarter)
-add_test(NAME scordelis_lo_full
-         COMMAND $<TARGET_FILE:thinshell_exe> ${EX}/scordelis_lo_full.yaml -model_bending hinge
-                 -output ${RUN}/scordelis_lo_full)
-foreach(t scordelis_lo_quarter scordelis_lo_full)
-  set_tests_properties(${t} PROPERTIES TIMEOUT 300 LABELS solver FIXTURES_SETUP ${t})
+# roof's unstructured mesh is not symmetric, so its u_y at midspan is not exactly zero). The
+# hinge model's boundary hinges at h = 1 (measured 3e-5 apart), the morley model's fixed edge
+# rotations at h = 0.5 (2e-5 apart; at h = 1 its discretization error leaves 5e-4).
+foreach(model hinge morley)
+  if(model STREQUAL hinge)
+    set(size 1)
+  else()
+    set(size 0.5)
+  endif()
+  add_test(NAME scordelis_lo_quarter_${model}
+           COMMAND $<TARGET_FILE:thinshell_exe> ${EX}/scordelis_lo.yaml -mesh_size ${size}
+                   -model_bending ${model} -output ${RUN}/scordelis_lo_quarter_${model})
+  add_test(NAME scordelis_lo_full_${model}
+           COMMAND $<TARGET_FILE:thinshell_exe> ${EX}/scordelis_lo_full.yaml -mesh_size ${size}
+                   -model_bending ${model} -output ${RUN}/scordelis_lo_full_${model})
+  foreach(t scordelis_lo_quarter_${model} scordelis_lo_full_${model})
+    set_tests_properties(${t} PROPERTIES TIMEOUT 300 LABELS solver FIXTURES_SETUP ${t})
+  endforeach()
+  add_test(NAME scordelis_lo_symmetry_${model}
+           COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_probe.py
+                   ${RUN}/scordelis_lo_quarter_${model} ${RUN}/scordelis_lo_full_${model}
+                   free_mid z 1e-3)
+  set_tests_properties(scordelis_lo_symmetry_${model} PROPERTIES TIMEOUT 60 LABELS solver
+                       FIXTURES_REQUIRED "scordelis_lo_quarter_${model};scordelis_lo_full_${model}")
 endforeach()
-add_test(NAME scordelis_lo_symmetry
-         COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_probe.py
-                 ${RUN}/scordelis_lo_quarter ${RUN}/scordelis_lo_full free_mid z 1e-3)
-set_tests_properties(scordelis_lo_symmetry PROPERTIES TIMEOUT 60 LABELS solver
-                     FIXTURES_REQUIRED "scordelis_lo_quarter;scordelis_lo_full")
 
 # Roll-up to a full circle under an end moment (u_y held: see the example): the tip returns to
 # the clamp within 3 % of the strip length.
-solver_case(rollup "solver;examples" 0.03 ${EX}/rollup.yaml)
+solver_case(rollup "solver;examples" 0.03 ${EX}/rollup.yaml ${HINGE})
 
 # Slit annular plate under a lifting line force, h = 0.5: w_B at the full load within 4 % of the
 # published value (the hinge model reaches -2.9 % there; see docs/VERIFICATION.md).
-solver_case(slit_annulus "solver;examples" 0.04 ${EX}/slit_annulus.yaml)
+solver_case(slit_annulus "solver;examples" 0.04 ${EX}/slit_annulus.yaml ${HINGE})
 set_tests_properties(slit_annulus PROPERTIES TIMEOUT 600)
 
 # The Scordelis-Lo roof with the mid-edge model on the full roof, h = 1: within 3 % of 0.3006
 # (the hinge model stalls about 10 % stiff).
-solver_case(scordelis_lo_full_midedge solver 0.03 ${EX}/scordelis_lo_full.yaml)
+solver_case(scordelis_lo_full_midedge solver 0.03 ${EX}/scordelis_lo_full.yaml
+            -model_bending midedge)
 
-# The morley model (edge rotations as unknowns) against the references of BENCHMARKS.md within
-# 1 %, on the examples' meshes, including answers that depend on nu (shells, free edges).
-# Measured (docs/VERIFICATION.md): Scordelis-Lo quarter h = 0.5 -0.28 %, pinched hemisphere
-# quarter h = 0.25 -0.13 %, pinched cylinder octant h = 2.5 +0.74 %, cantilever under end shear
-# h = 0.25 +0.03 %, quarter roll-up -0.07 %, clamped disk +0.27 %, point-loaded disk +0.81 %.
+# The morley model (edge rotations as unknowns; the default, and the examples' model) against
+# the references of BENCHMARKS.md within 1 %, on the examples' meshes, including answers that
+# depend on nu (shells, free edges). Measured (docs/VERIFICATION.md): Scordelis-Lo quarter
+# h = 0.5 -0.28 %, pinched hemisphere quarter h = 0.25 -0.13 %, pinched cylinder octant h = 2.5
+# +0.74 %, cantilever under end shear h = 0.25 +0.03 %, quarter roll-up -0.07 %. The disks
+# (clamped +0.27 %, point-loaded +0.81 %) are the verification tests disk_clamped*_np1.
 set(MORLEY -model_bending morley)
 solver_case(scordelis_lo_morley "solver;morley" 0.01 ${EX}/scordelis_lo.yaml ${MORLEY})
 solver_case(pinched_hemisphere_morley "solver;morley" 0.01 ${EX}/pinched_hemisphere.yaml ${MORLEY})
@@ -115,8 +135,6 @@ solver_case(cantilever_shear_morley "solver;morley" 0.01 ${EX}/cantilever_shear.
 # mesh, which costs 1 % (hinge) to 4 % (morley) of w_tip; held, morley is at -0.07 %.
 solver_case(rollup_quarter_morley "solver;morley" 0.01 ${CMAKE_CURRENT_SOURCE_DIR}/cases/rollup_quarter.yaml
             ${MORLEY} -bc_fix_y strip)
-solver_case(disk_clamped_morley "solver;morley" 0.01 ${EX}/disk_clamped.yaml ${MORLEY})
-solver_case(disk_clamped_point_morley "solver;morley" 0.01 ${EX}/disk_clamped_point.yaml ${MORLEY})
 # Large deflection with morley: the full roll-up (tip back at the clamp: 1e-4 of the length) and
 # the slit annular plate at h = 0.5 (-1.1 %; the hinge model -2.9 %; 1.5 % as the CI time allows:
 # about 25 s on one core).
@@ -145,6 +163,31 @@ if(GMSH_EXE)
       set(name ${plate}_structured_p${pattern}_morley)
       solver_case(${name} "solver;morley" 0.01 ${EX}/${plate}.yaml -mesh_file ${msh} ${MORLEY})
       set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED mesh_structured_p${pattern})
+    endforeach()
+  endforeach()
+endif()
+
+# Model advice on these runs: the warnings each should give, and no other (tests/advice has the
+# cases made to trigger each). The linear shells' deflection exceeds t/10 (Scordelis-Lo w = 1.3 t,
+# hemisphere 2.4 t: their benchmarks are the linear answers; the nonlinear path gives 16 % and
+# 0.6 % less); the hinge model is warned where nu matters (free edges); morley nowhere else.
+thinshell_expect_warnings(thin_plate_1e-5 ${RUN}/thin_plate_1e-5)
+thinshell_expect_warnings(rollup_quarter ${RUN}/rollup_quarter hinge_nu_free_edge)
+thinshell_expect_warnings(rollup ${RUN}/rollup hinge_nu_free_edge)
+thinshell_expect_warnings(slit_annulus ${RUN}/slit_annulus hinge_nu_free_edge)
+foreach(t scordelis_lo_morley pinched_hemisphere_morley scordelis_lo_midedge
+          scordelis_lo_full_midedge)
+  thinshell_expect_warnings(${t} ${RUN}/${t} linear_large_deflection)
+endforeach()
+foreach(t pinched_cylinder_morley cantilever_shear_morley rollup_quarter_morley rollup_morley
+          slit_annulus_morley)
+  thinshell_expect_warnings(${t} ${RUN}/${t})
+endforeach()
+if(GMSH_EXE)
+  foreach(pattern 0 1 2)
+    foreach(plate plate_simply_supported plate_clamped)
+      set(name ${plate}_structured_p${pattern}_morley)
+      thinshell_expect_warnings(${name} ${RUN}/${name})
     endforeach()
   endforeach()
 endif()

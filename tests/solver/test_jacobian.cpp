@@ -93,7 +93,7 @@ double rel_diff(Vec a, Vec b) {
 const std::string kMesh = "-mesh_file " THINSHELL_SOURCE_DIR "/meshes/cylinder_patch.geo ";
 const std::string kAllTerms =
     kMesh +
-    "-material_E 1e4 -material_nu 0.3 -material_thickness 0.05 "
+    "-model_bending hinge -material_E 1e4 -material_nu 0.3 -material_thickness 0.05 "
     "-bc_clamped arc0 -bc_symmetry_x side0 -bc_displace arc1 -bc_displace_arc1 0.01,0.02,-0.03 "
     "-load_traction 0.1,0.2,-1 -load_force crown -load_force_crown 0,0,-1 "
     "-load_moment side1 -load_moment_side1 0.3 ";
@@ -215,7 +215,7 @@ TEST(Jacobian, SymmetricWhenConservative) {
 
 // Held boundary and a symmetry plane: the pressure has a potential.
 const std::string kHeldPressure =
-    kMesh + "-material_E 1e4 -material_nu 0.3 -material_thickness 0.05 "
+    kMesh + "-model_bending hinge -material_E 1e4 -material_nu 0.3 -material_thickness 0.05 "
             "-bc_clamped arc0,side1 -bc_pinned arc1 -bc_symmetry_x side0 -load_pressure 5 "
             "-load_traction 0.1,0.2,-1 ";
 

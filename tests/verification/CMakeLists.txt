@@ -30,20 +30,31 @@ function(verify_check name fixtures)
 endfunction()
 
 # 1. Section 1 plates, within 1 % of the series / closed-form center deflection.
-#    Squares at h = 1/64 (the examples' size), disks at h = 1/32; nonlinear path on 1 rank,
-#    -model_linear on 2 ranks. Errors there (docs/VERIFICATION.md): ss point +0.13 %,
-#    clamped point +0.56 % (against 0.0056, tabulated to 3 digits), disk uniform +0.06 %,
-#    disk point +0.38 %.
+#    Squares at h = 1/64 (the examples' size), disks at h = 1/32. The examples' (and the default)
+#    morley model: nonlinear path on 1 rank, -model_linear on 2 ranks; errors there
+#    (docs/VERIFICATION.md): ss point +0.35 %, disk uniform +0.27 %, disk point +0.81 %, and
+#    clamped point +0.99 % (against 0.0056, tabulated to 3 digits, so itself uncertain by up to
+#    0.09 %): Morley's element converges at order 1.2-1.5 under a point load (+0.44 % at
+#    h = 1/128), so that case is checked within 1.5 %. The hinge model on 1 rank: ss point
+#    +0.13 %, clamped point +0.56 %, disk uniform +0.06 %, disk point +0.38 %.
 foreach(c plate_ss_point plate_clamped_point disk_clamped disk_clamped_point)
+  set(tol 0.01)
+  if(c STREQUAL plate_clamped_point)
+    set(tol 0.015)
+  endif()
   verify_run(${c}_np1 1 ${EX}/${c}.yaml)
-  verify_check(${c}_np1_reference ${c}_np1 ${CHECK_REF} ${RUN}/${c}_np1 0.01)
+  verify_check(${c}_np1_reference ${c}_np1 ${CHECK_REF} ${RUN}/${c}_np1 ${tol})
   verify_run(${c}_linear_np2 2 ${EX}/${c}.yaml -model_linear)
-  verify_check(${c}_linear_np2_reference ${c}_linear_np2 ${CHECK_REF} ${RUN}/${c}_linear_np2 0.01)
+  verify_check(${c}_linear_np2_reference ${c}_linear_np2 ${CHECK_REF} ${RUN}/${c}_linear_np2
+               ${tol})
+  verify_run(${c}_hinge_np1 1 ${EX}/${c}.yaml -model_bending hinge)
+  verify_check(${c}_hinge_np1_reference ${c}_hinge_np1 ${CHECK_REF} ${RUN}/${c}_hinge_np1 0.01)
 endforeach()
 
 # 4a. Thickness sweep t/a = 1e-1 .. 1e-4 (1e-5 is tests/solver thin_plate_1e-5): simply
 #     supported square, h = 1/64, load scaled so that w = 4e-4 t (D = 1e5 t^3,
-#     q = 4e-4 t D / 0.00406235 = 9846.5174 t^4). Default Newton tolerances; within 1 %.
+#     q = 4e-4 t D / 0.00406235 = 9846.5174 t^4). Default Newton tolerances and bending model
+#     (morley: +0.063 % at every t); within 1 %.
 foreach(pair "1e-1;0.98465174;4e-5" "1e-2;9.8465174e-5;4e-6" "1e-3;9.8465174e-9;4e-7"
              "1e-4;9.8465174e-13;4e-8")
   list(GET pair 0 t)
@@ -60,8 +71,10 @@ endforeach()
 #     (ii) Hencky's membrane solution, nu = 0.3: w0 = 0.662 a (q a / (E t))^(1/3) = 0.09400 at
 #          8q (Timoshenko & Woinowsky-Krieger, sec. 96); within 2 % (computed -1.1 %; bending
 #          stiffness and the 3-digit coefficient account for part of it).
+#     Membrane dominated, so the bending model hardly matters: the hinge model, 2.2 times faster
+#     than morley, which gives the same deflections to 1e-4.
 foreach(q 0.39072 3.12576)
-  verify_run(large_deflection_q${q} 1 ${EX}/disk_clamped.yaml -mesh_size 0.05
+  verify_run(large_deflection_q${q} 1 ${EX}/disk_clamped.yaml -model_bending hinge -mesh_size 0.05
              -material_thickness 1e-3 -load_pressure ${q} -load_steps 10 -reference_value 1)
 endforeach()
 verify_check(large_deflection_ratio "large_deflection_q3.12576;large_deflection_q0.39072"
@@ -75,10 +88,15 @@ verify_check(large_deflection_hencky large_deflection_q3.12576
 #     Simply supported: converges, but the slivers' hinges (weight 3|e|^2/A_e ~ h/w) lock the
 #     twist along the pinned edge and the plate is 30 % too stiff: checked for convergence only
 #     (tolerance 0.35, documented in docs/VERIFICATION.md as a limitation of the hinge model).
-verify_run(sliver_clamped 1 ${EX}/plate_clamped.yaml -mesh_file ${MESHES}/square_sliver.geo)
+#     The morley model is unaffected (+0.064 %, as without the slivers): within 1 %.
+set(SLIVER -mesh_file ${MESHES}/square_sliver.geo)
+verify_run(sliver_clamped 1 ${EX}/plate_clamped.yaml ${SLIVER} -model_bending hinge)
 verify_check(sliver_clamped_reference sliver_clamped ${CHECK_REF} ${RUN}/sliver_clamped 0.01)
-verify_run(sliver_ss 1 ${EX}/plate_simply_supported.yaml -mesh_file ${MESHES}/square_sliver.geo)
+verify_run(sliver_ss 1 ${EX}/plate_simply_supported.yaml ${SLIVER} -model_bending hinge)
 verify_check(sliver_ss_converges sliver_ss ${CHECK_REF} ${RUN}/sliver_ss 0.35)
+verify_run(sliver_ss_morley 1 ${EX}/plate_simply_supported.yaml ${SLIVER} -model_bending morley)
+verify_check(sliver_ss_morley_reference sliver_ss_morley ${CHECK_REF} ${RUN}/sliver_ss_morley
+             0.01)
 
 # 4d. Nearly folded hinges: a V folded by 179 deg (meshes/v_fold.geo), far edges clamped,
 #     flaps pushed apart; converges, and the answer is mirror-symmetric to 1e-6, on 1 and 2 ranks.
@@ -86,4 +104,24 @@ foreach(np 1 2)
   verify_run(v_fold_np${np} ${np} ${CASES}/v_fold.yaml)
   verify_check(v_fold_np${np}_mirror v_fold_np${np}
                ${CHECK_VER} mirror ${RUN}/v_fold_np${np} a b foldmid --axis z --rtol 1e-6)
+endforeach()
+
+# Model advice on these runs: none but where the hinge model meets what it lacks (slivers; the V's
+# Transfinite right triangles and free side edges).
+foreach(c plate_ss_point plate_clamped_point disk_clamped disk_clamped_point)
+  foreach(r ${c}_np1 ${c}_linear_np2 ${c}_hinge_np1)
+    thinshell_expect_warnings(${r} ${RUN}/${r})
+  endforeach()
+endforeach()
+foreach(q 0.39072 3.12576)
+  thinshell_expect_warnings(large_deflection_q${q} ${RUN}/large_deflection_q${q})
+endforeach()
+foreach(t 1e-1 1e-2 1e-3 1e-4)
+  thinshell_expect_warnings(thickness_${t} ${RUN}/thickness_${t}) # t = span/10 is still thin
+endforeach()
+thinshell_expect_warnings(sliver_clamped ${RUN}/sliver_clamped sliver)
+thinshell_expect_warnings(sliver_ss ${RUN}/sliver_ss sliver)
+thinshell_expect_warnings(sliver_ss_morley ${RUN}/sliver_ss_morley)
+foreach(np 1 2)
+  thinshell_expect_warnings(v_fold_np${np} ${RUN}/v_fold_np${np} structured_mesh hinge_nu_free_edge)
 endforeach()

@@ -37,7 +37,7 @@ struct MeshSettings {
 };
 
 struct ModelSettings {
-  BendingModel bending = BendingModel::Hinge;
+  BendingModel bending = BendingModel::Morley; ///< -model_bending (morley: right on any mesh)
   HingeEnergyKind hinge_energy = HingeEnergyKind::Shells;
   MembraneModel membrane = MembraneModel::StVK;
   bool linear = false; ///< -model_linear: one linear solve about the rest state

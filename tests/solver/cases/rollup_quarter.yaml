@@ -5,6 +5,7 @@
 # effective Poisson ratio (-1/3) and the unstructured mesh bias the answer by about 1 %.
 mesh: {file: ../../../meshes/strip.geo, size: 0.25}
 material: {E: 1.2e6, nu: 0, thickness: 0.1}
+model: {bending: hinge}   # the tests with morley say -model_bending morley
 bc: {clamped: clamp}
 load:
   moment: tip

@@ -5,6 +5,7 @@
 #   w = 4e-9 = 0.00406235 q / D  =>  q = 9.84651741e-17.
 mesh: {file: ../../../meshes/square.geo, size: 0.015625}
 material: {E: 1.092e6, nu: 0.3, thickness: 1.0e-5}
+model: {bending: morley}
 bc: {pinned: boundary}
 load: {pressure: 9.846517409873599e-17}
 probe: center

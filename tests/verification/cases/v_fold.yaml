@@ -5,6 +5,7 @@
 # opposite z directions by the same amount, and the fold line must not move in z.
 mesh: {file: ../../../meshes/v_fold.geo}
 material: {E: 1.092e6, nu: 0.3, thickness: 0.01}
+model: {bending: hinge}   # nearly folded hinges: the hinge angle near 179 deg
 bc: {clamped: [endA, endB]}
 load:
   force: [flapA, flapB]
