@@ -48,6 +48,20 @@ double bin_centre(int b) {
   return std::pow(10.0, kLogMin + (b - 0.5) * kBinWidth);
 }
 
+// The radius of the 90th percentile (by area) of the curvature: the larger principal curvature
+// over most of the surface (on a cylinder the edges across the generators see 1/R, those along
+// them 0), not thrown off by a few folds or a coarse spot. Infinity when that is flat.
+double percentile_radius(const std::vector<double> &hist, double span) {
+  double total = 0, cum = 0;
+  for (double w : hist)
+    total += w;
+  for (int b = 0; b <= kBins && total > 0; ++b) {
+    cum += hist[b];
+    if (cum >= 0.9 * total) return b > 0 ? span / bin_centre(b) : HUGE_VAL;
+  }
+  return HUGE_VAL;
+}
+
 // The normal curvature across an interior edge x1-x2 with wings x0, x3 at distances d0, d3 from
 // it: the dihedral angle over (d0 + d3)/2, the distance between the middles of the triangles'
 // extents across the edge. A flat triangle inscribed in a cylinder has the surface normal of
@@ -69,18 +83,19 @@ enum EdgeKind { kFree = 0, kPinned = 1, kClamped = 2, kSymmetry = 3 };
 // triangle), kind, the coordinates of a and b, its triangle's unit normal.
 constexpr int kRecord = 12;
 
-PetscErrorCode boundary_records(const Case &c, const Model &model, std::vector<double> &rec,
-                                long long &free_vertex_dofs) {
+// The displacement components the supports hold at each local vertex (bits x, y, z).
+std::vector<unsigned> held_components(const Model &model) {
   const LocalMesh &m = model.mesh();
-  PetscFunctionBeginUser;
-  // Displacement components held at each local vertex (bits x, y, z).
   std::vector<unsigned> fixed(m.num_local(), 0u);
   for (int d : model.constrained_dofs())
-    if (d < 3 * m.num_local()) fixed[d / 3] |= 1u << (d % 3);
-  free_vertex_dofs = 0;
-  for (int v = 0; v < m.num_owned; ++v)
-    for (int d = 0; d < 3; ++d)
-      free_vertex_dofs += (fixed[v] >> d & 1u) ? 0 : 1;
+    if (d < 3 * m.num_local()) fixed[d / 3] |= 1u << (d % 3); // not the edge rotations
+  return fixed;
+}
+
+PetscErrorCode boundary_records(const Case &c, const Model &model,
+                                const std::vector<unsigned> &fixed, std::vector<double> &rec) {
+  const LocalMesh &m = model.mesh();
+  PetscFunctionBeginUser;
   std::vector<int> kind(m.boundary.size(), -1);
   const LocalGroup *g;
   for (const auto &name : c.bc.clamped) {
@@ -109,19 +124,11 @@ PetscErrorCode boundary_records(const Case &c, const Model &model, std::vector<d
         if (!(both >> d & 1u)) share += n[d] * n[d];
       kind[b] = share < 0.01 ? kPinned : kFree;
     }
-    const double r[kRecord] = {static_cast<double>(m.global[be.a]),
-                               static_cast<double>(m.global[be.b]),
-                               static_cast<double>(kind[b]),
-                               xa[0],
-                               xa[1],
-                               xa[2],
-                               xb[0],
-                               xb[1],
-                               xb[2],
-                               n[0],
-                               n[1],
-                               n[2]};
-    rec.insert(rec.end(), r, r + kRecord);
+    rec.push_back(static_cast<double>(m.global[be.a]));
+    rec.push_back(static_cast<double>(m.global[be.b]));
+    rec.push_back(kind[b]);
+    for (const V3 *p : {&xa, &xb, &n})
+      rec.insert(rec.end(), p->data(), p->data() + 3);
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -159,11 +166,12 @@ void boundary_measures(const std::vector<double> &all, double out[3]) {
 
 } // namespace
 
-PetscErrorCode measure_scene(const Case &c, const Model &model, SceneGeometry &g) {
-  const LocalMesh &m = model.mesh();
+namespace {
+
+// The bounding box's largest side.
+PetscErrorCode measure_span(const LocalMesh &m, SceneGeometry &g) {
   const MPI_Comm comm = m.comm;
   PetscFunctionBeginUser;
-  g = SceneGeometry();
   double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
   for (const auto &x : m.x)
     for (int d = 0; d < 3; ++d) {
@@ -173,8 +181,13 @@ PetscErrorCode measure_scene(const Case &c, const Model &model, SceneGeometry &g
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, lo, 3, MPI_DOUBLE, MPI_MIN, comm));
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, hi, 3, MPI_DOUBLE, MPI_MAX, comm));
   g.span = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
 
-  // Triangles: area, mean normal, right angles, slivers.
+// Triangles: area, mean normal (flatness), right angles, slivers.
+PetscErrorCode measure_triangles(const LocalMesh &m, SceneGeometry &g) {
+  const MPI_Comm comm = m.comm;
+  PetscFunctionBeginUser;
   const double right_cos = std::sin(advice::kRightAngleTolDeg * M_PI / 180.0);
   double sums[4] = {0, 0, 0, 0};   // area, area-weighted normal
   long long counts[3] = {0, 0, 0}; // triangles, right-angled, slivers
@@ -221,8 +234,14 @@ PetscErrorCode measure_scene(const Case &c, const Model &model, SceneGeometry &g
   g.slivers = counts[2];
   g.worst_aspect = worst.aspect;
   g.worst_tag = worst_tag;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
 
-  // Interior edges: neighbour symmetry, curvature, lengths.
+// Interior edges (each once: a hinge belongs to one rank): neighbour symmetry, curvature;
+// and the mean length of all edges.
+PetscErrorCode measure_edges(const LocalMesh &m, SceneGeometry &g) {
+  const MPI_Comm comm = m.comm;
+  PetscFunctionBeginUser;
   std::vector<double> hist(kBins + 1, 0.0);
   double edge_sum[2] = {0, 0};  // length, count (interior and boundary edges, each once)
   long long sym[3] = {0, 0, 0}; // hinges, point-symmetric, mirror only
@@ -256,26 +275,24 @@ PetscErrorCode measure_scene(const Case &c, const Model &model, SceneGeometry &g
   g.point_sym = sym[1];
   g.mirror_only = sym[2];
   g.mean_edge = edge_sum[1] > 0 ? edge_sum[0] / edge_sum[1] : 0.0;
-  {
-    // The 90th percentile (by area) of the curvature: the larger principal curvature over most
-    // of the surface (on a cylinder the edges across the generators see 1/R, those along them
-    // 0), not thrown off by a few folds or a coarse spot.
-    double total = 0, cum = 0;
-    for (double w : hist)
-      total += w;
-    for (int b = 0; b <= kBins && total > 0; ++b) {
-      cum += hist[b];
-      if (cum >= 0.9 * total) {
-        if (b > 0) g.radius = g.span / bin_centre(b);
-        break;
-      }
-    }
-  }
+  g.radius = percentile_radius(hist, g.span);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
 
-  // Boundary edges: gathered on rank 0 (a boundary has far fewer edges than the surface).
-  std::vector<double> rec, all;
-  PetscCall(boundary_records(c, model, rec, g.free_vertex_dofs));
+// Boundary edges, gathered on rank 0 (a boundary has far fewer edges than the surface): free
+// and pinned length, turning; and the free vertex dofs.
+PetscErrorCode measure_boundary(const Case &c, const Model &model, SceneGeometry &g) {
+  const LocalMesh &m = model.mesh();
+  const MPI_Comm comm = m.comm;
+  PetscFunctionBeginUser;
+  const std::vector<unsigned> fixed = held_components(model);
+  g.free_vertex_dofs = 0;
+  for (int v = 0; v < m.num_owned; ++v)
+    for (int d = 0; d < 3; ++d)
+      g.free_vertex_dofs += (fixed[v] >> d & 1u) ? 0 : 1;
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &g.free_vertex_dofs, 1, MPI_LONG_LONG, MPI_SUM, comm));
+  std::vector<double> rec, all;
+  PetscCall(boundary_records(c, model, fixed, rec));
   const int mine = static_cast<int>(rec.size());
   std::vector<int> sizes(m.size), offsets(m.size, 0);
   PetscCallMPI(MPI_Gather(&mine, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, comm));
@@ -293,6 +310,18 @@ PetscErrorCode measure_scene(const Case &c, const Model &model, SceneGeometry &g
   g.free_length = bm[1];
   g.pinned_turning = bm[2];
   g.mean_boundary_edge = m.global_boundary > 0 ? bm[0] / m.global_boundary : 0.0;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+} // namespace
+
+PetscErrorCode measure_scene(const Case &c, const Model &model, SceneGeometry &g) {
+  PetscFunctionBeginUser;
+  g = SceneGeometry();
+  PetscCall(measure_span(model.mesh(), g));
+  PetscCall(measure_triangles(model.mesh(), g));
+  PetscCall(measure_edges(model.mesh(), g)); // after the span: curvature is binned against it
+  PetscCall(measure_boundary(c, model, g));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
