@@ -1,5 +1,6 @@
 #include "thinshell/app/app.hpp"
 
+#include "thinshell/analysis/advice.hpp"
 #include "thinshell/analysis/analysis.hpp"
 #include "thinshell/case/case.hpp"
 #include "thinshell/io/json.hpp"
@@ -33,7 +34,9 @@ const char kHelp[] =
     "Solver defaults (each a PETSc option that the command line or the case overrides):\n"
     "  -snes_type newtonls, line search on the energy (basic for loads without a potential)\n"
     "  -snes_rtol 1e-9 -snes_stol 1e-10 -snes_max_it 50\n"
-    "  -ksp_type preonly -pc_type lu -pc_factor_mat_solver_type mumps\n";
+    "  -ksp_type preonly -pc_type lu -pc_factor_mat_solver_type mumps\n"
+    "Model advice: before and after the solve, 'thinshell: warning: <why>; <what instead>' where\n"
+    "the case needs what the bending model or -model_linear lacks (also in summary.json).\n";
 
 // User input errors print one line from rank 0; anything else gets PETSc's traceback.
 PetscErrorCode error_handler(MPI_Comm comm, int line, const char *fun, const char *file,
@@ -178,6 +181,9 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
   // -ksp_view, ...): the solver checks for unused options right after it.
   ResultWriter writer;
   PetscCall(writer.open(mesh, c.output.dir));
+  // Model advice: where the scene needs what the chosen model lacks (printed, and in summary.json).
+  Advice advice;
+  PetscCall(advice.before_solve(c, model));
   const double t_setup = MPI_Wtime() - t_start;
 
   auto summary = [&](const SolveOutcome &out, SummaryInfo &info) {
@@ -199,6 +205,7 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
     info.sections = analysis->summary_sections();
     info.sections.emplace_back("memory", memory_json(comm));
     info.sections.emplace_back("events", events_json(out.events));
+    info.sections.emplace_back("warnings", advice.json());
     for (const auto &sec : out.sections)
       info.sections.push_back(sec);
   };
@@ -213,6 +220,7 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
   };
   SolveOutcome out;
   PetscCall(analysis->run(&writer, out, c.run.restart.empty() ? nullptr : &restart, on_step));
+  PetscCall(advice.after_solve(c, assembler, analysis->solution(), out.steps));
 
   SummaryInfo info;
   summary(out, info);
