@@ -584,6 +584,26 @@ class Output:
                      f"field scale {scale:.3g})")
 
 
+def resultant_floor(fields, name):
+    """The scale below which a stress resultant is round-off: the membrane force N and the moment
+    M of a step are compared relative to the surface stress they are part of (sigma = N/t +-
+    6 M/t^2), not to their own largest value alone. In pure bending N is round-off of the
+    bending strain (about 1e-10 of the bending stress times t), and comparing it relative to
+    itself would compare noise. t comes from the fields themselves: 6 |M| / t^2 is half the
+    difference of the surface stresses, taken at the triangle of the largest moment."""
+    if name not in ("membrane_force", "moment") or not {"moment", "stress_top",
+                                                         "stress_bottom"} <= set(fields):
+        return 0.0
+    m = fields["moment"]["array"]
+    half = 0.5 * (fields["stress_bottom"]["array"] - fields["stress_top"]["array"])
+    i = np.unravel_index(int(np.abs(m).argmax()), m.shape)
+    if not abs(half[i]) > 0 or not abs(m[i]) > 0:
+        return 0.0
+    t = math.sqrt(6.0 * abs(m[i]) / abs(half[i]))
+    sigma = max(float(np.abs(fields[f]["array"]).max()) for f in ("stress_top", "stress_bottom"))
+    return sigma * (t if name == "membrane_force" else t * t / 6.0)
+
+
 def compare(a, b, rtol, log):
     where = f"{a.folder} vs {b.folder}"
     for name in ("x", "tri", "node_tags", "tri_tags"):
@@ -597,9 +617,10 @@ def compare(a, b, rtol, log):
         fail(f"{where}: load factors differ: {a.load_factors} vs {b.load_factors}")
     worst = 0.0
 
-    def agree(xa, xb, what):
-        """xa == xb to rtol relative to their largest component; the relative difference."""
-        scale = max(float(np.abs(xa).max()), float(np.abs(xb).max()), 1e-300)
+    def agree(xa, xb, what, floor=0.0):
+        """xa == xb to rtol relative to their largest component (at least floor); the relative
+        difference."""
+        scale = max(float(np.abs(xa).max()), float(np.abs(xb).max()), floor, 1e-300)
         err = float(np.abs(xa - xb).max())
         if not err <= rtol * scale:
             fail(f"{where}: {what} differs by {err:.3g} (relative {err / scale:.3g} > {rtol:g})")
@@ -619,7 +640,8 @@ def compare(a, b, rtol, log):
             xa, xb = fa[name]["array"], fb[name]["array"]
             if fa[name]["center"] != fb[name]["center"] or xa.shape != xb.shape:
                 fail(f"{where}: step {k} field {name}: center or shape differs")
-            worst = max(worst, agree(xa, xb, f"step {k} field {name}"))
+            worst = max(worst, agree(xa, xb, f"step {k} field {name}",
+                                     resultant_floor(fa, name)))
     sa, sb = a.summary, b.summary
     for key in ("vertices", "triangles", "hinges", "unknowns"):
         if sa["mesh"][key] != sb["mesh"][key]:
@@ -657,7 +679,8 @@ def compare(a, b, rtol, log):
                 j = conv_ids.index(k) if k in conv_ids else -1
                 field = a.fields[j][key]["array"] if 0 <= j < len(a.fields) and key in a.fields[
                     j] else va
-                fscale = max(float(np.abs(field).max()), 1e-300)
+                floor = resultant_floor(a.fields[j], key) if 0 <= j < len(a.fields) else 0.0
+                fscale = max(float(np.abs(field).max()), floor, 1e-300)
                 if va.shape != vb.shape or not float(np.abs(va - vb).max()) <= rtol * fscale:
                     fail(f"{where}: summary step {k} probe {n} {key}: {va.tolist()} vs "
                          f"{vb.tolist()}")
