@@ -1,135 +1,28 @@
 #include "thinshell/assembly/assembler.hpp"
 
+#include "jacobian_plan.hpp"
+
 #include <algorithm>
 #include <functional>
 #include <numeric>
 
 namespace thinshell {
 
-namespace {
-
-// Element Hessians straight into the local CSR value arrays of the matrix (the pattern is fixed
-// at setup), with the rows and columns of constrained dofs removed. Rows owned by other ranks are
-// kept and added through MatSetValues at the end (few: stencils on the cut). Nodes are vertices
-// (3 dofs) and, with edge unknowns, edges (1 dof); see Assembler::NodeMap.
-class CsrSink : public ElementSink {
-public:
-  CsrSink(const Assembler::CsrLayout &layout, const Assembler::NodeMap &nodes,
-          const std::vector<char> &constrained, PetscScalar *vd, PetscScalar *vo)
-      : L_(layout), N_(nodes), constrained_(constrained), vd_(vd), vo_(vo) {}
-
-  void add(int n, const int *v, const double *Hin) override {
-    int off[16], wid[16];
-    int m = 0;
-    bool any = false;
-    for (int a = 0; a < n; ++a) {
-      off[a] = m;
-      wid[a] = N_.width(v[a]);
-      const int l = N_.ldof(v[a]);
-      for (int c = 0; c < wid[a]; ++c)
-        any = any || constrained_[l + c];
-      m += wid[a];
-    }
-    const double *H = Hin;
-    if (any) {
-      buf_.assign(Hin, Hin + m * m);
-      for (int a = 0; a < n; ++a)
-        for (int c = 0; c < wid[a]; ++c)
-          if (constrained_[N_.ldof(v[a]) + c]) {
-            const int i = off[a] + c;
-            for (int k = 0; k < m; ++k)
-              buf_[i * m + k] = buf_[k * m + i] = 0.0;
-          }
-      H = buf_.data();
-    }
-    for (int a = 0; a < n; ++a) {
-      const int wa = wid[a];
-      if (!N_.owned(v[a])) {
-        for (int b = 0; b < n; ++b) {
-          remote_.push_back({N_.gdof(v[a]), N_.gdof(v[b]), wa, wid[b], remote_val_.size()});
-          for (int i = 0; i < wa; ++i)
-            for (int j = 0; j < wid[b]; ++j)
-              remote_val_.push_back(H[(off[a] + i) * m + off[b] + j]);
-        }
-        continue;
-      }
-      const PetscInt r0 = N_.plocal(v[a]);
-      for (int b = 0; b < n; ++b) {
-        const bool diag = N_.owned(v[b]);
-        const std::vector<PetscInt> &ia = diag ? L_.ia_d : L_.ia_o;
-        const std::vector<PetscInt> &ja = diag ? L_.ja_d : L_.ja_o;
-        PetscScalar *val = diag ? vd_ : vo_;
-        const PetscInt col = diag ? N_.plocal(v[b]) : L_.bcol[N_.ghost_index(v[b])];
-        const PetscInt *row = ja.data() + ia[r0], *end = ja.data() + ia[r0 + 1];
-        const PetscInt p = static_cast<PetscInt>(std::lower_bound(row, end, col) - row);
-        const int wb = wid[b];
-        for (int i = 0; i < wa; ++i) {
-          PetscScalar *dst = val + ia[r0 + i] + p;
-          const double *src = &H[(off[a] + i) * m + off[b]];
-          if (wb == 3) {
-            dst[0] += src[0];
-            dst[1] += src[1];
-            dst[2] += src[2];
-          } else {
-            for (int j = 0; j < wb; ++j)
-              dst[j] += src[j];
-          }
-        }
-      }
-    }
-  }
-  PetscErrorCode flush_remote(Mat J) {
-    PetscFunctionBeginUser;
-    for (const auto &r : remote_) {
-      PetscInt rows[3], cols[3];
-      for (int i = 0; i < r.wa; ++i)
-        rows[i] = r.row + i;
-      for (int j = 0; j < r.wb; ++j)
-        cols[j] = r.col + j;
-      PetscCall(MatSetValues(J, r.wa, rows, r.wb, cols, &remote_val_[r.at], ADD_VALUES));
-    }
-    PetscFunctionReturn(PETSC_SUCCESS);
-  }
-
-private:
-  struct Remote {
-    PetscInt row, col;
-    int wa, wb;
-    std::size_t at;
-  };
-  const Assembler::CsrLayout &L_;
-  const Assembler::NodeMap &N_;
-  const std::vector<char> &constrained_;
-  PetscScalar *vd_, *vo_;
-  std::vector<double> buf_;
-  std::vector<Remote> remote_;
-  std::vector<PetscScalar> remote_val_;
-};
-
-// The diagonal and off-diagonal SeqAIJ parts of J (off-diagonal null on one rank).
-PetscErrorCode local_parts(Mat J, Mat *Ad, Mat *Ao, const PetscInt **garray) {
-  PetscBool mpi;
-  PetscFunctionBeginUser;
-  PetscCall(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(J), MATMPIAIJ, &mpi));
-  if (mpi) {
-    PetscCall(MatMPIAIJGetSeqAIJ(J, Ad, Ao, garray));
-  } else {
-    *Ad = J;
-    *Ao = nullptr;
-    *garray = nullptr;
-  }
-  PetscFunctionReturn(PETSC_SUCCESS);
-}
-
-} // namespace
+Assembler::Assembler() : plan_(std::make_unique<JacobianPlan>()) {}
 
 Assembler::~Assembler() {
   VecDestroy(&work_);
   MatDestroy(&J_);
 }
 
+int Assembler::jacobian_recordings() const {
+  return plan_->recordings();
+}
+
 PetscErrorCode Assembler::setup(const Model &model) {
   PetscFunctionBeginUser;
+  PetscCall(VecDestroy(&work_)); // a second setup starts afresh
+  PetscCall(MatDestroy(&J_));
   model_ = &model;
   const LocalMesh &m = model.mesh();
   const int nl = m.num_local(), no = m.num_owned;
@@ -208,15 +101,22 @@ PetscErrorCode Assembler::setup(const Model &model) {
     std::sort(c.begin(), c.end());
     c.erase(std::unique(c.begin(), c.end()), c.end());
   }
-  // Rows of ghost nodes go to their owners.
+  // Rows of ghost nodes go to their owners, in increasing global dof (so by owner rank): the
+  // order of the values the Jacobian sends them (JacobianPlan).
+  JacobianPlan::GhostRows ghost_rows;
+  for (int n = 0; n < nnodes; ++n)
+    if (!N.owned(n)) ghost_rows.node.push_back(n);
+  std::sort(ghost_rows.node.begin(), ghost_rows.node.end(),
+            [&](int a, int b) { return N.gdof(a) < N.gdof(b); });
   std::vector<std::vector<PetscInt>> out(size); // (row, ncols, cols...) per destination
-  for (int n = 0; n < nnodes; ++n) {
-    if (N.owned(n)) continue;
+  for (int n : ghost_rows.node) {
     const PetscInt g = N.gdof(n);
     const int r = owner(dbegin, g);
     out[r].push_back(g);
     out[r].push_back(static_cast<PetscInt>(cols[n].size()));
     out[r].insert(out[r].end(), cols[n].begin(), cols[n].end());
+    ghost_rows.owner.push_back(r);
+    ghost_rows.cols.push_back(cols[n]);
   }
   std::vector<int> scount(size), rcount(size), sdispl(size + 1, 0), rdispl(size + 1, 0);
   for (int r = 0; r < size; ++r)
@@ -231,6 +131,12 @@ PetscErrorCode Assembler::setup(const Model &model) {
     std::copy(out[r].begin(), out[r].end(), sbuf.begin() + sdispl[r]);
   PetscCallMPI(MPI_Alltoallv(sbuf.data(), scount.data(), sdispl.data(), MPIU_INT, rbuf.data(),
                              rcount.data(), rdispl.data(), MPIU_INT, comm));
+  JacobianPlan::IncomingRows incoming;
+  for (int r = 0; r < size; ++r)
+    if (rcount[r] > 0) {
+      incoming.from.push_back(r);
+      incoming.rows.emplace_back(rbuf.begin() + rdispl[r], rbuf.begin() + rdispl[r + 1]);
+    }
   const PetscInt lo = dbegin[rank], hi = dbegin[rank + 1];
   auto owned_node_of = [&](PetscInt g) {
     const PetscInt d = g - lo;
@@ -269,13 +175,22 @@ PetscErrorCode Assembler::setup(const Model &model) {
   if (!edges) PetscCall(MatSetBlockSize(J_, 3));
   PetscCall(MatXAIJSetPreallocation(J_, bs, dnz.data(), onz.data(), nullptr, nullptr));
   PetscCall(MatSetOption(J_, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
+  // Every row is added by its owner (JacobianPlan sends ghost rows itself): nothing is stashed,
+  // and MatAssemblyBegin/End need not communicate.
+  PetscCall(MatSetOption(J_, MAT_NO_OFF_PROC_ENTRIES, PETSC_TRUE));
   PetscCall(MatSetOption(J_, MAT_SYMMETRIC, model.conservative() ? PETSC_TRUE : PETSC_FALSE));
   PetscCall(
       MatSetOption(J_, MAT_SYMMETRY_ETERNAL, model.conservative() ? PETSC_TRUE : PETSC_FALSE));
   PetscCall(insert_pattern(cols, col_width));
   cols.clear();
   cols.shrink_to_fit();
-  PetscCall(build_layout());
+  std::vector<PetscInt> identity_rows;
+  for (int dl : model.constrained_dofs()) {
+    const PetscInt d = petsc_local(dl);
+    if (d < N.owned_dofs()) identity_rows.push_back(d);
+  }
+  PetscCall(plan_->setup(J_, nodes_, constrained_, identity_rows, std::move(ghost_rows), incoming,
+                         col_width));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -303,40 +218,6 @@ PetscErrorCode Assembler::insert_pattern(const std::vector<std::vector<PetscInt>
   PetscCall(MatAssemblyBegin(J_, MAT_FINAL_ASSEMBLY));
   PetscCall(MatAssemblyEnd(J_, MAT_FINAL_ASSEMBLY));
   PetscCall(MatSetOption(J_, MAT_NEW_NONZERO_LOCATION_ERR, PETSC_TRUE));
-  PetscFunctionReturn(PETSC_SUCCESS);
-}
-
-// Copy the CSR structure of the local parts, and map ghost nodes to off-diagonal columns.
-PetscErrorCode Assembler::build_layout() {
-  Mat parts[2];
-  const PetscInt *garray;
-  PetscFunctionBeginUser;
-  PetscCall(local_parts(J_, &parts[0], &parts[1], &garray));
-  std::vector<PetscInt> *ia[2] = {&layout_.ia_d, &layout_.ia_o};
-  std::vector<PetscInt> *ja[2] = {&layout_.ja_d, &layout_.ja_o};
-  PetscInt ncols_o = 0;
-  for (int k = 0; k < 2; ++k) {
-    if (!parts[k]) continue;
-    PetscInt n;
-    const PetscInt *i, *j;
-    PetscBool done;
-    PetscCall(MatGetRowIJ(parts[k], 0, PETSC_FALSE, PETSC_FALSE, &n, &i, &j, &done));
-    PetscCheck(done, PETSC_COMM_SELF, PETSC_ERR_SUP, "MatGetRowIJ is not supported here");
-    ia[k]->assign(i, i + n + 1);
-    ja[k]->assign(j, j + i[n]);
-    PetscCall(MatRestoreRowIJ(parts[k], 0, PETSC_FALSE, PETSC_FALSE, &n, &i, &j, &done));
-    if (k == 1) PetscCall(MatGetSize(parts[1], nullptr, &ncols_o));
-  }
-  const NodeMap &N = nodes_;
-  layout_.bcol.assign((N.nl - N.no) + (N.nel - N.neo), -1);
-  const int nnodes = N.nl + N.nel;
-  for (int n = 0; n < nnodes && garray; ++n) {
-    if (N.owned(n)) continue;
-    const PetscInt want = N.gdof(n);
-    const PetscInt *p = std::lower_bound(garray, garray + ncols_o, want);
-    if (p != garray + ncols_o && *p == want)
-      layout_.bcol[N.ghost_index(n)] = static_cast<PetscInt>(p - garray);
-  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -445,33 +326,12 @@ PetscErrorCode Assembler::residual(Vec u, double lambda, Vec F) {
 }
 
 PetscErrorCode Assembler::jacobian(Vec u, double lambda, Mat J) {
-  Mat Ad, Ao;
-  const PetscInt *garray;
-  PetscScalar *vd, *vo = nullptr;
   PetscFunctionBeginUser;
   PetscCheck(J == J_, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG,
              "the Jacobian must be assembled into the assembler's own matrix");
   const double t0 = MPI_Wtime();
   PetscCall(gather_local(u, lambda));
-  PetscCall(MatZeroEntries(J));
-  PetscCall(local_parts(J, &Ad, &Ao, &garray));
-  PetscCall(MatSeqAIJGetArray(Ad, &vd));
-  if (Ao) PetscCall(MatSeqAIJGetArray(Ao, &vo));
-  CsrSink sink(layout_, nodes_, constrained_, vd, vo);
-  model_->evaluate(ulocal_.data(), lambda, nullptr, &sink);
-  // Identity rows and columns of the owned constrained dofs.
-  for (int dl : model_->constrained_dofs()) {
-    const PetscInt d = petsc_local(dl);
-    if (d >= nodes_.owned_dofs()) continue;
-    const PetscInt *row = layout_.ja_d.data() + layout_.ia_d[d];
-    const PetscInt *end = layout_.ja_d.data() + layout_.ia_d[d + 1];
-    vd[layout_.ia_d[d] + (std::lower_bound(row, end, static_cast<PetscInt>(d)) - row)] += 1.0;
-  }
-  PetscCall(MatSeqAIJRestoreArray(Ad, &vd));
-  if (Ao) PetscCall(MatSeqAIJRestoreArray(Ao, &vo));
-  PetscCall(sink.flush_remote(J));
-  PetscCall(MatAssemblyBegin(J, MAT_FINAL_ASSEMBLY));
-  PetscCall(MatAssemblyEnd(J, MAT_FINAL_ASSEMBLY));
+  PetscCall(plan_->assemble(*model_, ulocal_.data(), lambda, J));
   assembly_seconds_ += MPI_Wtime() - t0;
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -1,6 +1,8 @@
 // The assembled Hessian against finite differences of the assembled residual, and the residual
 // against finite differences of the energy, on a small curved shell with every energy term,
-// support and load switched on; exact preallocation; symmetry. Runs on 1 and 2 ranks.
+// support and load switched on; exact preallocation; symmetry. The Jacobian's assembly plan
+// (recorded positions, off-rank rows sent by the assembler) against a straightforward reference
+// assembly through MatSetValues, and its replay. Runs on 1 and 2 ranks.
 #include "thinshell/assembly/assembler.hpp"
 #include "thinshell/case/case.hpp"
 
@@ -26,8 +28,8 @@ void build(Problem &p, const std::string &options) {
   ASSERT_EQ(PetscOptionsInsertString(nullptr, options.c_str()), 0);
   ASSERT_EQ(read_case(PETSC_COMM_WORLD, "", 0, nullptr, p.c), 0);
   const BendingModelInfo &bm = bending_model_info(p.c.model.bending);
-  ASSERT_EQ(load_local_mesh(PETSC_COMM_WORLD, p.c.mesh.file, {p.c.mesh.size},
-                            PartitionMethod::Metis, p.mesh, bm.flaps, bm.edges),
+  ASSERT_EQ(load_local_mesh(PETSC_COMM_WORLD, p.c.mesh.file, {p.c.mesh.size}, p.c.mesh.partition,
+                            p.mesh, bm.flaps, bm.edges),
             0);
   ASSERT_EQ(p.model.setup(p.c, p.mesh), 0);
   ASSERT_EQ(p.assembler.setup(p.model), 0);
@@ -259,3 +261,189 @@ TEST_P(GradientTest, ResidualIsEnergyGradient) {
 
 INSTANTIATE_TEST_SUITE_P(Cases, GradientTest,
                          ::testing::Values(kAllTerms, kHeldPressure, kMidedge, kMorley));
+
+// ---------------------------------------------------------------------------------------------
+// The assembly plan against a reference assembly.
+
+// The straightforward assembly the plan must reproduce: every element Hessian through
+// MatSetValues(ADD_VALUES) (rows of other ranks through PETSc's stash), the rows and columns of
+// constrained dofs dropped (negative indices, which MatSetValues ignores), then the identity on
+// the diagonal of the constrained owned dofs.
+class ReferenceSink : public ElementSink {
+public:
+  ReferenceSink(const Assembler::NodeMap &nodes, const std::vector<char> &fixed, Mat R)
+      : N_(nodes), fixed_(fixed), R_(R) {}
+  void add(int n, const int *v, const double *H) override {
+    std::vector<PetscInt> idx;
+    for (int a = 0; a < n; ++a)
+      for (int c = 0; c < N_.width(v[a]); ++c)
+        idx.push_back(fixed_[N_.ldof(v[a]) + c] ? -1 : N_.gdof(v[a]) + c);
+    const PetscInt m = static_cast<PetscInt>(idx.size());
+    if (MatSetValues(R_, m, idx.data(), m, idx.data(), H, ADD_VALUES)) ok_ = false;
+    ++calls_;
+  }
+  bool ok_ = true;
+  long calls_ = 0;
+
+private:
+  const Assembler::NodeMap &N_;
+  const std::vector<char> &fixed_;
+  Mat R_;
+};
+
+// The reference Jacobian of p at u (a new matrix).
+Mat reference_jacobian(Problem &p, Vec u, double lambda) {
+  const Assembler::NodeMap &N = p.assembler.nodes();
+  std::vector<char> fixed(p.model.num_local_dofs(), 0);
+  for (int d : p.model.constrained_dofs())
+    fixed[d] = 1;
+  std::vector<double> local;
+  EXPECT_EQ(p.assembler.local_values(u, lambda, local), 0);
+  Mat R;
+  MatCreateAIJ(PETSC_COMM_WORLD, N.owned_dofs(), N.owned_dofs(), PETSC_DETERMINE, PETSC_DETERMINE,
+               200, nullptr, 200, nullptr, &R);
+  MatSetOption(R, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_FALSE);
+  ReferenceSink sink(N, fixed, R);
+  p.model.evaluate(local.data(), lambda, nullptr, &sink);
+  EXPECT_TRUE(sink.ok_);
+  for (int d : p.model.constrained_dofs()) {
+    const int n = d < 3 * N.nl ? d / 3 : N.nl + (d - 3 * N.nl);
+    if (N.owned(n))
+      MatSetValue(R, N.gdof(n) + (d - N.ldof(n)), N.gdof(n) + (d - N.ldof(n)), 1.0, ADD_VALUES);
+  }
+  MatAssemblyBegin(R, MAT_FINAL_ASSEMBLY);
+  MatAssemblyEnd(R, MAT_FINAL_ASSEMBLY);
+  return R;
+}
+
+// |A - B| / |B| in the Frobenius norm (over all ranks).
+double rel_matrix_diff(Mat A, Mat B) {
+  Mat D;
+  PetscReal nd, nb;
+  MatDuplicate(B, MAT_COPY_VALUES, &D);
+  MatAXPY(D, -1.0, A, DIFFERENT_NONZERO_PATTERN);
+  MatNorm(D, NORM_FROBENIUS, &nd);
+  MatNorm(B, NORM_FROBENIUS, &nb);
+  MatDestroy(&D);
+  return nd / nb;
+}
+
+// Clamped, pinned and symmetry supports with a prescribed displacement; the pressure is a
+// follower load on the free side1 (no potential: an unsymmetric Jacobian) unless side1 is held.
+const std::string kPlanSupports =
+    kMesh + "-mesh_size 0.1 -material_E 1e4 -material_nu 0.3 -material_thickness 0.05 "
+            "-bc_clamped arc0 -bc_pinned arc1 -bc_symmetry_x side0 "
+            "-load_traction 0.1,0.2,-1 -load_pressure 5 ";
+
+struct PlanCase {
+  std::string name, options;
+  bool conservative;
+};
+
+std::ostream &operator<<(std::ostream &os, const PlanCase &c) {
+  return os << c.name;
+}
+
+class AssemblyPlanTest : public ::testing::TestWithParam<PlanCase> {};
+
+TEST_P(AssemblyPlanTest, MatchesReferenceAssembly) {
+  Problem p;
+  build(p, GetParam().options);
+  ASSERT_EQ(p.model.conservative(), GetParam().conservative);
+  Vec u;
+  p.assembler.create_vector(&u);
+  make_state(p, 0.05, 0.7, u);
+  Mat J = p.assembler.matrix();
+  ASSERT_EQ(p.assembler.jacobian(u, 0.7, J), 0);
+  Mat R = reference_jacobian(p, u, 0.7);
+  const double err = rel_matrix_diff(J, R);
+  PetscPrintf(PETSC_COMM_WORLD, "    %s: |J - J_ref| / |J_ref| = %.2e\n", GetParam().name.c_str(),
+              err);
+  EXPECT_LT(err, 1e-14);
+  PetscBool assembled = PETSC_FALSE;
+  MatAssembled(J, &assembled);
+  EXPECT_TRUE(assembled);
+  if (!GetParam().conservative) {
+    PetscBool sym = PETSC_TRUE;
+    MatIsSymmetric(R, 1e-10, &sym);
+    EXPECT_FALSE(sym); // the case is really unsymmetric
+  }
+  MatDestroy(&R);
+  VecDestroy(&u);
+}
+
+// The positions are recorded once: later Jacobians replay them, at any state, and give the same
+// matrix as a first Jacobian would, to the last bit.
+TEST_P(AssemblyPlanTest, ReplayIsStable) {
+  Problem p;
+  build(p, GetParam().options);
+  Vec u, w;
+  p.assembler.create_vector(&u);
+  p.assembler.create_vector(&w);
+  make_state(p, 0.05, 0.7, u);
+  make_state(p, 0.02, 0.3, w);
+  Mat J = p.assembler.matrix(), first;
+  EXPECT_EQ(p.assembler.jacobian_recordings(), 0);
+  ASSERT_EQ(p.assembler.jacobian(u, 0.7, J), 0);
+  MatDuplicate(J, MAT_COPY_VALUES, &first);
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(p.assembler.jacobian(w, 0.3, J), 0);
+    ASSERT_EQ(p.assembler.jacobian(u, 0.7, J), 0);
+    EXPECT_EQ(rel_matrix_diff(J, first), 0.0) << "replay " << k;
+  }
+  EXPECT_EQ(p.assembler.jacobian_recordings(), 1);
+  Mat R = reference_jacobian(p, w, 0.3);
+  ASSERT_EQ(p.assembler.jacobian(w, 0.3, J), 0);
+  EXPECT_LT(rel_matrix_diff(J, R), 1e-14);
+  MatInfo info;
+  MatGetInfo(J, MAT_GLOBAL_SUM, &info);
+  EXPECT_EQ(info.mallocs, 0.0);
+  MatDestroy(&R);
+  MatDestroy(&first);
+  VecDestroy(&u);
+  VecDestroy(&w);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Models, AssemblyPlanTest,
+    ::testing::Values(
+        PlanCase{"hinge_follower", kPlanSupports, false},
+        PlanCase{"hinge_held", kPlanSupports + "-bc_clamped arc0,side1", true},
+        PlanCase{"hinge_simple_partition", kPlanSupports + "-partition simple", false},
+        PlanCase{"midedge_follower", kPlanSupports + "-model_bending midedge", false},
+        PlanCase{"midedge_held", kPlanSupports + "-model_bending midedge -bc_clamped arc0,side1",
+                 true},
+        PlanCase{"morley_follower", kPlanSupports + "-model_bending morley", false},
+        PlanCase{"morley_held", kPlanSupports + "-model_bending morley -bc_clamped arc0,side1",
+                 true},
+        PlanCase{"morley_simple_partition",
+                 kPlanSupports + "-model_bending morley -partition simple", false}),
+    [](const ::testing::TestParamInfo<PlanCase> &info) { return info.param.name; });
+
+// When the model's sequence of element Hessians changes (here: the same model set up again
+// without its pressure), the replay notices and records again, on every rank.
+TEST(AssemblyPlan, RecordsAgainWhenTheElementsChange) {
+  Problem p;
+  build(p, kPlanSupports);
+  Vec u;
+  p.assembler.create_vector(&u);
+  make_state(p, 0.05, 0.7, u);
+  Mat J = p.assembler.matrix();
+  ASSERT_EQ(p.assembler.jacobian(u, 0.7, J), 0);
+  ASSERT_EQ(p.assembler.jacobian(u, 0.7, J), 0);
+  EXPECT_EQ(p.assembler.jacobian_recordings(), 1);
+  ASSERT_EQ(PetscOptionsClear(nullptr), 0);
+  ASSERT_EQ(PetscOptionsInsertString(nullptr, (kPlanSupports + "-load_pressure 0").c_str()), 0);
+  Case c2;
+  ASSERT_EQ(read_case(PETSC_COMM_WORLD, "", 0, nullptr, c2), 0);
+  ASSERT_EQ(p.model.setup(c2, p.mesh), 0); // the same supports: the same constrained dofs
+  ASSERT_EQ(p.assembler.jacobian(u, 0.7, J), 0);
+  EXPECT_EQ(p.assembler.jacobian_recordings(), 2);
+  Mat R = reference_jacobian(p, u, 0.7);
+  EXPECT_LT(rel_matrix_diff(J, R), 1e-14);
+  ASSERT_EQ(p.assembler.jacobian(u, 0.7, J), 0);
+  EXPECT_EQ(p.assembler.jacobian_recordings(), 2);
+  EXPECT_LT(rel_matrix_diff(J, R), 1e-14);
+  MatDestroy(&R);
+  VecDestroy(&u);
+}

@@ -2,6 +2,11 @@
 // Model over all ranks, with exact preallocation from the stencil graph. The only layer that
 // sees PETSc vectors and matrices of the whole problem.
 //
+// The Jacobian is assembled through a plan (src/assembly/jacobian_plan.hpp): the place of every
+// element block in the local CSR value arrays is found once (on the first Jacobian) and replayed,
+// rows owned by other ranks go to their owners in one message per neighbour, and nothing passes
+// through MatSetValues or PETSc's stash.
+//
 // Dof layout: each rank owns the dofs of its owned vertices (3 each: x, y, z, in the order of
 // their global numbers), followed, with edge unknowns, by those of its owned edges (1 each);
 // ranks follow each other. Without edge unknowns, vertex g has dofs 3 g + c and the vectors and
@@ -16,12 +21,18 @@
 #include <petscvec.h>
 
 #include <functional>
+#include <memory>
 
 namespace thinshell {
 
+class JacobianPlan;
+
 class Assembler {
 public:
+  Assembler();
   ~Assembler();
+  Assembler(const Assembler &) = delete;
+  Assembler &operator=(const Assembler &) = delete;
   /// Layout, ghost scatter, local-to-global map and the preallocated matrix. Collective.
   PetscErrorCode setup(const Model &model);
 
@@ -41,6 +52,9 @@ public:
   PetscErrorCode impose_constraints(Vec u, double lambda) const;
 
   double assembly_seconds() const { return assembly_seconds_; }
+  /// How many times the Jacobian's element positions were recorded: 1 after the first Jacobian,
+  /// and again only if the model's sequence of element Hessians changed (0 before any).
+  int jacobian_recordings() const;
   PetscInt global_dofs() const { return global_dofs_; }
 
   /// Where the dofs of a local node live. Nodes as in ElementSink: vertex v < nl (3 dofs), edge
@@ -64,27 +78,19 @@ public:
   };
   const NodeMap &nodes() const { return nodes_; }
 
-  /// The matrix layout seen from this rank: where each block of an owned block row lives in the
-  /// local CSR arrays of the diagonal and off-diagonal parts. Public for the element sink.
-  struct CsrLayout {
-    std::vector<PetscInt> ia_d, ja_d, ia_o, ja_o; ///< CSR of the diagonal / off-diagonal parts
-    std::vector<PetscInt> bcol; ///< per ghost node: compressed column of its first dof, or -1
-  };
-
 private:
   PetscErrorCode gather_local(Vec u, double lambda);
   PetscErrorCode insert_pattern(const std::vector<std::vector<PetscInt>> &cols,
                                 const std::function<int(PetscInt)> &col_width);
   /// PETSc local-form index of the model-local dof d.
   PetscInt petsc_local(int d) const { return perm_.empty() ? d : perm_[d]; }
-  PetscErrorCode build_layout();
 
   const Model *model_ = nullptr;
   Vec work_ = nullptr; ///< ghosted work vector
   Mat J_ = nullptr;
   std::vector<double> ulocal_, glocal_;
   std::vector<char> constrained_; ///< per local dof
-  CsrLayout layout_;
+  std::unique_ptr<JacobianPlan> plan_;
   NodeMap nodes_;
   std::vector<PetscInt> perm_; ///< model-local dof -> PETSc local-form index (empty: identity)
   PetscInt global_dofs_ = 0;

@@ -1,0 +1,326 @@
+// Benchmarks of the Jacobian assembly against its element kernels (Google Benchmark, PETSc main),
+// per bending model, on a clamped unit square under pressure (examples/plate_clamped.yaml)
+// meshed from meshes/square.geo to about 1e5 unknowns:
+//   BM_JacobianAssembly/<case>  the whole Assembler::jacobian: gather of the ghosted state,
+//                               kernels, scatter into the matrix, off-rank exchange, assembly
+//   BM_JacobianKernels/<case>   the same Model::evaluate with a sink that only touches each
+//                               element Hessian: the kernels alone, the floor of the assembly
+//   BM_MatZeroEntries/<case>, BM_MatAssembly/<case> (MatAssemblyBegin/End of the assembled
+//                               matrix, as the Jacobian calls it), BM_Residual/<case>
+// The ratio of the first two is the assembly's overhead over its kernels. hinge_morton (one rank
+// only) is a what-if for the mesh layer: the hinge case with its vertices renumbered along a
+// Morton curve and its triangles and hinges sorted by their first vertex (gmsh's numbering is
+// not spatially local). Measures only, never passes or fails.
+//
+// On several ranks (mpiexec -n N bench_assembly) every iteration's time is the slowest rank's
+// (manual time, reduced with MPI_MAX), so that every rank's Google Benchmark takes the same
+// decisions (iteration counts) and the collectives match (so no --benchmark_enable_random_
+// interleaving there: each rank would shuffle its own way); rank 0 prints. Each benchmark also
+// reports the minimum over repetitions (--benchmark_repetitions=N): on a shared machine the
+// least disturbed run.
+#include <benchmark/benchmark.h>
+
+#include "thinshell/assembly/assembler.hpp"
+#include "thinshell/case/case.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+using namespace thinshell;
+
+namespace {
+
+struct ModelCase {
+  const char *name, *bending;
+  double mesh_size; ///< about 1e5 unknowns on meshes/square.geo
+  bool morton;      ///< renumber the mesh locally (one rank)
+};
+// hinge/midedge: 3 per vertex (h = 0.006: 32556 vertices, 97668 unknowns); morley: 3 per vertex
+// and 1 per edge (h = 0.0085: 16284 vertices, 48377 edges, 97229 unknowns).
+const ModelCase kCases[] = {{"hinge", "hinge", 0.006, false},
+                            {"morley", "morley", 0.0085, false},
+                            {"midedge", "midedge", 0.006, false},
+                            {"hinge_morton", "hinge", 0.006, true}};
+
+struct Problem {
+  LocalMesh mesh;
+  Case c;
+  Model model;
+  Assembler assembler;
+  Vec u = nullptr, F = nullptr;
+  std::vector<double> local; ///< the local state of u (constraints imposed)
+  double lambda = 1.0;
+  ~Problem() {
+    VecDestroy(&u);
+    VecDestroy(&F);
+  }
+};
+
+#define BENCH_CHECK(call)                                                                          \
+  do {                                                                                             \
+    if ((call) != 0) {                                                                             \
+      std::fprintf(stderr, "bench_assembly: %s failed\n", #call);                                  \
+      std::abort();                                                                                \
+    }                                                                                              \
+  } while (0)
+
+// What-if for the mesh layer, on one rank without flaps or edges (the hinge model): vertices
+// renumbered along a Morton curve of the (x, y) rest positions, triangles and hinges sorted by
+// their smallest vertex, everything that refers to them renumbered alike.
+void renumber_morton(LocalMesh &M) {
+  const int nv = M.num_local();
+  double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+  for (const auto &x : M.x)
+    for (int d = 0; d < 2; ++d) {
+      lo[d] = std::min(lo[d], x[d]);
+      hi[d] = std::max(hi[d], x[d]);
+    }
+  auto key = [&](const std::array<double, 3> &x) {
+    std::uint64_t k = 0;
+    for (int d = 0; d < 2; ++d) {
+      const auto i = static_cast<std::uint32_t>((x[d] - lo[d]) / (hi[d] - lo[d] + 1e-300) * 65535);
+      for (int b = 0; b < 16; ++b)
+        k |= static_cast<std::uint64_t>((i >> b) & 1) << (2 * b + d);
+    }
+    return k;
+  };
+  std::vector<int> order(nv), id(nv);
+  for (int v = 0; v < nv; ++v)
+    order[v] = v;
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return key(M.x[a]) < key(M.x[b]); });
+  for (int i = 0; i < nv; ++i)
+    id[order[i]] = i;
+  const auto x = M.x;
+  const auto tag = M.node_tag;
+  const auto file = M.file_index;
+  for (int i = 0; i < nv; ++i) {
+    M.x[i] = x[order[i]];
+    M.node_tag[i] = tag[order[i]];
+    M.file_index[i] = file[order[i]];
+  }
+  for (auto &t : M.tri)
+    for (int &v : t)
+      v = id[v];
+  for (auto &h : M.hinge)
+    for (int &v : h)
+      v = id[v];
+  for (auto &b : M.boundary) {
+    b.a = id[b.a];
+    b.b = id[b.b];
+    b.c = id[b.c];
+  }
+  const std::size_t nt = M.tri.size();
+  std::vector<int> torder(nt), tid(nt);
+  for (std::size_t t = 0; t < nt; ++t)
+    torder[t] = static_cast<int>(t);
+  auto first = [](const auto &v) { return *std::min_element(v.begin(), v.end()); };
+  std::stable_sort(torder.begin(), torder.end(),
+                   [&](int a, int b) { return first(M.tri[a]) < first(M.tri[b]); });
+  const auto tri = M.tri;
+  const auto ttag = M.tri_tag;
+  const auto flap = M.tri_flap;
+  for (std::size_t t = 0; t < nt; ++t) {
+    M.tri[t] = tri[torder[t]];
+    M.tri_tag[t] = ttag[torder[t]];
+    if (!flap.empty()) M.tri_flap[t] = flap[torder[t]];
+    tid[torder[t]] = static_cast<int>(t);
+  }
+  for (auto &b : M.boundary)
+    b.t = tid[b.t];
+  for (auto &g : M.groups) {
+    for (int &v : g.second.vertices)
+      v = id[v];
+    for (auto &e : g.second.edges)
+      for (int &v : e)
+        v = id[v];
+    for (int &t : g.second.triangles)
+      t = tid[t];
+  }
+  std::stable_sort(M.hinge.begin(), M.hinge.end(),
+                   [&](const auto &a, const auto &b) { return first(a) < first(b); });
+}
+
+// Clamped square plate under pressure, at a smooth displaced state (so that every kernel does its
+// generic work), identical on any number of ranks.
+std::unique_ptr<Problem> build(const ModelCase &mc) {
+  auto p = std::make_unique<Problem>();
+  char options[512];
+  std::snprintf(options, sizeof options,
+                "-mesh_file %s/meshes/square.geo -mesh_size %g -model_bending %s "
+                "-material_E 1.092e6 -material_nu 0.3 -material_thickness 0.01 "
+                "-bc_clamped boundary -load_pressure 1e-4",
+                THINSHELL_SOURCE_DIR, mc.mesh_size, mc.bending);
+  BENCH_CHECK(PetscOptionsClear(nullptr));
+  BENCH_CHECK(PetscOptionsInsertString(nullptr, options));
+  BENCH_CHECK(read_case(PETSC_COMM_WORLD, "", 0, nullptr, p->c));
+  const BendingModelInfo &bm = bending_model_info(p->c.model.bending);
+  MeshReadOptions ropts;
+  ropts.mesh_size = p->c.mesh.size;
+  BENCH_CHECK(load_local_mesh(PETSC_COMM_WORLD, p->c.mesh.file, ropts, PartitionMethod::Metis,
+                              p->mesh, bm.flaps, bm.edges));
+  if (mc.morton) renumber_morton(p->mesh);
+  BENCH_CHECK(p->model.setup(p->c, p->mesh));
+  BENCH_CHECK(p->assembler.setup(p->model));
+  BENCH_CHECK(p->assembler.create_vector(&p->u));
+  BENCH_CHECK(p->assembler.create_vector(&p->F));
+  PetscScalar *a;
+  BENCH_CHECK(VecGetArray(p->u, &a));
+  for (int v = 0; v < p->mesh.num_owned; ++v) {
+    const auto &x = p->mesh.x[v];
+    for (int d = 0; d < 3; ++d)
+      a[3 * v + d] = 1e-3 * std::sin(1.3 * x[0] + 2.1 * x[1] + 0.7 * x[2] + 1.7 * d + 0.3);
+  }
+  for (int e = 0; e < p->mesh.num_owned_edges; ++e)
+    a[3 * p->mesh.num_owned + e] = 1e-3 * std::cos(0.7 * e);
+  BENCH_CHECK(VecRestoreArray(p->u, &a));
+  BENCH_CHECK(p->assembler.impose_constraints(p->u, p->lambda));
+  BENCH_CHECK(p->assembler.local_values(p->u, p->lambda, p->local));
+  // One Jacobian before timing: the first records the positions the later ones replay.
+  BENCH_CHECK(p->assembler.jacobian(p->u, p->lambda, p->assembler.matrix()));
+  return p;
+}
+
+// Built on first use (every rank runs the same benchmarks in the same order), kept for the case's
+// other benchmarks, destroyed before PetscFinalize.
+std::map<std::string, std::unique_ptr<Problem>> &problems() {
+  static std::map<std::string, std::unique_ptr<Problem>> cache;
+  return cache;
+}
+Problem &problem(const ModelCase &mc) {
+  auto &p = problems()[mc.name];
+  if (!p) p = build(mc);
+  return *p;
+}
+
+// A sink that only reads each element Hessian (its first and last entries), so that the kernels
+// and the model's own copies run but nothing is scattered.
+class TouchSink : public ElementSink {
+public:
+  explicit TouchSink(int num_local) : nl_(num_local) {}
+  void add(int n, const int *nodes, const double *hessian) override {
+    int m = 0;
+    for (int a = 0; a < n; ++a)
+      m += nodes[a] < nl_ ? 3 : 1;
+    sum_ += hessian[0] + hessian[m * m - 1];
+    ++calls_;
+  }
+  double sum_ = 0.0;
+  long calls_ = 0;
+
+private:
+  int nl_;
+};
+
+// Time one iteration as the slowest rank's.
+template <class F> void timed(benchmark::State &state, F &&f) {
+  for (auto _ : state) {
+    MPI_Barrier(PETSC_COMM_WORLD);
+    const double t0 = MPI_Wtime();
+    f();
+    double t = MPI_Wtime() - t0;
+    MPI_Allreduce(MPI_IN_PLACE, &t, 1, MPI_DOUBLE, MPI_MAX, PETSC_COMM_WORLD);
+    state.SetIterationTime(t);
+  }
+}
+
+void set_counters(benchmark::State &state, Problem &p) {
+  state.counters["unknowns"] = static_cast<double>(p.assembler.global_dofs());
+  MatInfo info;
+  MatGetInfo(p.assembler.matrix(), MAT_GLOBAL_SUM, &info);
+  state.counters["nonzeros"] = info.nz_used;
+}
+
+void BM_JacobianAssembly(benchmark::State &state, const ModelCase *mc) {
+  Problem &p = problem(*mc);
+  Mat J = p.assembler.matrix();
+  timed(state, [&] { BENCH_CHECK(p.assembler.jacobian(p.u, p.lambda, J)); });
+  set_counters(state, p);
+  state.counters["recordings"] = p.assembler.jacobian_recordings();
+}
+
+void BM_JacobianKernels(benchmark::State &state, const ModelCase *mc) {
+  Problem &p = problem(*mc);
+  TouchSink sink(p.mesh.num_local());
+  timed(state, [&] {
+    EnergyParts e = p.model.evaluate(p.local.data(), p.lambda, nullptr, &sink);
+    benchmark::DoNotOptimize(e);
+  });
+  benchmark::DoNotOptimize(sink.sum_);
+  long calls = sink.calls_ / std::max<long>(1, static_cast<long>(state.iterations()));
+  MPI_Allreduce(MPI_IN_PLACE, &calls, 1, MPI_LONG, MPI_SUM, PETSC_COMM_WORLD);
+  state.counters["elements"] = static_cast<double>(calls);
+  set_counters(state, p);
+}
+
+void BM_MatZeroEntries(benchmark::State &state, const ModelCase *mc) {
+  Problem &p = problem(*mc);
+  Mat J = p.assembler.matrix();
+  timed(state, [&] { BENCH_CHECK(MatZeroEntries(J)); });
+  BENCH_CHECK(p.assembler.jacobian(p.u, p.lambda, J)); // leave it assembled with values
+}
+
+// What the Jacobian pays for MatAssemblyBegin/End: nothing stashed, the pattern unchanged.
+void BM_MatAssembly(benchmark::State &state, const ModelCase *mc) {
+  Problem &p = problem(*mc);
+  Mat J = p.assembler.matrix();
+  timed(state, [&] {
+    BENCH_CHECK(MatAssemblyBegin(J, MAT_FINAL_ASSEMBLY));
+    BENCH_CHECK(MatAssemblyEnd(J, MAT_FINAL_ASSEMBLY));
+  });
+}
+
+void BM_Residual(benchmark::State &state, const ModelCase *mc) {
+  Problem &p = problem(*mc);
+  timed(state, [&] { BENCH_CHECK(p.assembler.residual(p.u, p.lambda, p.F)); });
+}
+
+// Ranks other than 0 report nothing.
+class NullReporter : public benchmark::BenchmarkReporter {
+public:
+  bool ReportContext(const Context &) override { return true; }
+  void ReportRuns(const std::vector<Run> &) override {}
+};
+
+} // namespace
+
+int main(int argc, char **argv) {
+  benchmark::Initialize(&argc, argv);
+  if (PetscInitialize(&argc, &argv, nullptr, nullptr)) return 1;
+  PetscMPIInt rank, size;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
+  using Fn = void (*)(benchmark::State &, const ModelCase *);
+  const std::pair<const char *, Fn> benches[] = {{"BM_JacobianAssembly/", BM_JacobianAssembly},
+                                                 {"BM_JacobianKernels/", BM_JacobianKernels},
+                                                 {"BM_MatZeroEntries/", BM_MatZeroEntries},
+                                                 {"BM_MatAssembly/", BM_MatAssembly},
+                                                 {"BM_Residual/", BM_Residual}};
+  for (const ModelCase &mc : kCases) {
+    if (mc.morton && size > 1) continue;
+    for (const auto &b : benches) {
+      if (mc.morton && b.second != BM_JacobianAssembly && b.second != BM_JacobianKernels) continue;
+      benchmark::RegisterBenchmark((b.first + std::string(mc.name)).c_str(), b.second, &mc)
+          ->UseManualTime()
+          ->Unit(benchmark::kMillisecond)
+          ->ComputeStatistics("min", [](const std::vector<double> &v) {
+            return *std::min_element(v.begin(), v.end());
+          });
+    }
+  }
+  if (rank == 0) {
+    benchmark::RunSpecifiedBenchmarks();
+  } else {
+    NullReporter quiet;
+    benchmark::RunSpecifiedBenchmarks(&quiet);
+  }
+  benchmark::Shutdown();
+  problems().clear();
+  return PetscFinalize() ? 1 : 0;
+}
