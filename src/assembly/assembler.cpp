@@ -232,6 +232,7 @@ PetscErrorCode Assembler::gather_local(Vec u, double lambda) {
   Vec loc;
   const PetscScalar *a;
   PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(assembly_events().gather, u, 0, 0, 0));
   PetscCall(VecCopy(u, work_));
   PetscCall(VecGhostUpdateBegin(work_, INSERT_VALUES, SCATTER_FORWARD));
   PetscCall(VecGhostUpdateEnd(work_, INSERT_VALUES, SCATTER_FORWARD));
@@ -245,6 +246,7 @@ PetscErrorCode Assembler::gather_local(Vec u, double lambda) {
   PetscCall(VecRestoreArrayRead(loc, &a));
   PetscCall(VecGhostRestoreLocalForm(work_, &loc));
   model_->apply_constraints(ulocal_.data(), lambda);
+  PetscCall(PetscLogEventEnd(assembly_events().gather, u, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

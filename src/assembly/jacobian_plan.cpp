@@ -62,6 +62,19 @@ PetscInt find(const PetscInt *row, PetscInt len, PetscInt col) {
 
 } // namespace
 
+const AssemblyEvents &assembly_events() {
+  static const AssemblyEvents events = [] {
+    AssemblyEvents e{};
+    PetscClassId id;
+    PetscClassIdRegister("thinshell assembly", &id);
+    PetscLogEventRegister("AsmGather", id, &e.gather);
+    PetscLogEventRegister("AsmJacElements", id, &e.elements);
+    PetscLogEventRegister("AsmJacExchange", id, &e.exchange);
+    return e;
+  }();
+  return events;
+}
+
 // ---------------------------------------------------------------------------------------------
 // The sinks: the recording finds every block by search and stores it; the replay reads it back.
 
@@ -78,16 +91,18 @@ public:
       error_ = "an element with " + std::to_string(n) + " nodes";
       return;
     }
-    std::uint8_t f = JacobianPlan::kLocal | JacobianPlan::kVertices;
+    std::uint8_t f = JacobianPlan::kLocal | JacobianPlan::kVertices | JacobianPlan::kEdgesLast;
     int m = 0;
     for (int a = 0; a < n; ++a) {
       const int w = N.width(v[a]);
       if (!N.owned(v[a])) f &= ~JacobianPlan::kLocal;
       if (w != 3) f &= ~JacobianPlan::kVertices;
+      if (w == 3 && a > 0 && N.width(v[a - 1]) != 3) f &= ~JacobianPlan::kEdgesLast;
       for (int c = 0; c < w; ++c)
         if (fixed[N.ldof(v[a]) + c]) f |= JacobianPlan::kConstrained;
       m += w;
     }
+    if (f & JacobianPlan::kVertices) f &= ~JacobianPlan::kEdgesLast; // kEdgesLast: some edges
     if (m > JacobianPlan::kMaxDofs) {
       error_ = "an element with " + std::to_string(m) + " dofs";
       return;
@@ -216,6 +231,27 @@ void JacobianPlan::apply_local_vertices(const int *v, const double *__restrict H
   }
 }
 
+// Every node owned, nothing constrained, NV vertices (3 dofs) then NE edges (1 dof): the mid-edge
+// triangle with its flaps and edge rotations (morley), into the diagonal part.
+template <int NV, int NE>
+void JacobianPlan::apply_local_vertices_edges(const int *v, const double *__restrict H,
+                                              const std::uint16_t *__restrict p,
+                                              PetscScalar *__restrict d) const {
+  constexpr int N = NV + NE, M = 3 * NV + NE;
+  for (int a = 0; a < N; ++a) {
+    const Row r = rd_[v[a]];
+    const int wa = a < NV ? 3 : 1, oa = a < NV ? 3 * a : 3 * NV + (a - NV);
+    for (int i = 0; i < wa; ++i) {
+      PetscScalar *__restrict row = d + r.start + i * r.len;
+      const double *h = H + (oa + i) * M;
+      for (int b = 0; b < NV; ++b)
+        add3(row + p[a * N + b], h + 3 * b);
+      for (int b = NV; b < N; ++b)
+        row[p[a * N + b]] += h[3 * NV + (b - NV)];
+    }
+  }
+}
+
 // Any element: nodes of any width, owned or not, constrained dofs skipped (their rows and columns
 // are those of the identity, added once per Jacobian).
 void JacobianPlan::apply_general(std::uint8_t f, int n, const int *v, const double *H,
@@ -279,6 +315,9 @@ void JacobianPlan::apply(std::uint8_t f, int n, const int *v, const double *H,
     default:
       break;
     }
+  } else if (f == (kLocal | kEdgesLast) && n == 9 && v[5] < nodes_->nl && v[6] >= nodes_->nl) {
+    apply_local_vertices_edges<6, 3>(v, H, p, A.d);
+    return;
   }
   apply_general(f, n, v, H, p, A);
 }
@@ -482,6 +521,8 @@ PetscErrorCode JacobianPlan::assemble(const Model &model, const double *u, doubl
                            recv_displ_[s + 1] - recv_displ_[s], MPIU_SCALAR, recv_from_[s], tag_,
                            comm_, &requests_[s]));
   int status;
+  const AssemblyEvents &ev = assembly_events();
+  PetscCall(PetscLogEventBegin(ev.elements, J, 0, 0, 0));
   PetscCall(evaluate(model, u, lambda, J, A, !recorded_, &status));
   // Every rank replays or records alike: a changed sequence anywhere is recorded again.
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &status, 1, MPI_INT, MPI_MAX, comm_));
@@ -500,6 +541,8 @@ PetscErrorCode JacobianPlan::assemble(const Model &model, const double *u, doubl
   // Identity rows and columns of the constrained owned dofs (element entries there skipped).
   for (PetscInt q : identity_pos_)
     A.d[q] += 1.0;
+  PetscCall(PetscLogEventEnd(ev.elements, J, 0, 0, 0));
+  PetscCall(PetscLogEventBegin(ev.exchange, J, 0, 0, 0));
   // Ghost rows to their owners; other ranks' contributions to ours at their positions.
   for (std::size_t s = 0; s < ns; ++s)
     PetscCallMPI(MPI_Isend(ghost_values_.data() + send_displ_[s],
@@ -514,6 +557,7 @@ PetscErrorCode JacobianPlan::assemble(const Model &model, const double *u, doubl
       A.o[-q - 1] += recv_values_[k];
   }
   PetscCallMPI(MPI_Waitall(static_cast<int>(ns), requests_.data() + nr, MPI_STATUSES_IGNORE));
+  PetscCall(PetscLogEventEnd(ev.exchange, J, 0, 0, 0));
   PetscCall(MatSeqAIJRestoreArray(Ad, &A.d));
   if (Ao) PetscCall(MatSeqAIJRestoreArray(Ao, &A.o));
   // Nothing stashed (MAT_NO_OFF_PROC_ENTRIES): no communication, the local parts' bookkeeping.

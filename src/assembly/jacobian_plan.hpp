@@ -31,6 +31,13 @@
 
 namespace thinshell {
 
+/// PETSc log events of the assembly (-log_view): the gather of the ghosted state, the element
+/// loop of a Jacobian (kernels and scatter) and its off-rank exchange. Registered on first use.
+struct AssemblyEvents {
+  PetscLogEvent gather, elements, exchange;
+};
+const AssemblyEvents &assembly_events();
+
 class JacobianPlan {
 public:
   using NodeMap = Assembler::NodeMap;
@@ -69,6 +76,7 @@ public:
   static constexpr std::uint8_t kLocal = 1;    ///< every node owned: all of it in the diagonal part
   static constexpr std::uint8_t kVertices = 2; ///< every node a vertex (3 dofs)
   static constexpr std::uint8_t kConstrained = 4; ///< some dof is constrained
+  static constexpr std::uint8_t kEdgesLast = 8;   ///< some edge nodes (1 dof), after every vertex
   static constexpr int kMaxNodes = 16, kMaxDofs = 64;
 
   /// Where one Jacobian writes: the diagonal and off-diagonal value arrays and the ghost rows.
@@ -81,6 +89,9 @@ public:
   template <int N>
   void apply_local_vertices(const int *v, const double *H, const std::uint16_t *p,
                             PetscScalar *d) const;
+  template <int NV, int NE>
+  void apply_local_vertices_edges(const int *v, const double *H, const std::uint16_t *p,
+                                  PetscScalar *d) const;
   void apply_general(std::uint8_t f, int n, const int *v, const double *H, const std::uint16_t *p,
                      const Arrays &A) const;
 

@@ -2,9 +2,17 @@
 add_executable(test_jacobian test_jacobian.cpp ${PROJECT_SOURCE_DIR}/tests/mpi/main.cpp)
 target_link_libraries(test_jacobian PRIVATE thinshell GTest::gtest)
 target_compile_definitions(test_jacobian PRIVATE THINSHELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# jacobian_np*: finite-difference checks, exact preallocation, symmetry; assembly_plan_np*: the
+# Jacobian's assembly plan against a MatSetValues reference assembly (1e-14), its replay, and a
+# changed sequence of elements recorded again.
 foreach(np 1 2)
-  add_test(NAME jacobian_np${np} COMMAND ${THINSHELL_MPIEXEC} -n ${np} $<TARGET_FILE:test_jacobian>)
-  set_tests_properties(jacobian_np${np} PROPERTIES TIMEOUT 300 LABELS solver PROCESSORS ${np})
+  add_test(NAME jacobian_np${np} COMMAND ${THINSHELL_MPIEXEC} -n ${np} $<TARGET_FILE:test_jacobian>
+                                         --gtest_filter=-*AssemblyPlan*)
+  add_test(NAME assembly_plan_np${np}
+           COMMAND ${THINSHELL_MPIEXEC} -n ${np} $<TARGET_FILE:test_jacobian>
+                   --gtest_filter=*AssemblyPlan*)
+  set_tests_properties(jacobian_np${np} assembly_plan_np${np} PROPERTIES TIMEOUT 300
+                       LABELS solver PROCESSORS ${np})
 endforeach()
 
 # The plate examples as verification tests: within 1 % of the analytic center deflection
