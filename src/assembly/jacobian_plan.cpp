@@ -487,6 +487,17 @@ PetscErrorCode JacobianPlan::evaluate(const Model &model, const double *u, doubl
     PetscCall(d.get(Ad));
     PetscCall(o.get(Ao));
     forget();
+    // The same stencils as the element calls (in another order): room for the recording.
+    std::size_t calls = 0, nodes = 0, blocks = 0;
+    model.for_each_stencil([&](int n, const int *) {
+      ++calls;
+      nodes += n;
+      blocks += n * n;
+    });
+    size_.reserve(calls);
+    flags_.reserve(calls);
+    call_nodes_.reserve(nodes);
+    offsets_.reserve(blocks);
     RecordSink sink(*this, A, d, o);
     model.evaluate(u, lambda, nullptr, &sink);
     if (!sink.error().empty()) {
