@@ -20,6 +20,11 @@
 // column offset within row a, and row i of the block is at that offset plus i row lengths.
 // Constrained dofs (rows and columns removed) are skipped where the element is added (a mask per
 // element), without copying the element matrix.
+//
+// Memory: per element call 2 n^2 bytes of offsets and 4 n of node ids (n nodes), about a fifth of
+// the matrix's own (values and column indices). Time: the additions are bound by cache misses on
+// the matrix rows, so they cost less the more local the mesh numbering is (bench_assembly's
+// hinge_morton case: gmsh's numbering is not).
 #pragma once
 
 #include "thinshell/assembly/assembler.hpp"
