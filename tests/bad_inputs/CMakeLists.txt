@@ -68,6 +68,9 @@ thinshell_bad(probe_off_surface EXIT_CODE 2
 # Not enough memory for the direct solver: stops before assembly, says what to try.
 thinshell_bad(memory_limit CASE good EXIT_CODE 2 ARGS -memory_limit 0.001
   MATCH "not enough memory: the run would need about [0-9.e+-]+ GB [^\n]*0.001 GB is the limit \\(-memory_limit\\). try the iterative solver[^\n]*-solver iterative")
+# A linear-solver path that does not exist: one line with the known ones.
+thinshell_bad(solver_value CASE good EXIT_CODE 2 ARGS -solver mumps
+  MATCH "option -solver: unknown value 'mumps'. known: auto, direct, iterative")
 # A case file that is not YAML, or YAML that is not a mapping of options: one line naming the
 # file and the YAML problem with its line (PETSc alone says only "YAML parser loading error").
 # (No unbalanced square bracket in MATCH: CMake would then not split the arguments after it.)

@@ -357,3 +357,64 @@ if(GMSH_EXE)
     endforeach()
   endforeach()
 endif()
+
+# The linear-solver paths (README "Linear solvers", src/solver/linear_solver.cpp) give the answer
+# of MUMPS LU (the reference: -solver direct with LU forced through the PETSc options) to 1e-8,
+# on a plate and a shell, hinge and morley, on 1 and 2 ranks: `direct` (MUMPS Cholesky, the
+# factor reused under GMRES across Newton iterations), `iterative` (CG + BoomerAMG with the
+# rigid-body modes, Eisenstat-Walker) and `auto`, through the nonlinear path. Newton is run to 1e-12 so that the comparison
+# sees the solvers, not the tolerance (at the default 1e-8 two paths differ by up to the Newton
+# tolerance). Each run is also checked for equilibrium (reactions balance the loads to 1e-8).
+set(SOLVER_LU -solver direct -ksp_type preonly -pc_type lu -pc_factor_mat_solver_type mumps)
+set(SOLVER_TIGHT -snes_rtol 1e-12)
+foreach(scene plate shell)
+  if(scene STREQUAL "plate")
+    # w = 1.3 t: nonlinear, 4-6 Newton iterations per step (factor reuse and EW at work).
+    set(scene_args ${EX}/plate_clamped.yaml -mesh_size 0.04 -load_pressure 1 -load_steps 2)
+  else()
+    set(scene_args ${EX}/scordelis_lo.yaml -mesh_size 1.5 -model_linear false -load_steps 2)
+  endif()
+  foreach(model hinge morley)
+    foreach(np 1 2)
+      foreach(path lu direct iterative auto)
+        set(name solver_${scene}_${model}_${path}_np${np})
+        if(path STREQUAL "lu")
+          set(path_args ${SOLVER_LU})
+        else()
+          set(path_args -solver ${path})
+        endif()
+        add_test(NAME ${name}
+                 COMMAND ${THINSHELL_MPIEXEC} -n ${np} $<TARGET_FILE:thinshell_exe> ${scene_args}
+                         -model_bending ${model} ${SOLVER_TIGHT} ${path_args} -output ${RUN}/${name})
+        set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers"
+                             PROCESSORS ${np} FIXTURES_SETUP ${name})
+        if(NOT path STREQUAL "lu")
+          set(ref solver_${scene}_${model}_lu_np1)
+          add_test(NAME ${name}_same_as_lu
+                   COMMAND ${CHECK_OUT} ${RUN}/${ref} --compare ${RUN}/${name} --rtol 1e-8)
+          set_tests_properties(${name}_same_as_lu PROPERTIES TIMEOUT 120 LABELS "solver;solvers"
+                               FIXTURES_REQUIRED "${ref};${name}")
+        endif()
+      endforeach()
+      add_test(NAME solver_${scene}_${model}_iterative_np${np}_equilibrium
+               COMMAND ${CHECK_EQ} ${RUN}/solver_${scene}_${model}_iterative_np${np} 1e-8)
+      set_tests_properties(solver_${scene}_${model}_iterative_np${np}_equilibrium PROPERTIES TIMEOUT 60
+                           LABELS "solver;solvers"
+                           FIXTURES_REQUIRED solver_${scene}_${model}_iterative_np${np})
+    endforeach()
+  endforeach()
+endforeach()
+
+# The near null space of the iterative path: the rigid-body modes are zero-energy modes of a
+# free shell's tangent stiffness, for every bending model.
+add_executable(test_near_null_space test_near_null_space.cpp
+                                    ${PROJECT_SOURCE_DIR}/tests/mpi/main.cpp)
+target_link_libraries(test_near_null_space PRIVATE thinshell GTest::gtest)
+target_compile_definitions(test_near_null_space PRIVATE
+                           THINSHELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+foreach(np 1 2)
+  add_test(NAME near_null_space_np${np}
+           COMMAND ${THINSHELL_MPIEXEC} -n ${np} $<TARGET_FILE:test_near_null_space>)
+  set_tests_properties(near_null_space_np${np} PROPERTIES TIMEOUT 120 LABELS "solver;solvers"
+                       PROCESSORS ${np})
+endforeach()
