@@ -9,7 +9,7 @@ summary.json (unknowns, Newton iterations, Krylov iterations, linear-solver setu
 assembly / solve / total time, peak resident memory of the largest rank and of all ranks, the
 reference error). Per study, a CSV, a markdown table and a PNG (time and memory against
 unknowns, log-log, per solver, with the fitted growth exponent of each curve) are written into
---out; docs/SCALING.md is assembled from them by --doc (default on).
+--out (default docs/scaling); docs/SCALING.md quotes them, with the reading.
 
 Studies (names for --study):
   plate_hinge     clamped square plate, uniform pressure, hinge model: 1e4 .. 4e6 unknowns;

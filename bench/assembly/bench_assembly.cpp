@@ -7,10 +7,10 @@
 //                               element Hessian: the kernels alone, the floor of the assembly
 //   BM_MatZeroEntries/<case>, BM_MatAssembly/<case> (MatAssemblyBegin/End of the assembled
 //                               matrix, as the Jacobian calls it), BM_Residual/<case>
-// The ratio of the first two is the assembly's overhead over its kernels. hinge_morton (one rank
-// only) is a what-if for the mesh layer: the hinge case with its vertices renumbered along a
-// Morton curve and its triangles and hinges sorted by their first vertex (gmsh's numbering is
-// not spatially local). Measures only, never passes or fails.
+// The ratio of the first two is the assembly's overhead over its kernels (the mesh layer numbers
+// vertices, edges and elements along a Morton curve, src/mesh/distribute.cpp: in gmsh's order
+// the hinge case took 2.3 times its kernels, 1.8 in this one). Measures only, never passes or
+// fails.
 //
 // On several ranks (mpiexec -n N bench_assembly) every iteration's time is the slowest rank's
 // (manual time, reduced with MPI_MAX), so that every rank's Google Benchmark takes the same
@@ -40,14 +40,11 @@ namespace {
 struct ModelCase {
   const char *name, *bending;
   double mesh_size; ///< about 1e5 unknowns on meshes/square.geo
-  bool morton;      ///< renumber the mesh locally (one rank)
 };
 // hinge/midedge: 3 per vertex (h = 0.006: 32556 vertices, 97668 unknowns); morley: 3 per vertex
 // and 1 per edge (h = 0.0085: 16284 vertices, 48377 edges, 97229 unknowns).
-const ModelCase kCases[] = {{"hinge", "hinge", 0.006, false},
-                            {"morley", "morley", 0.0085, false},
-                            {"midedge", "midedge", 0.006, false},
-                            {"hinge_morton", "hinge", 0.006, true}};
+const ModelCase kCases[] = {
+    {"hinge", "hinge", 0.006}, {"morley", "morley", 0.0085}, {"midedge", "midedge", 0.006}};
 
 struct Problem {
   LocalMesh mesh;
@@ -71,82 +68,6 @@ struct Problem {
     }                                                                                              \
   } while (0)
 
-// What-if for the mesh layer, on one rank without flaps or edges (the hinge model): vertices
-// renumbered along a Morton curve of the (x, y) rest positions, triangles and hinges sorted by
-// their smallest vertex, everything that refers to them renumbered alike.
-void renumber_morton(LocalMesh &M) {
-  const int nv = M.num_local();
-  double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
-  for (const auto &x : M.x)
-    for (int d = 0; d < 2; ++d) {
-      lo[d] = std::min(lo[d], x[d]);
-      hi[d] = std::max(hi[d], x[d]);
-    }
-  auto key = [&](const std::array<double, 3> &x) {
-    std::uint64_t k = 0;
-    for (int d = 0; d < 2; ++d) {
-      const auto i = static_cast<std::uint32_t>((x[d] - lo[d]) / (hi[d] - lo[d] + 1e-300) * 65535);
-      for (int b = 0; b < 16; ++b)
-        k |= static_cast<std::uint64_t>((i >> b) & 1) << (2 * b + d);
-    }
-    return k;
-  };
-  std::vector<int> order(nv), id(nv);
-  for (int v = 0; v < nv; ++v)
-    order[v] = v;
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return key(M.x[a]) < key(M.x[b]); });
-  for (int i = 0; i < nv; ++i)
-    id[order[i]] = i;
-  const auto x = M.x;
-  const auto tag = M.node_tag;
-  const auto file = M.file_index;
-  for (int i = 0; i < nv; ++i) {
-    M.x[i] = x[order[i]];
-    M.node_tag[i] = tag[order[i]];
-    M.file_index[i] = file[order[i]];
-  }
-  for (auto &t : M.tri)
-    for (int &v : t)
-      v = id[v];
-  for (auto &h : M.hinge)
-    for (int &v : h)
-      v = id[v];
-  for (auto &b : M.boundary) {
-    b.a = id[b.a];
-    b.b = id[b.b];
-    b.c = id[b.c];
-  }
-  const std::size_t nt = M.tri.size();
-  std::vector<int> torder(nt), tid(nt);
-  for (std::size_t t = 0; t < nt; ++t)
-    torder[t] = static_cast<int>(t);
-  auto first = [](const auto &v) { return *std::min_element(v.begin(), v.end()); };
-  std::stable_sort(torder.begin(), torder.end(),
-                   [&](int a, int b) { return first(M.tri[a]) < first(M.tri[b]); });
-  const auto tri = M.tri;
-  const auto ttag = M.tri_tag;
-  const auto flap = M.tri_flap;
-  for (std::size_t t = 0; t < nt; ++t) {
-    M.tri[t] = tri[torder[t]];
-    M.tri_tag[t] = ttag[torder[t]];
-    if (!flap.empty()) M.tri_flap[t] = flap[torder[t]];
-    tid[torder[t]] = static_cast<int>(t);
-  }
-  for (auto &b : M.boundary)
-    b.t = tid[b.t];
-  for (auto &g : M.groups) {
-    for (int &v : g.second.vertices)
-      v = id[v];
-    for (auto &e : g.second.edges)
-      for (int &v : e)
-        v = id[v];
-    for (int &t : g.second.triangles)
-      t = tid[t];
-  }
-  std::stable_sort(M.hinge.begin(), M.hinge.end(),
-                   [&](const auto &a, const auto &b) { return first(a) < first(b); });
-}
-
 // Clamped square plate under pressure, at a smooth displaced state (so that every kernel does its
 // generic work), identical on any number of ranks.
 std::unique_ptr<Problem> build(const ModelCase &mc) {
@@ -165,7 +86,6 @@ std::unique_ptr<Problem> build(const ModelCase &mc) {
   ropts.mesh_size = p->c.mesh.size;
   BENCH_CHECK(load_local_mesh(PETSC_COMM_WORLD, p->c.mesh.file, ropts, PartitionMethod::Metis,
                               p->mesh, bm.flaps, bm.edges));
-  if (mc.morton) renumber_morton(p->mesh);
   BENCH_CHECK(p->model.setup(p->c, p->mesh));
   BENCH_CHECK(p->assembler.setup(p->model));
   BENCH_CHECK(p->assembler.create_vector(&p->u));
@@ -303,9 +223,7 @@ int main(int argc, char **argv) {
                                                  {"BM_MatAssembly/", BM_MatAssembly},
                                                  {"BM_Residual/", BM_Residual}};
   for (const ModelCase &mc : kCases) {
-    if (mc.morton && size > 1) continue;
     for (const auto &b : benches) {
-      if (mc.morton && b.second != BM_JacobianAssembly && b.second != BM_JacobianKernels) continue;
       benchmark::RegisterBenchmark((b.first + std::string(mc.name)).c_str(), b.second, &mc)
           ->UseManualTime()
           ->Unit(benchmark::kMillisecond)

@@ -16,11 +16,13 @@
 #include "thinshell/analysis/analysis.hpp"
 
 #include "thinshell/io/json.hpp"
+#include "thinshell/solver/linear_solver.hpp"
 
 #include <slepceps.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 namespace thinshell {
@@ -171,6 +173,17 @@ PetscErrorCode BucklingAnalysis::prepare() {
   PetscCall(PCSetType(spc, PCCHOLESKY));
   PetscCall(PCFactorSetMatSolverType(spc, MATSOLVERMUMPS));
   PetscCall(EPSSetFromOptions(eps));
+  {
+    MatSolverType solver = nullptr;
+    PCType pctype;
+    const char *prefix;
+    PetscCall(PCGetType(spc, &pctype));
+    if (std::strcmp(pctype, PCCHOLESKY) == 0 || std::strcmp(pctype, PCLU) == 0)
+      PetscCall(PCFactorGetMatSolverType(spc, &solver));
+    PetscCall(PCGetOptionsPrefix(spc, &prefix));
+    if (solver && std::strcmp(solver, MATSOLVERMUMPS) == 0)
+      PetscCall(default_mumps_workspace(prefix));
+  }
   PetscCall(EPSSolve(eps));
   PetscCall(check_unused_options(comm, true));
   PetscInt nconv;

@@ -2,8 +2,11 @@
 #include "thinshell/mesh/local_mesh.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <cstdint>
 #include <cstring>
+#include <initializer_list>
 #include <numeric>
 #include <thread>
 #include <type_traits>
@@ -140,9 +143,9 @@ struct GlobalInfo {
 };
 
 // Contiguous global numbers by owner rank: the items of rank r get begin[r] .. begin[r + 1] - 1,
-// in their order.
-void number_by_owner(const std::vector<int> &owner, int size, std::vector<PetscInt> &begin,
-                     std::vector<PetscInt> &number) {
+// in the given order of the items.
+void number_by_owner(const std::vector<int> &owner, const std::vector<int> &order, int size,
+                     std::vector<PetscInt> &begin, std::vector<PetscInt> &number) {
   begin.assign(size + 1, 0);
   for (int o : owner)
     ++begin[o + 1];
@@ -150,8 +153,62 @@ void number_by_owner(const std::vector<int> &owner, int size, std::vector<PetscI
     begin[r + 1] += begin[r];
   std::vector<PetscInt> next(begin.begin(), begin.end() - 1);
   number.resize(owner.size());
-  for (std::size_t i = 0; i < owner.size(); ++i)
+  for (int i : order)
     number[i] = next[owner[i]]++;
+}
+
+// A spatially local order of items (vertices, edges, triangles, hinges) given a point of each:
+// along a Morton (Z-order) curve of the mesh's bounding box, 21 bits per coordinate. gmsh numbers
+// nodes and elements in the order it meshes them, so that the vertices of one triangle may lie
+// far apart in memory; numbered along the curve, the rows an element adds to are close in the
+// matrix and the vectors (the Jacobian assembly is bound by those cache misses: bench_assembly's
+// hinge case took 2.3 times its kernels in gmsh's order, 1.7 times in this one).
+class MortonOrder {
+public:
+  explicit MortonOrder(const std::vector<std::array<double, 3>> &x) {
+    for (int d = 0; d < 3; ++d) {
+      lo_[d] = 1e300;
+      double hi = -1e300;
+      for (const auto &p : x) {
+        lo_[d] = std::min(lo_[d], p[d]);
+        hi = std::max(hi, p[d]);
+      }
+      scale_[d] = hi > lo_[d] ? 2097151.0 / (hi - lo_[d]) : 0.0;
+    }
+  }
+  std::uint64_t key(const std::array<double, 3> &p) const {
+    std::uint64_t k = 0;
+    for (int d = 0; d < 3; ++d) {
+      const double f = std::min(2097151.0, std::max(0.0, (p[d] - lo_[d]) * scale_[d]));
+      const auto i = static_cast<std::uint64_t>(f);
+      for (int b = 0; b < 21; ++b)
+        k |= ((i >> b) & 1u) << (3 * b + d);
+    }
+    return k;
+  }
+  /// The permutation of 0 .. n-1 sorting the points point(i) along the curve (stable: ties keep
+  /// their order, so that the result is deterministic).
+  template <class Point> std::vector<int> order(int n, Point point) const {
+    std::vector<std::pair<std::uint64_t, int>> k(n);
+    for (int i = 0; i < n; ++i)
+      k[i] = {key(point(i)), i};
+    std::sort(k.begin(), k.end());
+    std::vector<int> o(n);
+    for (int i = 0; i < n; ++i)
+      o[i] = k[i].second;
+    return o;
+  }
+
+private:
+  double lo_[3], scale_[3];
+};
+
+std::array<double, 3> mean(std::initializer_list<std::array<double, 3>> ps) {
+  std::array<double, 3> m{{0, 0, 0}};
+  for (const auto &p : ps)
+    for (int d = 0; d < 3; ++d)
+      m[d] += p[d] / static_cast<double>(ps.size());
+  return m;
 }
 
 // Build the package of rank r. vertex_owner and global_number are over all vertices.
@@ -159,15 +216,20 @@ void pack_rank(const SurfaceMesh &mesh, const Topology &topo, const std::vector<
                const std::vector<int> &vertex_owner, const std::vector<PetscInt> &global_number,
                const std::vector<PetscInt> &rank_begin, const std::vector<int> &edge_owner,
                const std::vector<PetscInt> &edge_number, const std::vector<PetscInt> &edge_begin,
-               int r, bool flaps, Packer &pk) {
+               const std::vector<int> &tri_order, const std::vector<int> &hinge_order, int r,
+               bool flaps, Packer &pk) {
   const int nv = mesh.num_vertices();
+  // Triangles and hinges in the spatial order (the element loops walk the memory in order).
   std::vector<int> tris, hinges, bnd;
-  for (int t = 0; t < mesh.num_triangles(); ++t)
+  for (int t : tri_order)
     if (part[t] == r) tris.push_back(t);
-  for (int h = 0; h < static_cast<int>(topo.hinges.size()); ++h)
+  for (int h : hinge_order)
     if (part[topo.hinges[h].t[0]] == r) hinges.push_back(h);
   for (int b = 0; b < static_cast<int>(topo.boundary.size()); ++b)
     if (part[topo.boundary[b].t] == r) bnd.push_back(b);
+  std::vector<int> tri_local(mesh.num_triangles(), -1);
+  for (std::size_t i = 0; i < tris.size(); ++i)
+    tri_local[tris[i]] = static_cast<int>(i);
 
   // Local vertices: owned in global order, then ghosts in global order. local_of is dense over
   // all vertices (-1: not needed here, -2: needed, >= 0: local id): O(1) lookups, where sorting
@@ -235,8 +297,7 @@ void pack_rank(const SurfaceMesh &mesh, const Topology &topo, const std::vector<
   std::vector<LocalBoundaryEdge> lb;
   for (int b : bnd) {
     const auto &e = topo.boundary[b];
-    const int lt = static_cast<int>(std::lower_bound(tris.begin(), tris.end(), e.t) - tris.begin());
-    lb.push_back({lid(e.a), lid(e.b), lid(e.c), lt});
+    lb.push_back({lid(e.a), lid(e.b), lid(e.c), tri_local[e.t]});
   }
   pk.put(std::vector<PetscInt>{rank_begin[r], static_cast<PetscInt>(owned.size())});
   pk.put(gnum);
@@ -301,7 +362,7 @@ void pack_rank(const SurfaceMesh &mesh, const Topology &topo, const std::vector<
     }
     for (int t : g.triangles) {
       if (part[t] != r) continue;
-      gt.push_back(static_cast<int>(std::lower_bound(tris.begin(), tris.end(), t) - tris.begin()));
+      gt.push_back(tri_local[t]);
     }
     pk.put(g.name);
     pk.put(std::vector<PetscInt>{g.dim, static_cast<PetscInt>(g.vertices.size())});
@@ -392,8 +453,22 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
     for (int t = 0; t < mesh.num_triangles(); ++t)
       for (int v : mesh.tri[t])
         if (vertex_owner[v] < 0) vertex_owner[v] = part[t];
+    // Vertices, edges, triangles and hinges numbered along a Morton curve (MortonOrder).
+    const MortonOrder morton(mesh.x);
+    auto edge_mid = [&](int e) {
+      return mean({mesh.x[topo.edges[e][0]], mesh.x[topo.edges[e][1]]});
+    };
+    const std::vector<int> vertex_order = morton.order(nv, [&](int v) { return mesh.x[v]; });
+    const std::vector<int> tri_order = morton.order(mesh.num_triangles(), [&](int t) {
+      const auto &v = mesh.tri[t];
+      return mean({mesh.x[v[0]], mesh.x[v[1]], mesh.x[v[2]]});
+    });
+    const std::vector<int> hinge_order =
+        morton.order(static_cast<int>(topo.hinges.size()), [&](int h) {
+          return mean({mesh.x[topo.hinges[h].v[0]], mesh.x[topo.hinges[h].v[1]]});
+        });
     std::vector<PetscInt> rank_begin, global_number;
-    number_by_owner(vertex_owner, size, rank_begin, global_number);
+    number_by_owner(vertex_owner, vertex_order, size, rank_begin, global_number);
     // Edge unknowns: an edge belongs to the rank of its first triangle; contiguous numbers.
     std::vector<int> edge_owner;
     std::vector<PetscInt> edge_begin(size + 1, 0), edge_number;
@@ -401,7 +476,8 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
       edge_owner.resize(topo.num_edges());
       for (int e = 0; e < topo.num_edges(); ++e)
         edge_owner[e] = part[topo.edge_tris[e][0]];
-      number_by_owner(edge_owner, size, edge_begin, edge_number);
+      number_by_owner(edge_owner, morton.order(topo.num_edges(), edge_mid), size, edge_begin,
+                      edge_number);
     }
     PetscInt cut = 0;
     for (const auto &h : topo.hinges)
@@ -418,7 +494,7 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
     for (int r = size - 1; r >= 0; --r) {
       Packer pk;
       pack_rank(mesh, topo, part, vertex_owner, global_number, rank_begin, edge_owner, edge_number,
-                edge_begin, r, flaps, pk);
+                edge_begin, tri_order, hinge_order, r, flaps, pk);
       if (r == 0)
         mine.swap(pk.buf);
       else

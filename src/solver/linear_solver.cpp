@@ -32,6 +32,15 @@ std::string fmt_g(double v) {
 
 } // namespace
 
+PetscErrorCode default_mumps_workspace(const char *prefix) {
+  const std::string name = std::string("-") + (prefix ? prefix : "") + "mat_mumps_icntl_14";
+  PetscBool set;
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsHasName(nullptr, nullptr, name.c_str(), &set));
+  if (!set) PetscCall(PetscOptionsSetValue(nullptr, name.c_str(), "50"));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assembler &assembler,
                                           bool symmetric) {
   PC pc;
@@ -137,6 +146,7 @@ PetscErrorCode LinearSolver::finish(KSP ksp, Assembler &assembler) {
   PetscCall(PetscObjectTypeCompareAny(reinterpret_cast<PetscObject>(pc), &amg, PCGAMG, PCHYPRE,
                                       PCML, ""));
   if (amg) PetscCall(assembler.attach_near_null_space());
+  if (mumps) PetscCall(default_mumps_workspace(nullptr));
   inertia_ = cholesky && mumps;
   if (inertia_ && size > 1) {
     // MUMPS computes the inertia of its root front only without ScaLAPACK.

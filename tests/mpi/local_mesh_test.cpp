@@ -121,8 +121,12 @@ TEST_P(LocalMeshTest, EveryTriangleOwnedExactlyOnce) {
   EXPECT_EQ(local_.tri.size(), local_.tri_tag.size());
   EXPECT_EQ(sorted(all), sorted(serial_.tri_tag)); // a set: each tag once
   EXPECT_EQ(local_.triangles_per_rank, counts);
-  if (GetParam().method == PartitionMethod::Simple) // contiguous blocks in file order
-    EXPECT_EQ(all, serial_.tri_tag);
+  if (GetParam().method == PartitionMethod::Simple) { // contiguous blocks in file order (each
+    // rank's triangles in their spatial order, src/mesh/distribute.cpp: sorted here)
+    std::vector<Tag> own = local_.tri_tag;
+    std::sort(own.begin(), own.end());
+    EXPECT_EQ(allgatherv(own), serial_.tri_tag);
+  }
   // Each local triangle is the serial one, same nodes, same orientation.
   std::map<Tag, int> tri_of_tag;
   for (int t = 0; t < serial_.num_triangles(); ++t)

@@ -52,6 +52,21 @@ stab_check(roof_arclength_ranks_agree FIXTURES "roof_arclength_np1;roof_arclengt
            COMMAND ${CHECK_OUT} ${STAB_RUN}/roof_arclength_np1
                    --compare ${STAB_RUN}/roof_arclength_np2 --rtol 1e-8)
 
+# Arc-length with the other bending models (no edge unknowns): through both limit points onto
+# the stiffening branch, with the stability pattern of the morley run. Their answers carry their
+# known biases (the hinge model's effective nu = -1/3: upper limit -6.6 %; midedge on this
+# unstructured mesh: lower limit +3.5 %), hence the wider tolerances.
+foreach(model hinge midedge)
+  if(model STREQUAL "hinge")
+    set(tol 0.08)
+  else()
+    set(tol 0.05)
+  endif()
+  stab_run(roof_arclength_${model} NP 1 ARGS ${EX}/hinged_roof.yaml -model_bending ${model})
+  stab_check(roof_arclength_${model}_path FIXTURES roof_arclength_${model}
+             COMMAND ${CHECK_STAB} roof ${STAB_RUN}/roof_arclength_${model} ${tol})
+endforeach()
+
 # Linear buckling: the Euler strip, P_cr = pi^2 E t^3 b / (12 L^2) = 9.8696 (1 %), on 1 and 2
 # ranks, and the simply supported square in uniaxial compression, N_cr = 4 pi^2 D / b^2 (1 %).
 foreach(np 1 2)

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Checks of the stability analyses against published answers, from a run's summary.json.
 
-    check_stability.py roof DIR            hinged roof (Sze, Liu & Lo 2004, table 9a)
+    check_stability.py roof DIR [TOL]      hinged roof (Sze, Liu & Lo 2004, table 9a), limit
+                                           points and stiffening branch within TOL (0.02)
     check_stability.py residuals DIR TOL   every saved step is an equilibrium: |F| <= TOL
     check_stability.py buckling DIR VALUE TOL   first buckling load factor within TOL of VALUE
     check_stability.py elastica DIR        imperfect Euler strip against the pinned elastica
@@ -27,7 +28,7 @@ def rel(a, b):
     return (a - b) / abs(b)
 
 
-def roof(folder):
+def roof(folder, tol=0.02):
     s = load(folder)
     steps = [st for st in s["steps"] if st["converged"]]
     if not s["converged"]:
@@ -42,8 +43,8 @@ def roof(folder):
     for e, ref in zip(limits, (0.7421, 0.1729)):
         err = rel(e["load_factor"], ref)
         print(f"limit point at load factor {e['load_factor']:.5f}, Sze {ref}: {100 * err:+.2f} %")
-        if abs(err) > 0.02:
-            fail(f"limit point {e['load_factor']} is not within 2 % of {ref}")
+        if abs(err) > tol:
+            fail(f"limit point {e['load_factor']} is not within {100 * tol:g} % of {ref}")
     # The stiffening branch (after the lower limit point): -W_C at the given loads.
     start = limits[1]["step"] + 1  # index in lam/w of the first step past the lower limit
     lb, wb = lam[start:], w[start:]
@@ -55,8 +56,8 @@ def roof(folder):
         wc = wb[k - 1] + t * (wb[k] - wb[k - 1])
         err = rel(wc, ref)
         print(f"stiffening branch at P/Pmax {p}: -W_C {wc:.3f}, Sze {ref}: {100 * err:+.2f} %")
-        if abs(err) > 0.02:
-            fail(f"-W_C {wc} at P/Pmax {p} is not within 2 % of {ref}")
+        if abs(err) > tol:
+            fail(f"-W_C {wc} at P/Pmax {p} is not within {100 * tol:g} % of {ref}")
     # Stability: no negative eigenvalue before the upper limit point, at least one between the
     # limit points, none after the lower one.
     i1, i2 = limits[0]["step"], limits[1]["step"]
@@ -149,7 +150,7 @@ def main():
         sys.exit(__doc__)
     what, folder = sys.argv[1], sys.argv[2]
     if what == "roof":
-        roof(folder)
+        roof(folder, float(sys.argv[3]) if len(sys.argv) > 3 else 0.02)
     elif what == "residuals":
         residuals(folder, float(sys.argv[3]))
     elif what == "buckling":

@@ -25,6 +25,12 @@
 
 namespace thinshell {
 
+/// MUMPS's workspace relaxation, ICNTL(14), 50 % unless the options set it (MUMPS's default,
+/// 20-35 %, is exceeded by the delayed pivots of a symmetric indefinite factorization: INFOG(1)
+/// = -9 on a 2-rank buckling run). For the factorizations whose options have this prefix (null:
+/// none); only where MUMPS does factor (an option nobody reads would be reported as unused).
+PetscErrorCode default_mumps_workspace(const char *prefix);
+
 class LinearSolver {
 public:
   /// Choose the path and set its defaults on ksp, before KSPSetFromOptions. Collective.
