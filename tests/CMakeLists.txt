@@ -109,6 +109,11 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/reliability/CMakeLists.txt)
   add_subdirectory(reliability)
 endif()
 
+# Accuracy on demand (issue 13): -accuracy against the published answers (tests/accuracy).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/accuracy/CMakeLists.txt)
+  add_subdirectory(accuracy)
+endif()
+
 # Stability (issue 10): limit points, arc-length, buckling, imperfections (tests/stability).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/stability/CMakeLists.txt)
   add_subdirectory(stability)

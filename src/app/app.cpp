@@ -1,5 +1,8 @@
 #include "thinshell/app/app.hpp"
 
+#include "thinshell/app/accuracy.hpp"
+#include "thinshell/app/run.hpp"
+
 #include "thinshell/analysis/advice.hpp"
 #include "thinshell/analysis/analysis.hpp"
 #include "thinshell/case/case.hpp"
@@ -72,7 +75,8 @@ bool is_case_file(const char *arg) {
          (n > 4 && std::strcmp(arg + n - 4, ".yml") == 0);
 }
 
-PetscErrorCode report_reference(const Case &c, const SolveOutcome &out, SummaryInfo &info) {
+PetscErrorCode report_reference(const Case &c, const SolveOutcome &out, bool print,
+                                SummaryInfo &info) {
   PetscFunctionBeginUser;
   if (!c.reference.active() || !out.converged || out.steps.empty() || !out.steps.back().converged)
     PetscFunctionReturn(PETSC_SUCCESS);
@@ -82,7 +86,8 @@ PetscErrorCode report_reference(const Case &c, const SolveOutcome &out, SummaryI
     // One sign convention everywhere: (computed - reference) / |reference|.
     const double err = (v - c.reference.value) / std::abs(c.reference.value);
     const char comp = "xyz"[c.reference.component];
-    PetscCall(PetscPrintf(
+    if (print)
+      PetscCall(PetscPrintf(
         PETSC_COMM_WORLD, "probe %s: u_%c = %.8g, reference %.8g%s%s%s, relative error %+.3e\n",
         p.name.c_str(), comp, v, c.reference.value, c.reference.source.empty() ? "" : " (",
         c.reference.source.c_str(), c.reference.source.empty() ? "" : ")", err));
@@ -94,7 +99,7 @@ PetscErrorCode report_reference(const Case &c, const SolveOutcome &out, SummaryI
 }
 
 /// Peak resident memory (VmHWM of /proc/self/status) of the largest rank and of all ranks, GB.
-std::string memory_json(MPI_Comm comm) {
+std::pair<double, double> peak_rss_gb(MPI_Comm comm) {
   double kb = 0;
   if (std::FILE *f = std::fopen("/proc/self/status", "r")) {
     char line[256];
@@ -105,8 +110,13 @@ std::string memory_json(MPI_Comm comm) {
   double mx = 0, sum = 0;
   MPI_Allreduce(&kb, &mx, 1, MPI_DOUBLE, MPI_MAX, comm);
   MPI_Allreduce(&kb, &sum, 1, MPI_DOUBLE, MPI_SUM, comm);
-  return json::object({{"peak_rss_largest_rank_gb", json::number(mx * 1024 / 1e9)},
-                       {"peak_rss_all_ranks_gb", json::number(sum * 1024 / 1e9)}});
+  return {mx * 1024 / 1e9, sum * 1024 / 1e9};
+}
+
+std::string memory_json(MPI_Comm comm) {
+  const auto [largest, all] = peak_rss_gb(comm);
+  return json::object({{"peak_rss_largest_rank_gb", json::number(largest)},
+                       {"peak_rss_all_ranks_gb", json::number(all)}});
 }
 
 std::string events_json(const std::vector<StabilityEvent> &events) {
@@ -136,7 +146,6 @@ PetscErrorCode check_restart_folder(MPI_Comm comm, const Case &c) {
 PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, char **argv,
                         int &status) {
   PetscFunctionBeginUser;
-  const double t_start = MPI_Wtime();
   PetscCall(insert_case_file(comm, case_file, argc, argv));
   Case c;
   PetscCall(read_case(comm, case_file, argc, argv, c));
@@ -148,6 +157,27 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
              "no mesh: give -mesh_file FILE (.msh or .geo), or mesh: {file: FILE} in the case "
              "file%s%s",
              case_file.empty() ? "" : " ", case_file.c_str());
+  if (c.accuracy.active()) {
+    PetscCall(run_accuracy(comm, c, status));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  RunResult result;
+  PetscCall(run_once(comm, c, RunRequest(), result));
+  status = result.status;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+} // namespace
+
+PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &request,
+                        RunResult &result) {
+  PetscFunctionBeginUser;
+  const double t_start = MPI_Wtime();
+  result = RunResult();
+  Case c = case_in;
+  if (request.mesh_size >= 0) c.mesh.size = request.mesh_size;
+  if (!request.output_dir.empty()) c.output.dir = request.output_dir;
+  result.mesh_size = c.mesh.size;
 
   LocalMesh mesh;
   MeshReadOptions ropts;
@@ -170,7 +200,17 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
   PetscCall(analysis->setup(c, model, assembler));
   // Everything that can be checked before solving is, before the output folder is touched.
   PetscCall(check_probes(mesh, c.output.probes));
-  PetscCall(check_memory(c, assembler, analysis->ksp()));
+  result.unknowns = assembler.global_dofs();
+  if (request.soft_memory) {
+    PetscCall(estimate_memory(c, assembler, analysis->ksp(), &result.memory));
+    if (result.memory.limit > 0 && result.memory.needed > result.memory.limit) {
+      result.memory_exceeded = true;
+      result.status = 1;
+      PetscFunctionReturn(PETSC_SUCCESS);
+    }
+  } else {
+    PetscCall(check_memory(c, assembler, analysis->ksp(), &result.memory));
+  }
   RestartReader restart;
   if (!c.run.restart.empty()) {
     PetscCall(check_restart_folder(comm, c));
@@ -224,25 +264,44 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
 
   SummaryInfo info;
   summary(out, info);
-  if (analysis->last_reactions()) PetscCall(print_reactions(comm, *analysis->last_reactions()));
-  PetscCall(report_reference(c, out, info));
+  if (request.report && analysis->last_reactions())
+    PetscCall(print_reactions(comm, *analysis->last_reactions()));
+  PetscCall(report_reference(c, out, request.report, info));
   PetscCall(writer.write_summary(info, out.steps));
-  PetscCall(PetscPrintf(comm,
-                        "results in %s (solution.xdmf, summary.json); setup %.3f s, solve %.3f s "
-                        "(assembly %.3f s), total %.3f s\n",
-                        writer.dir().c_str(), info.timing.setup_s, info.timing.solve_s,
-                        info.timing.assembly_s, info.timing.total_s));
+  if (request.report)
+    PetscCall(PetscPrintf(comm,
+                          "results in %s (solution.xdmf, summary.json); setup %.3f s, solve %.3f "
+                          "s (assembly %.3f s), total %.3f s\n",
+                          writer.dir().c_str(), info.timing.setup_s, info.timing.solve_s,
+                          info.timing.assembly_s, info.timing.total_s));
+  result.converged = out.converged && !out.interrupted;
+  result.interrupted = out.interrupted;
+  result.message = out.message;
   if (out.interrupted) {
-    PetscCall(PetscPrintf(comm, "thinshell: %s\n", out.message.c_str()));
-    status = 128 + out.interrupted; // as a shell reports a process killed by the signal
+    if (request.report) PetscCall(PetscPrintf(comm, "thinshell: %s\n", out.message.c_str()));
+    result.status = 128 + out.interrupted; // as a shell reports a process killed by the signal
   } else if (!out.converged) {
-    PetscCall(PetscPrintf(comm, "thinshell: error: %s\n", out.message.c_str()));
-    status = 1;
+    if (request.report)
+      PetscCall(PetscPrintf(comm, "thinshell: error: %s\n", out.message.c_str()));
+    result.status = 1;
   }
+  for (auto it = out.steps.rbegin(); it != out.steps.rend(); ++it)
+    if (it->converged) {
+      result.probes = it->probes;
+      break;
+    }
+  for (const auto &f : advice.findings())
+    result.warnings.push_back(f.code);
+  result.seconds = MPI_Wtime() - t_start;
+  result.peak_rss_gb = peak_rss_gb(comm).first;
+  result.summary = info;
+  result.steps = out.steps;
+  for (auto &s : result.steps)
+    s.fields.reset();
+  result.steps_written = writer.steps_written();
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-} // namespace
 
 int run(int argc, char **argv) {
   // The case file is the first argument that is not an option; PETSc sees the rest.

@@ -218,7 +218,32 @@ std::string resolve(const std::string &path, const std::string &case_file, bool 
 const char *const kPrefixes[] = {"mesh_",      "model_",   "material_", "bc_",      "load_",
                                  "probe",      "output",   "partition", "restart",  "reference_",
                                  "memory_",    "analysis", "arclength", "buckling", "imperfection",
-                                 "stability_", "solver"};
+                                 "stability_", "solver",   "accuracy"};
+
+// -accuracy remeshes the .geo at smaller and smaller sizes and estimates the probes' errors.
+PetscErrorCode check_accuracy_case(MPI_Comm comm, const Case &c) {
+  PetscFunctionBeginUser;
+  const std::string &f = c.mesh.file;
+  const bool geo = f.size() > 4 && f.compare(f.size() - 4, 4, ".geo") == 0;
+  PetscCheck(f.empty() || geo, comm, PETSC_ERR_USER_INPUT,
+             "option -accuracy needs a .geo mesh (it remeshes at finer sizes), but -mesh_file is "
+             "'%s'; give the .geo it was made from",
+             f.c_str());
+  PetscCheck(c.mesh.size > 0, comm, PETSC_ERR_USER_INPUT,
+             "option -accuracy needs the starting element size -mesh_size h (> 0); the loop "
+             "refines from it by -accuracy_refine");
+  PetscCheck(!c.output.probes.empty(), comm, PETSC_ERR_USER_INPUT,
+             "option -accuracy estimates the error of the probes, but the case has none; add "
+             "-probe NAME -probe_NAME x,y,z at the points whose accuracy matters");
+  PetscCheck(c.analysis == AnalysisKind::Static, comm, PETSC_ERR_USER_INPUT,
+             "option -accuracy is for -analysis static (it estimates the probes' displacements)");
+  PetscCheck(c.run.restart.empty() && c.buckling.imperfection.empty(), comm, PETSC_ERR_USER_INPUT,
+             "option -accuracy solves on several meshes: it cannot take -restart or "
+             "-imperfection, which belong to one mesh");
+  PetscCheck(!c.mesh.view, comm, PETSC_ERR_USER_INPUT,
+             "option -accuracy solves on several meshes; -mesh_view only shows one: drop one");
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
 
 } // namespace
 
@@ -607,6 +632,37 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
                      c.solver.direct_max_unknowns));
   PetscOptionsEnd();
 
+  PetscBool accuracy_set = PETSC_FALSE;
+  PetscOptionsBegin(comm, nullptr, "thinshell: accuracy on demand", "thinshell");
+  {
+    std::string s;
+    PetscCall(opt_string(PetscOptionsObject, "-accuracy",
+                         "relative error wanted on every probe: solve on finer and finer meshes "
+                         "of the .geo (from -mesh_size) until the Richardson estimate is below it",
+                         "0", s, &accuracy_set));
+    if (accuracy_set) {
+      double v;
+      PetscCheck(parse_double(s, v), comm, PETSC_ERR_USER_INPUT,
+                 "option -accuracy: '%s' is not a number (expected a relative error such as "
+                 "1e-3)",
+                 s.c_str());
+      PetscCheck(v > 0 && v < 1, comm, PETSC_ERR_USER_INPUT,
+                 "option -accuracy: the target must be a relative error in (0, 1), such as 1e-3; "
+                 "got %s",
+                 fmt(v).c_str());
+      c.accuracy.target = v;
+    }
+  }
+  PetscCall(opt_real(PetscOptionsObject, comm, "-accuracy_refine",
+                     "accuracy: factor by which the mesh size shrinks from one mesh to the next "
+                     "(2; 1.4 for a gentler growth of the cost)",
+                     c.accuracy.refine));
+  PetscCall(opt_real(PetscOptionsObject, comm, "-accuracy_max_unknowns",
+                     "accuracy: the largest mesh (unknowns) the loop may solve (0: the largest "
+                     "whose predicted memory fits)",
+                     c.accuracy.max_unknowns));
+  PetscOptionsEnd();
+
   // Validation with ranges.
   PetscCheck(c.material.E > 0, comm, PETSC_ERR_USER_INPUT,
              "option -material_E: Young's modulus must be positive, got %s",
@@ -661,6 +717,15 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
              PETSC_ERR_USER_INPUT,
              "option -imperfection_amplitude needs -imperfection DIR (the output folder of a "
              "buckling run whose mode it scales)");
+  PetscCheck(c.accuracy.refine > 1 && c.accuracy.refine <= 4, comm, PETSC_ERR_USER_INPUT,
+             "option -accuracy_refine: the refinement factor must lie in (1, 4] (2 halves h, 1.4 "
+             "is gentler), got %s",
+             fmt(c.accuracy.refine).c_str());
+  PetscCheck(c.accuracy.max_unknowns >= 0, comm, PETSC_ERR_USER_INPUT,
+             "option -accuracy_max_unknowns: must be positive (0: from the memory estimate), "
+             "got %s",
+             fmt(c.accuracy.max_unknowns).c_str());
+  if (c.accuracy.active()) PetscCall(check_accuracy_case(comm, c));
   c.mesh.file = resolve(c.mesh.file, case_file, on_command_line(argc, argv, "-mesh_file"));
   c.buckling.imperfection =
       resolve(c.buckling.imperfection, case_file, on_command_line(argc, argv, "-imperfection"));

@@ -916,10 +916,48 @@ PetscErrorCode ResultWriter::write_summary(const SummaryInfo &info,
   for (const auto &e : info.extra)
     PetscCheck(extra.insert(e.first).second, mesh_->comm, PETSC_ERR_ARG_WRONG,
                "summary.json: extra value '%s' appears twice", e.first.c_str());
+  PetscCall(write_summary_file(mesh_->comm, dir_, info, steps, steps_written_));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode write_summary_file(MPI_Comm comm, const std::string &dir, const SummaryInfo &info,
+                                  const std::vector<StepRecord> &steps, int steps_written) {
+  PetscMPIInt rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
   std::string err;
-  if (mesh_->rank == 0)
-    err = write_text_atomic(join(dir_, kSummaryName), summary_json(info, steps, steps_written_));
-  PetscCall(raise_from_root(mesh_->comm, err, PETSC_ERR_FILE_WRITE));
+  if (rank == 0)
+    err = write_text_atomic(join(dir, kSummaryName), summary_json(info, steps, steps_written));
+  PetscCall(raise_from_root(comm, err, PETSC_ERR_FILE_WRITE));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode publish_results(MPI_Comm comm, const std::string &from, const std::string &to) {
+  PetscMPIInt rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  std::string err;
+  if (rank == 0) {
+    err = prepare_folder(to);
+    std::remove(join(to, kSummaryName).c_str());
+    // solution.xdmf names solution.h5 by its relative name: the pair moves as it is.
+    for (const char *name : {kH5Name, kXdmfName})
+      if (err.empty()) err = publish(join(from, name), join(to, name));
+  }
+  PetscCall(raise_from_root(comm, err, PETSC_ERR_FILE_WRITE));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode remove_results(MPI_Comm comm, const std::string &dir) {
+  PetscMPIInt rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (rank == 0) {
+    for (const char *name : {kH5Name, kXdmfName, kSummaryName})
+      std::remove(join(dir, name).c_str());
+    std::error_code ec;
+    fs::remove(dir, ec); // only if empty: never anything else that lives there
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

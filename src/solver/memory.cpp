@@ -46,6 +46,7 @@ PetscErrorCode estimate_memory(const Case &c, const Assembler &assembler, Factor
   *est = MemoryEstimate();
   est->matrix_nonzeros = info.nz_allocated;
   est->direct = factor != FactorKind::None;
+  est->factor = factor;
   const double total = predicted_memory(static_cast<double>(assembler.global_dofs()),
                                         est->matrix_nonzeros, size, factor);
   // Ranks on one machine share its memory.
@@ -68,12 +69,12 @@ PetscErrorCode estimate_memory(const Case &c, const Assembler &assembler, Factor
   PetscCallMPI(MPI_Bcast(pair, 2, MPI_DOUBLE, worst.rank, comm));
   est->needed = pair[0];
   est->limit = pair[1];
+  est->machine_share = total > 0 ? est->needed / total : 1;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode check_memory(const Case &c, const Assembler &assembler, KSP ksp,
-                            MemoryEstimate *est_out) {
-  MPI_Comm comm = assembler.model().mesh().comm;
+PetscErrorCode estimate_memory(const Case &c, const Assembler &assembler, KSP ksp,
+                               MemoryEstimate *est) {
   PC pc;
   PCType pctype;
   PetscFunctionBeginUser;
@@ -83,9 +84,18 @@ PetscErrorCode check_memory(const Case &c, const Assembler &assembler, KSP ksp,
                             : std::strcmp(pctype, PCCHOLESKY) == 0 ? FactorKind::Cholesky
                             : std::strcmp(pctype, PCLU) == 0       ? FactorKind::LU
                                                                    : FactorKind::None;
+  PetscCall(estimate_memory(c, assembler, factor, est));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode check_memory(const Case &c, const Assembler &assembler, KSP ksp,
+                            MemoryEstimate *est_out) {
+  MPI_Comm comm = assembler.model().mesh().comm;
+  PetscFunctionBeginUser;
   MemoryEstimate est;
-  PetscCall(estimate_memory(c, assembler, factor, &est));
+  PetscCall(estimate_memory(c, assembler, ksp, &est));
   if (est_out) *est_out = est;
+  const FactorKind factor = est.factor;
   PetscCheck(est.limit <= 0 || est.needed <= est.limit, comm, PETSC_ERR_USER_INPUT,
              "not enough memory: the run would need about %.3g GB on one machine (%" PetscInt_FMT
              " unknowns, %.3g matrix nonzeros%s) but %.3g GB %s; try the iterative solver, which "

@@ -77,3 +77,16 @@ thinshell_bad(yaml_not_mapping EXIT_CODE 2
   MATCH "case file '[^']*yaml_not_mapping.yaml' is YAML that PETSc cannot read as options \\(Unsupported YAML node type: expected mapping\\)")
 thinshell_bad(output_resultants_not_bool CASE good EXIT_CODE 2 ARGS -output_resultants maybe
   MATCH "option -output_resultants: 'maybe' is not a boolean \\(expected true or false\\)")
+# -accuracy (issue 13): it remeshes a .geo, needs a positive relative target, probes to estimate
+# and a refinement factor above 1; each is one line before anything is written.
+thinshell_bad(accuracy_msh CASE good EXIT_CODE 2
+  ARGS -accuracy 1e-3 -mesh_file ${PROJECT_SOURCE_DIR}/tests/meshes/square_msh4.msh
+  MATCH "option -accuracy needs a .geo mesh [^\n]*square_msh4.msh'. give the .geo it was made from")
+thinshell_bad(accuracy_zero CASE good EXIT_CODE 2 ARGS -accuracy 0
+  MATCH "option -accuracy: the target must be a relative error in \\(0, 1\\), such as 1e-3. got 0")
+thinshell_bad(accuracy_negative CASE good EXIT_CODE 2 ARGS -accuracy -1e-3
+  MATCH "option -accuracy: the target must be a relative error in \\(0, 1\\), such as 1e-3. got -0.001")
+thinshell_bad(accuracy_no_probes EXIT_CODE 2 ARGS -accuracy 1e-3
+  MATCH "option -accuracy estimates the error of the probes, but the case has none. add -probe NAME")
+thinshell_bad(accuracy_refine CASE good EXIT_CODE 2 ARGS -accuracy 1e-3 -accuracy_refine 1
+  MATCH "option -accuracy_refine: the refinement factor must lie in \\(1, 4. [^\n]*got 1")

@@ -131,6 +131,15 @@ struct SolverSettings {
   double direct_max_unknowns = 0; ///< -solver_direct_max_unknowns (0: thinshell's crossover)
 };
 
+/// Accuracy on demand (-accuracy tol): the refine-and-estimate loop over whole runs
+/// (src/app/accuracy.cpp).
+struct AccuracySettings {
+  double target = 0;        ///< -accuracy: relative error wanted on every probe (0: off)
+  double refine = 2;        ///< -accuracy_refine: factor by which h shrinks from mesh to mesh
+  double max_unknowns = 0;  ///< -accuracy_max_unknowns (0: the largest that fits in memory)
+  bool active() const { return target > 0; }
+};
+
 struct Case {
   std::string file;                             ///< the case YAML ("" when none)
   std::string name;                             ///< case file name without .yaml
@@ -147,6 +156,7 @@ struct Case {
   Reference reference;
   RunSettings run;
   SolverSettings solver;
+  AccuracySettings accuracy;
 };
 
 /// Insert the case file (YAML) into the options database, below the command line: options on the

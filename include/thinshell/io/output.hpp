@@ -190,6 +190,22 @@ private:
   std::vector<std::int64_t> tri_edges_;
 };
 
+/// Write DIR/summary.json (as ResultWriter::write_summary does) for a run whose solution files
+/// are already in DIR, e.g. moved there by publish_results; steps_written is what solution.h5
+/// holds. Collective; rank 0 writes.
+PetscErrorCode write_summary_file(MPI_Comm comm, const std::string &dir, const SummaryInfo &info,
+                                  const std::vector<StepRecord> &steps, int steps_written);
+
+/// Move the solution files (solution.h5, solution.xdmf) of the output folder `from` into the
+/// folder `to` (created if needed), each by one rename over the old one; to's summary.json is
+/// removed first, so that the folder never pairs the new files with an old summary until
+/// write_summary_file writes theirs. Collective; rank 0 moves.
+PetscErrorCode publish_results(MPI_Comm comm, const std::string &from, const std::string &to);
+
+/// Remove an output folder written only as a staging area (its solution files and summary).
+/// Collective; rank 0 removes.
+PetscErrorCode remove_results(MPI_Comm comm, const std::string &dir);
+
 /// One converged step of an earlier run, as its solution.h5 records it.
 struct SavedStep {
   double load_factor = 0;

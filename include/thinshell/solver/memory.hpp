@@ -9,15 +9,19 @@
 
 namespace thinshell {
 
+enum class FactorKind { None, Cholesky, LU };
+
 /// What a run needs in memory (estimate, bytes per machine) against what it may use.
 struct MemoryEstimate {
   double matrix_nonzeros = 0; ///< of the Jacobian, global
   double needed = 0;          ///< bytes on the most loaded machine
   double limit = 0;           ///< bytes that machine may use (MemAvailable or -memory_limit)
   bool direct = false;        ///< a direct factorization (LU or Cholesky) is counted
+  FactorKind factor = FactorKind::None;
+  /// needed / predicted_memory of the whole run: the share of the most loaded machine, so that
+  /// a prediction for another size is predicted_memory(...) * machine_share.
+  double machine_share = 1;
 };
-
-enum class FactorKind { None, Cholesky, LU };
 
 /// Predicted memory of the whole run in bytes, over all ranks (fitted to peak RSS on this
 /// machine: MUMPS LU about 640 n ln n bytes, Cholesky 0.65 of that, 17 % more in total on several
@@ -29,6 +33,10 @@ double predicted_memory(double unknowns, double nonzeros, int ranks, FactorKind 
 /// room (ranks on one machine share its memory; its limit is MemAvailable of /proc/meminfo, or
 /// -memory_limit). Collective.
 PetscErrorCode estimate_memory(const Case &c, const Assembler &assembler, FactorKind factor,
+                               MemoryEstimate *est);
+
+/// The estimate for the PC of ksp (its factor kind: LU, Cholesky or none). Collective.
+PetscErrorCode estimate_memory(const Case &c, const Assembler &assembler, KSP ksp,
                                MemoryEstimate *est);
 
 /// The estimate for the PC of ksp, and a user error saying what to try when it would not fit.

@@ -1,0 +1,47 @@
+// Accuracy on demand (-accuracy tol): solve the case on meshes of the .geo refined by a fixed
+// factor, estimate each probe's error and observed order from the last three solves
+// (Richardson extrapolation), and stop at the first mesh whose estimated error is at most tol
+// for every probe, with the finest mesh's output in the output folder and an "accuracy"
+// section in its summary.json.
+#pragma once
+
+#include "thinshell/case/case.hpp"
+
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace thinshell {
+
+/// Richardson extrapolation of a quantity f (a vector: a probe's displacement, or one of its
+/// components) from three meshes of sizes h, h/r, h/r^2.
+struct Richardson {
+  double order = std::numeric_limits<double>::quiet_NaN(); ///< observed p = ln(|d1|/|d2|)/ln r
+  /// Estimated relative error of the finest value: |d2| / ((r^p - 1) |f_inf|), with p the
+  /// observed order; where that order is off (not asymptotic) with min(p, expected) instead, the
+  /// more pessimistic, and NaN where the differences do not shrink at all.
+  double error = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> extrapolated; ///< f_inf = f3 + d2 / (r^p - 1) (f3 when not asymptotic)
+  bool asymptotic = false;          ///< the checks passed: the estimate may be trusted
+  std::string why;                  ///< why not asymptotic ("" when it is)
+};
+
+/// f1, f2, f3 from the coarsest to the finest mesh, r the refinement factor, expected the
+/// model's order of convergence (a check on the observed one, not an assumption).
+/// Asymptotic means: the differences d1 = f2 - f1, d2 = f3 - f2 point the same way (within 60
+/// degrees; opposite signs mean the error changed sign) and the observed order lies within
+/// [0.5, 2] times the expected one. A quantity that did not change to round-off is converged.
+Richardson richardson(const std::vector<double> &f1, const std::vector<double> &f2,
+                      const std::vector<double> &f3, double r, double expected);
+
+/// The order in which the displacement at a point converges under the bending model: 2 for
+/// every model (morley: Morley's element, O(h^2) in the deflection; hinge and midedge on
+/// unstructured meshes, measured in docs/VERIFICATION.md; the linear membrane triangle).
+double expected_order(BendingModel m);
+
+/// The accuracy loop for c (c.accuracy.active()); sets the exit status: 0 target reached, 1
+/// out of reach (unknowns, memory) or a failed solve, 128 + signal when interrupted.
+/// Collective.
+PetscErrorCode run_accuracy(MPI_Comm comm, const Case &c, int &status);
+
+} // namespace thinshell

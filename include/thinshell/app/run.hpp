@@ -1,0 +1,49 @@
+// One run of a load case on one mesh: load the mesh, set up the model and the analysis, solve,
+// write the output folder. The program's single run (app.cpp) and every mesh of the accuracy
+// loop (accuracy.cpp) go through it.
+#pragma once
+
+#include "thinshell/case/case.hpp"
+#include "thinshell/io/output.hpp"
+#include "thinshell/solver/memory.hpp"
+
+#include <string>
+#include <vector>
+
+namespace thinshell {
+
+struct RunRequest {
+  double mesh_size = -1;  ///< element size for the .geo (< 0: the case's -mesh_size)
+  std::string output_dir; ///< "" : the case's -output
+  bool report = true;     ///< print the reactions, the reference comparison and the results line
+  /// When the memory estimate exceeds the limit, return with RunResult::memory_exceeded set
+  /// (nothing written) instead of a user error.
+  bool soft_memory = false;
+};
+
+/// What one run produced, for the caller to report or to compare across meshes.
+struct RunResult {
+  bool converged = false;  ///< every load step converged (and the run was not interrupted)
+  int status = 0;          ///< the exit status a single run has: 0, 1 (failed), 128 + signal
+  int interrupted = 0;     ///< the signal that stopped it, or 0
+  std::string message;     ///< why it failed ("" on success)
+  bool memory_exceeded = false; ///< soft_memory: the estimate did not fit, nothing was solved
+  double mesh_size = 0;         ///< the element size asked of the .geo
+  PetscInt unknowns = 0;
+  MemoryEstimate memory;   ///< the prediction for this mesh (before assembly)
+  double seconds = 0;      ///< wall time of the whole run (meshing to the last file)
+  double peak_rss_gb = 0;  ///< peak resident memory of the largest rank so far (VmHWM)
+  std::vector<ProbeResult> probes; ///< at the last converged step (empty: none converged)
+  std::vector<std::string> warnings; ///< codes of the model advice given
+  /// What summary.json holds (the steps without their fields), so that the caller can rewrite
+  /// it with further sections after moving the solution files.
+  SummaryInfo summary;
+  std::vector<StepRecord> steps;
+  int steps_written = 0;
+};
+
+/// Run the case c once as `request` says. A failed or interrupted solve is not an error: it
+/// comes back in result.status and message. Collective.
+PetscErrorCode run_once(MPI_Comm comm, const Case &c, const RunRequest &request, RunResult &result);
+
+} // namespace thinshell

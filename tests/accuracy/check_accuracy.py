@@ -1,0 +1,71 @@
+#!/usr/bin/env python3
+"""Check the "accuracy" section of a -accuracy run's summary.json against the published answer.
+
+usage: check_accuracy.py OUTPUT_DIR TARGET [--unreached] [--probe=NAME]
+
+Reached (the default): the loop says it reached TARGET, on at least three meshes; the true
+error of the finest value (against the case's -reference_value) is at most 1.5 TARGET, and the
+reference probe's (--probe, default the first) estimated error is within a factor of 3 of the true error.
+--unreached: the loop says it did not reach TARGET, with a message and the best estimate (the
+estimated error of every probe after at least three meshes), and the output folder holds the
+last solved mesh.
+"""
+import json
+import math
+import os
+import sys
+
+
+def main():
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    if len(args) != 2:
+        sys.exit(__doc__)
+    folder, target = args[0], float(args[1])
+    unreached = "--unreached" in sys.argv
+    with open(os.path.join(folder, "summary.json")) as f:
+        s = json.load(f)
+    acc = s.get("accuracy")
+    if acc is None:
+        sys.exit(f"{folder}: summary.json has no accuracy section")
+    if acc["target"] != target:
+        sys.exit(f"{folder}: target {acc['target']} is not {target}")
+    meshes = acc["meshes"]
+    for m in meshes:
+        print(f"  h {m['h']:<10g} unknowns {m['unknowns']:>7d}  {m['seconds']:.3g} s  "
+              f"{m['probes']}  {m['note']}")
+    if len(meshes) < 3:
+        sys.exit(f"{folder}: only {len(meshes)} mesh(es): an estimate needs three")
+    if s["mesh"]["unknowns"] != meshes[-1]["unknowns"]:
+        sys.exit(f"{folder}: the output holds {s['mesh']['unknowns']} unknowns, not the last "
+                 f"mesh's {meshes[-1]['unknowns']}")
+    if os.path.exists(os.path.join(folder, ".accuracy_mesh")):
+        sys.exit(f"{folder}: the staging folder .accuracy_mesh was left behind")
+    est = acc["estimated_error"]
+    if unreached:
+        if acc["reached"] or "cannot reach" not in acc["message"]:
+            sys.exit(f"{folder}: expected an unreached target, got reached={acc['reached']} "
+                     f"message={acc['message']!r}")
+        if not all(isinstance(e, (int, float)) for e in est.values()):
+            sys.exit(f"{folder}: no best estimate for every probe: {est}")
+        print(f"unreached as expected: {acc['message']}; best estimate {est}")
+        return
+    if not acc["reached"]:
+        sys.exit(f"{folder}: target {target:g} not reached: {acc['message']}")
+    extra = s["extra"]
+    probe = next((a.split("=", 1)[1] for a in sys.argv if a.startswith("--probe=")), next(iter(est)))
+    true = abs(extra["reference_computed"] - extra["reference_value"]) / abs(
+        extra["reference_value"])
+    e = est[probe]
+    ratio = e / true if true > 0 else math.inf
+    print(f"{s['case']} on {s['ranks']} rank(s): target {target:g}, {len(meshes)} meshes, "
+          f"finest {meshes[-1]['unknowns']} unknowns: true error {true:.3e}, estimated {e:.3e} "
+          f"(estimate / true {ratio:.2f}), order {acc['order']}")
+    if not true <= 1.5 * target:
+        sys.exit(f"{folder}: true error {true:.3e} exceeds 1.5 x target {target:g}")
+    if not (1 / 3 <= ratio <= 3):
+        sys.exit(f"{folder}: estimate {e:.3e} is not within a factor 3 of the true error "
+                 f"{true:.3e}")
+
+
+if __name__ == "__main__":
+    main()
