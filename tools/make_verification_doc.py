@@ -625,6 +625,11 @@ def main():
       "gives w/t = 50 at q; the computed 46.4 is 7 % below it, consistent with the known "
       "stiffness of that one-term approximation; Hencky's membrane series is the sharper "
       "comparison at w/t ~ 100.\n")
+    # The accuracy-on-demand section (tools/accuracy_table.py prints its table) is kept as it is.
+    accuracy = os.path.join(vdir, "accuracy.md")
+    if os.path.exists(accuracy):
+        with open(accuracy) as f:
+            out.append(f.read().rstrip("\n"))
     path = os.path.join(docs, "VERIFICATION.md")
     with open(path + ".tmp", "w") as f:
         f.write("\n".join(out) + "\n")

@@ -42,16 +42,14 @@ struct MeshRecord {
 /// The estimate of one probe after the latest mesh.
 struct ProbeEstimate {
   std::string name;
-  bool excluded = false; ///< near zero: reported, not estimated
+  bool excluded = false;  ///< near zero: reported, not estimated
   bool available = false; ///< three meshes solved
-  int component = -1;    ///< the reference component for the reference probe, else -1
+  int component = -1;     ///< the reference component for the reference probe, else -1
   Vec3 finest{0, 0, 0};
   Richardson vec;  ///< on the displacement vector
   Richardson comp; ///< on the reference component (reference probe only)
   /// The probe's verdict: the more pessimistic of the vector's and the component's.
-  double error() const {
-    return component < 0 ? vec.error : std::max(vec.error, comp.error);
-  }
+  double error() const { return component < 0 ? vec.error : std::max(vec.error, comp.error); }
   bool asymptotic() const { return vec.asymptotic && (component < 0 || comp.asymptotic); }
   double order() const { return component < 0 ? vec.order : comp.order; }
   const std::string &why() const { return vec.asymptotic ? comp.why : vec.why; }
@@ -89,8 +87,8 @@ std::vector<ProbeEstimate> estimate(const Case &c, const std::vector<MeshRecord>
       const std::size_t n = meshes.size();
       const Vec3 &f1 = meshes[n - 3].probes[i].displacement;
       const Vec3 &f2 = meshes[n - 2].probes[i].displacement;
-      e.vec = richardson(as_vector(f1), as_vector(f2), as_vector(e.finest), c.accuracy.refine,
-                         p_exp);
+      e.vec =
+          richardson(as_vector(f1), as_vector(f2), as_vector(e.finest), c.accuracy.refine, p_exp);
       if (e.component >= 0) {
         const int k = e.component;
         e.comp = richardson({f1[k]}, {f2[k]}, {e.finest[k]}, c.accuracy.refine, p_exp);
@@ -234,7 +232,8 @@ struct Loop {
 };
 
 /// Write the output folder's summary.json: the best (latest solved) mesh's run with the loop.
-PetscErrorCode write_summary(MPI_Comm comm, const Case &c, const RunResult &best, const Loop &loop) {
+PetscErrorCode write_summary(MPI_Comm comm, const Case &c, const RunResult &best,
+                             const Loop &loop) {
   PetscFunctionBeginUser;
   SummaryInfo info = best.summary;
   info.sections.emplace_back("accuracy", loop.json());
@@ -329,10 +328,10 @@ PetscErrorCode run_accuracy(MPI_Comm comm, const Case &c, int &status) {
   for (const auto &p : c.output.probes)
     probe_names += (probe_names.empty() ? "" : ", ") + p.name;
   PetscCall(say(comm,
-                        "accuracy: target %.3g (relative) on probe(s) %s; meshes from h = %g, "
-                        "refined by %g; expected order %g (%s)\n",
-                        c.accuracy.target, probe_names.c_str(), c.mesh.size, r,
-                        expected_order(c.model.bending), to_string(c.model.bending)));
+                "accuracy: target %.3g (relative) on probe(s) %s; meshes from h = %g, "
+                "refined by %g; expected order %g (%s)\n",
+                c.accuracy.target, probe_names.c_str(), c.mesh.size, r,
+                expected_order(c.model.bending), to_string(c.model.bending)));
   RunResult best; // the latest solved mesh, whose output the folder holds
   bool have_best = false;
   double h = c.mesh.size;
@@ -361,9 +360,9 @@ PetscErrorCode run_accuracy(MPI_Comm comm, const Case &c, int &status) {
           predicted_memory(n_next, nz_per * n_next, ranks, me.factor) * me.machine_share;
       predicted_gb = need / 1e9;
       PetscCall(say(comm,
-                            "accuracy: next mesh h = %g: about %.2g unknowns, %.2g s, %.2g GB "
-                            "(predicted)\n",
-                            h, n_next, predicted_s, predicted_gb));
+                    "accuracy: next mesh h = %g: about %.2g unknowns, %.2g s, %.2g GB "
+                    "(predicted)\n",
+                    h, n_next, predicted_s, predicted_gb));
       char why[512] = "";
       if (n_next > loop.max_unknowns)
         std::snprintf(why, sizeof why,
@@ -432,39 +431,39 @@ PetscErrorCode run_accuracy(MPI_Comm comm, const Case &c, int &status) {
     for (std::size_t i = 0; i < res.probes.size(); ++i)
       line += "  " + probe_text(c, res.probes[i], loop.est[i]);
     PetscCall(say(comm, "accuracy: mesh %d  h %g  unknowns %lld  %.3g s%s\n", k + 1, h,
-                          static_cast<long long>(res.unknowns), res.seconds, line.c_str()));
-    if (!loop.reached) loop.meshes.back().note = loop.meshes.size() < 3 ? "three meshes needed"
-                                                                         : "refining";
+                  static_cast<long long>(res.unknowns), res.seconds, line.c_str()));
+    if (!loop.reached)
+      loop.meshes.back().note = loop.meshes.size() < 3 ? "three meshes needed" : "refining";
     loop.message = loop.reached ? "" : "running";
     PetscCall(write_summary(comm, c, best, loop));
     if (loop.reached) break;
     h /= r;
   }
-  if (!loop.reached && !loop.meshes.empty()) loop.meshes.back().note = "stopped here: " + loop.message;
+  if (!loop.reached && !loop.meshes.empty())
+    loop.meshes.back().note = "stopped here: " + loop.message;
   PetscCall(remove_results(comm, staging));
   const double total = MPI_Wtime() - t_start;
   if (loop.reached) {
     const MeshRecord &m = loop.meshes.back();
     loop.message = "reached";
     PetscCall(say(comm,
-                          "accuracy: reached %.3g at mesh %zu (h %g, %lld unknowns): %s; total %.3g "
-                          "s; results in %s\n",
-                          c.accuracy.target, loop.meshes.size(), m.h,
-                          static_cast<long long>(m.unknowns),
-                          loop.best_text().c_str(), total, c.output.dir.c_str()));
+                  "accuracy: reached %.3g at mesh %zu (h %g, %lld unknowns): %s; total %.3g "
+                  "s; results in %s\n",
+                  c.accuracy.target, loop.meshes.size(), m.h, static_cast<long long>(m.unknowns),
+                  loop.best_text().c_str(), total, c.output.dir.c_str()));
   } else {
     if (status == 0) status = 1;
     PetscCall(say(comm, "thinshell: error: accuracy %.3g: %s; best estimate: %s\n",
-                          c.accuracy.target, loop.message.c_str(), loop.best_text().c_str()));
+                  c.accuracy.target, loop.message.c_str(), loop.best_text().c_str()));
   }
   if (!loop.bias_warnings.empty()) {
     std::string codes;
     for (const auto &b : loop.bias_warnings)
       codes += (codes.empty() ? "" : ", ") + b;
     PetscCall(say(comm,
-                          "accuracy: the estimate is of the discretization error only; the model "
-                          "warnings (%s) are biases that refining does not remove\n",
-                          codes.c_str()));
+                  "accuracy: the estimate is of the discretization error only; the model "
+                  "warnings (%s) are biases that refining does not remove\n",
+                  codes.c_str()));
   }
   if (have_best) PetscCall(write_summary(comm, c, best, loop));
   PetscFunctionReturn(PETSC_SUCCESS);

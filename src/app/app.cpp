@@ -88,9 +88,9 @@ PetscErrorCode report_reference(const Case &c, const SolveOutcome &out, bool pri
     const char comp = "xyz"[c.reference.component];
     if (print)
       PetscCall(PetscPrintf(
-        PETSC_COMM_WORLD, "probe %s: u_%c = %.8g, reference %.8g%s%s%s, relative error %+.3e\n",
-        p.name.c_str(), comp, v, c.reference.value, c.reference.source.empty() ? "" : " (",
-        c.reference.source.c_str(), c.reference.source.empty() ? "" : ")", err));
+          PETSC_COMM_WORLD, "probe %s: u_%c = %.8g, reference %.8g%s%s%s, relative error %+.3e\n",
+          p.name.c_str(), comp, v, c.reference.value, c.reference.source.empty() ? "" : " (",
+          c.reference.source.c_str(), c.reference.source.empty() ? "" : ")", err));
     info.extra.emplace_back("reference_value", c.reference.value);
     info.extra.emplace_back("reference_computed", v);
     info.extra.emplace_back("reference_relative_error", err);
@@ -281,8 +281,7 @@ PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &re
     if (request.report) PetscCall(PetscPrintf(comm, "thinshell: %s\n", out.message.c_str()));
     result.status = 128 + out.interrupted; // as a shell reports a process killed by the signal
   } else if (!out.converged) {
-    if (request.report)
-      PetscCall(PetscPrintf(comm, "thinshell: error: %s\n", out.message.c_str()));
+    if (request.report) PetscCall(PetscPrintf(comm, "thinshell: error: %s\n", out.message.c_str()));
     result.status = 1;
   }
   for (auto it = out.steps.rbegin(); it != out.steps.rend(); ++it)
@@ -301,7 +300,6 @@ PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &re
   result.steps_written = writer.steps_written();
   PetscFunctionReturn(PETSC_SUCCESS);
 }
-
 
 int run(int argc, char **argv) {
   // The case file is the first argument that is not an option; PETSc sees the rest.

@@ -23,17 +23,17 @@ struct RunRequest {
 
 /// What one run produced, for the caller to report or to compare across meshes.
 struct RunResult {
-  bool converged = false;  ///< every load step converged (and the run was not interrupted)
-  int status = 0;          ///< the exit status a single run has: 0, 1 (failed), 128 + signal
-  int interrupted = 0;     ///< the signal that stopped it, or 0
-  std::string message;     ///< why it failed ("" on success)
+  bool converged = false;       ///< every load step converged (and the run was not interrupted)
+  int status = 0;               ///< the exit status a single run has: 0, 1 (failed), 128 + signal
+  int interrupted = 0;          ///< the signal that stopped it, or 0
+  std::string message;          ///< why it failed ("" on success)
   bool memory_exceeded = false; ///< soft_memory: the estimate did not fit, nothing was solved
   double mesh_size = 0;         ///< the element size asked of the .geo
   PetscInt unknowns = 0;
-  MemoryEstimate memory;   ///< the prediction for this mesh (before assembly)
-  double seconds = 0;      ///< wall time of the whole run (meshing to the last file)
-  double peak_rss_gb = 0;  ///< peak resident memory of the largest rank so far (VmHWM)
-  std::vector<ProbeResult> probes; ///< at the last converged step (empty: none converged)
+  MemoryEstimate memory;             ///< the prediction for this mesh (before assembly)
+  double seconds = 0;                ///< wall time of the whole run (meshing to the last file)
+  double peak_rss_gb = 0;            ///< peak resident memory of the largest rank so far (VmHWM)
+  std::vector<ProbeResult> probes;   ///< at the last converged step (empty: none converged)
   std::vector<std::string> warnings; ///< codes of the model advice given
   /// What summary.json holds (the steps without their fields), so that the caller can rewrite
   /// it with further sections after moving the solution files.

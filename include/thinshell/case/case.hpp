@@ -134,9 +134,9 @@ struct SolverSettings {
 /// Accuracy on demand (-accuracy tol): the refine-and-estimate loop over whole runs
 /// (src/app/accuracy.cpp).
 struct AccuracySettings {
-  double target = 0;        ///< -accuracy: relative error wanted on every probe (0: off)
-  double refine = 2;        ///< -accuracy_refine: factor by which h shrinks from mesh to mesh
-  double max_unknowns = 0;  ///< -accuracy_max_unknowns (0: the largest that fits in memory)
+  double target = 0;       ///< -accuracy: relative error wanted on every probe (0: off)
+  double refine = 2;       ///< -accuracy_refine: factor by which h shrinks from mesh to mesh
+  double max_unknowns = 0; ///< -accuracy_max_unknowns (0: the largest that fits in memory)
   bool active() const { return target > 0; }
 };
 
