@@ -45,7 +45,7 @@ SOLVERS = {
 
 # Mesh sizes of the unit square giving about these unknowns (hinge: 3 per vertex, about
 # 1.16 / h^2 vertices; morley: one more per edge, about 3x the vertices).
-PLATE_H = {1e4: 0.0187, 3e4: 0.0108, 1e5: 0.0059, 3e5: 0.0034, 1e6: 0.00187, 2e6: 0.00132,
+PLATE_H = {1e4: 0.0187, 3e4: 0.0108, 1e5: 0.0059, 3e5: 0.0034, 1e6: 0.00187,
            4e6: 0.000935}
 
 

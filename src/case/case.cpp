@@ -627,8 +627,8 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
                     "factor reuse: refactor after a solve that took more Krylov iterations",
                     c.solver.reuse_max_its, 1));
   PetscCall(opt_real(PetscOptionsObject, comm, "-solver_direct_max_unknowns",
-                     "auto: the largest problem solved directly (0: thinshell's measured "
-                     "crossover, and the memory)",
+                     "auto: the largest problem solved directly (0: no bound but the "
+                     "memory)",
                      c.solver.direct_max_unknowns));
   PetscOptionsEnd();
 

@@ -11,11 +11,6 @@ namespace thinshell {
 
 namespace {
 
-// The largest problem the auto policy solves directly on one rank: above it, the iterative path
-// is faster on a plate (docs/SCALING.md, tools/scaling.py). On several ranks the crossover
-// moves up with the ranks' memory and bandwidth; it is scaled with the rank count.
-constexpr double kDirectCrossover = 3e5;
-
 bool user_chose_solver() {
   PetscBool k = PETSC_FALSE, p = PETSC_FALSE;
   PetscOptionsHasName(nullptr, nullptr, "-ksp_type", &k);
@@ -61,17 +56,23 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
     MemoryEstimate est;
     PetscCall(
         estimate_memory(c, assembler, symmetric ? FactorKind::Cholesky : FactorKind::LU, &est));
-    const double crossover =
-        c.solver.direct_max_unknowns > 0 ? c.solver.direct_max_unknowns : kDirectCrossover * size;
+    // The direct path was faster than the iterative one at every size measured on this
+    // machine (docs/SCALING.md: clamped plate, 1e4 to 1e6 unknowns on 2 ranks; AMG needs more
+    // iterations the finer the mesh on the plate's fourth-order bending), so auto bounds it by
+    // memory only, unless -solver_direct_max_unknowns says otherwise.
+    const bool bounded = c.solver.direct_max_unknowns > 0;
+    const bool within = !bounded || n <= c.solver.direct_max_unknowns;
     const bool fits = est.limit <= 0 || est.needed <= 0.8 * est.limit;
-    direct_ = fits && n <= crossover;
+    direct_ = fits && within;
     std::ostringstream why;
-    why << "auto: " << fmt_g(n) << " unknowns, " << (n <= crossover ? "within" : "above")
-        << " the direct solver's range (" << fmt_g(crossover) << " unknowns on " << size
-        << " rank(s)" << (c.solver.direct_max_unknowns > 0 ? ", -solver_direct_max_unknowns" : "")
-        << "); its "
-        << "factor would need about " << fmt_g(est.needed / 1e9) << " GB of the "
-        << fmt_g(est.limit / 1e9) << " GB available" << (fits ? "" : " (more than 80 %)");
+    why << "auto: " << fmt_g(n) << " unknowns on " << size
+        << " rank(s); a direct factor would need "
+        << "about " << fmt_g(est.needed / 1e9) << " GB of the " << fmt_g(est.limit / 1e9)
+        << " GB available (" << (fits ? "within" : "more than") << " 80 %)";
+    if (bounded)
+      why << ", " << (within ? "within" : "above") << " -solver_direct_max_unknowns "
+          << fmt_g(c.solver.direct_max_unknowns);
+    why << ": " << (direct_ ? "direct" : "iterative");
     reason_ = why.str();
   }
   PetscCall(KSPGetPC(ksp, &pc));

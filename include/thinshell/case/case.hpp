@@ -128,7 +128,7 @@ struct SolverSettings {
   bool factor_reuse = true;   ///< -solver_factor_reuse: direct path, a Krylov method on the last
                               ///< factor while it converges quickly
   int reuse_max_its = 5;      ///< -solver_reuse_max_its: refactor after a solve that took more
-  double direct_max_unknowns = 0; ///< -solver_direct_max_unknowns (0: thinshell's crossover)
+  double direct_max_unknowns = 0; ///< -solver_direct_max_unknowns (0: memory only)
 };
 
 /// Accuracy on demand (-accuracy tol): the refine-and-estimate loop over whole runs

@@ -10,8 +10,9 @@
 // Iterative: CG (GMRES when unsymmetric) with algebraic multigrid (hypre BoomerAMG; the six
 // rigid-body modes as the matrix's near null space), Krylov tolerances tied to Newton's
 // (Eisenstat-Walker).
-// Auto: direct while the problem is below the measured crossover in unknowns and its predicted
-// memory fits the machine, iterative beyond.
+// Auto: direct while its predicted memory fits the machine (and the problem is within
+// -solver_direct_max_unknowns, if given), iterative beyond: on the 2-core machine measured
+// (docs/SCALING.md) the direct path was the faster at every size that fits.
 #pragma once
 
 #include "thinshell/petsc_compat.hpp"
