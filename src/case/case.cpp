@@ -608,7 +608,7 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
   PetscOptionsBegin(comm, nullptr, "thinshell: linear solver", "thinshell");
   PetscCall(opt_choice<SolverPath>(
       PetscOptionsObject, comm, "-solver",
-      "linear solver: auto (direct while its predicted memory and time fit, else iterative), "
+      "linear solver: auto (direct while its predicted factor fits the memory, else iterative), "
       "direct (MUMPS Cholesky or LU), iterative (Krylov with algebraic multigrid); -ksp_type and "
       "-pc_type override it",
       {{"auto", SolverPath::Auto},

@@ -866,10 +866,9 @@ PetscErrorCode ResultWriter::write_step(const StepRecord &step, Vec u,
   std::string err;
   const int k = steps_written_;
   if (mesh_->rank == 0)
-    err = append_h5(
-        [&](const std::string &tmp) {
-          append_step_h5(tmp, k, step, ordered, rotation, extra, fields);
-        });
+    err = append_h5([&](const std::string &tmp) {
+      append_step_h5(tmp, k, step, ordered, rotation, extra, fields);
+    });
   PetscCall(raise_from_root(mesh_->comm, err, PETSC_ERR_FILE_WRITE));
   ++steps_written_;
   load_factors_.push_back(step.load_factor);

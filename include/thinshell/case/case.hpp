@@ -125,9 +125,9 @@ enum class SolverPath { Auto, Direct, Iterative };
 /// override whatever it chooses.
 struct SolverSettings {
   SolverPath path = SolverPath::Auto; ///< -solver auto|direct|iterative
-  bool factor_reuse = true;   ///< -solver_factor_reuse: direct path, a Krylov method on the last
-                              ///< factor while it converges quickly
-  int reuse_max_its = 5;      ///< -solver_reuse_max_its: refactor after a solve that took more
+  bool factor_reuse = true; ///< -solver_factor_reuse: direct path, a Krylov method on the last
+                            ///< factor while it converges quickly
+  int reuse_max_its = 5;    ///< -solver_reuse_max_its: refactor after a solve that took more
   double direct_max_unknowns = 0; ///< -solver_direct_max_unknowns (0: memory only)
 };
 

@@ -13,8 +13,8 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
-#include <set>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
