@@ -3,8 +3,7 @@
 // support and load switched on; exact preallocation; symmetry. The Jacobian's assembly plan
 // (recorded positions, off-rank rows sent by the assembler) against a straightforward reference
 // assembly through MatSetValues, and its replay. Runs on 1 and 2 ranks.
-#include "thinshell/assembly/assembler.hpp"
-#include "thinshell/case/case.hpp"
+#include "problem.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,25 +14,8 @@ using namespace thinshell;
 
 namespace {
 
-struct Problem {
-  LocalMesh mesh;
-  Case c;
-  Model model;
-  Assembler assembler;
-};
-
-// Build a problem from an options string (the options database is cleared first).
-void build(Problem &p, const std::string &options) {
-  ASSERT_EQ(PetscOptionsClear(nullptr), 0);
-  ASSERT_EQ(PetscOptionsInsertString(nullptr, options.c_str()), 0);
-  ASSERT_EQ(read_case(PETSC_COMM_WORLD, "", 0, nullptr, p.c), 0);
-  const BendingModelInfo &bm = bending_model_info(p.c.model.bending);
-  ASSERT_EQ(load_local_mesh(PETSC_COMM_WORLD, p.c.mesh.file, {p.c.mesh.size}, p.c.mesh.partition,
-                            p.mesh, bm.flaps, bm.edges),
-            0);
-  ASSERT_EQ(p.model.setup(p.c, p.mesh), 0);
-  ASSERT_EQ(p.assembler.setup(p.model), 0);
-}
+using thinshell::testing::build;
+using thinshell::testing::Problem;
 
 double edge_mid(const Problem &p, int e, int d) {
   return 0.5 * (p.mesh.x[p.mesh.edge_vertex[e][0]][d] + p.mesh.x[p.mesh.edge_vertex[e][1]][d]);

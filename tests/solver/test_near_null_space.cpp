@@ -5,8 +5,7 @@
 // and span six dimensions. Both checks fail if a mode is wrong (a sign, a missing component, a
 // wrong centroid, a nonzero edge entry), since each of those gives K m of the order of |K| |m|.
 // Runs on 1 and 2 ranks.
-#include "thinshell/assembly/assembler.hpp"
-#include "thinshell/case/case.hpp"
+#include "problem.hpp"
 
 #include <gtest/gtest.h>
 
@@ -17,24 +16,8 @@ using namespace thinshell;
 
 namespace {
 
-struct Problem {
-  LocalMesh mesh;
-  Case c;
-  Model model;
-  Assembler assembler;
-};
-
-void build(Problem &p, const std::string &options) {
-  ASSERT_EQ(PetscOptionsClear(nullptr), 0);
-  ASSERT_EQ(PetscOptionsInsertString(nullptr, options.c_str()), 0);
-  ASSERT_EQ(read_case(PETSC_COMM_WORLD, "", 0, nullptr, p.c), 0);
-  const BendingModelInfo &bm = bending_model_info(p.c.model.bending);
-  ASSERT_EQ(load_local_mesh(PETSC_COMM_WORLD, p.c.mesh.file, {p.c.mesh.size},
-                            PartitionMethod::Metis, p.mesh, bm.flaps, bm.edges),
-            0);
-  ASSERT_EQ(p.model.setup(p.c, p.mesh), 0);
-  ASSERT_EQ(p.assembler.setup(p.model), 0);
-}
+using thinshell::testing::build;
+using thinshell::testing::Problem;
 
 class NearNullSpace : public ::testing::TestWithParam<const char *> {};
 
