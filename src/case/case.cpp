@@ -551,14 +551,10 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
   PetscCall(opt_real(PetscOptionsObject, comm, "-imperfection_amplitude",
                      "largest displacement of the imperfection (length)",
                      c.buckling.imperfection_amplitude));
-  {
-    PetscBool ev = c.stability.lowest_eigenvalue ? PETSC_TRUE : PETSC_FALSE;
-    PetscCall(PetscOptionsBool("-stability_eigenvalue",
-                               "report the tangent stiffness's eigenvalue nearest zero at every "
-                               "step (a few solves with the step's factorization)",
-                               "thinshell", ev, &ev, nullptr));
-    c.stability.lowest_eigenvalue = ev;
-  }
+  PetscCall(opt_bool(PetscOptionsObject, comm, "-stability_eigenvalue",
+                     "report the tangent stiffness's eigenvalue nearest zero at every step (a few "
+                     "solves with the step's factorization)",
+                     c.stability.lowest_eigenvalue));
   PetscOptionsEnd();
 
   PetscOptionsBegin(comm, nullptr, "thinshell: output", "thinshell");
@@ -615,14 +611,10 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
        {"direct", SolverPath::Direct},
        {"iterative", SolverPath::Iterative}},
       c.solver.path));
-  {
-    PetscBool reuse = c.solver.factor_reuse ? PETSC_TRUE : PETSC_FALSE;
-    PetscCall(PetscOptionsBool("-solver_factor_reuse",
-                               "direct path: solve with GMRES preconditioned by the last "
-                               "factorization while it converges quickly, refactor when not",
-                               "thinshell", reuse, &reuse, nullptr));
-    c.solver.factor_reuse = reuse;
-  }
+  PetscCall(opt_bool(PetscOptionsObject, comm, "-solver_factor_reuse",
+                     "direct path: solve with GMRES preconditioned by the last factorization "
+                     "while it converges quickly, refactor when not",
+                     c.solver.factor_reuse));
   PetscCall(opt_int(PetscOptionsObject, comm, "-solver_reuse_max_its",
                     "factor reuse: refactor after a solve that took more Krylov iterations",
                     c.solver.reuse_max_its, 1));
