@@ -138,18 +138,8 @@ PetscErrorCode BucklingAnalysis::prepare() {
     PetscCheck(umax > 0, comm, PETSC_ERR_USER_INPUT,
                "-analysis buckling: the loads cause no displacement (every loaded dof is held)");
     const double h = 1e-6 * std::max(ext, 1e-300) / umax;
-    Vec w;
-    PetscCall(VecDuplicate(u_, &w));
-    PetscCall(VecAXPBY(w, h, 0.0, u_));
-    PetscCall(assembler_->impose_constraints(w, h));
-    PetscCall(assembler_->jacobian(w, h, J));
-    PetscCall(MatDuplicate(J, MAT_COPY_VALUES, &K1));
-    PetscCall(VecScale(w, -1.0));
-    PetscCall(assembler_->impose_constraints(w, -h));
-    PetscCall(assembler_->jacobian(w, -h, J));
-    PetscCall(MatAXPY(K1, -1.0, J, SAME_NONZERO_PATTERN));
-    PetscCall(MatScale(K1, -0.5 / h)); // -K1, the operator A of -K1 phi = mu K0 phi
-    PetscCall(VecDestroy(&w));
+    PetscCall(assembler_->path_jacobian_derivative(u_, h, &K1));
+    PetscCall(MatScale(K1, -1.0)); // -K1, the operator A of -K1 phi = mu K0 phi
   }
   PetscCall(MatSetOption(K1, MAT_SYMMETRIC, PETSC_TRUE));
   PetscCall(MatSetOption(K0, MAT_SYMMETRIC, PETSC_TRUE));

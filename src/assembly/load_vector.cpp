@@ -1,4 +1,5 @@
-// The load vector and the free-dof mask (for continuation, stability and buckling).
+// The load vector, the free-dof mask and the Jacobian's derivative along a linear path (for
+// continuation, stability and buckling).
 #include "thinshell/assembly/assembler.hpp"
 
 #include <algorithm>
@@ -43,6 +44,23 @@ PetscErrorCode Assembler::free_mask(Vec m) const {
     if (p < n) a[p] = 0.0;
   }
   PetscCall(VecRestoreArray(m, &a));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Assembler::path_jacobian_derivative(Vec u0, double h, Mat *D) {
+  Vec w;
+  PetscFunctionBeginUser;
+  PetscCall(VecDuplicate(u0, &w));
+  PetscCall(VecAXPBY(w, h, 0.0, u0));
+  PetscCall(impose_constraints(w, h));
+  PetscCall(jacobian(w, h, J_));
+  PetscCall(MatDuplicate(J_, MAT_COPY_VALUES, D));
+  PetscCall(VecScale(w, -1.0));
+  PetscCall(impose_constraints(w, -h));
+  PetscCall(jacobian(w, -h, J_));
+  PetscCall(MatAXPY(*D, -1.0, J_, SAME_NONZERO_PATTERN));
+  PetscCall(MatScale(*D, 0.5 / h));
+  PetscCall(VecDestroy(&w));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -88,6 +88,12 @@ public:
   /// linear in lambda) without prescribed displacements, a central difference in lambda with
   /// them. Collective. (src/assembly/load_vector.cpp)
   PetscErrorCode load_vector(Vec u, double lambda, Vec q);
+  /// D = dJ/ds along the linear path (s u0, s) at s = 0 (the geometric stiffness of the state
+  /// u0 at load factor 1, for linear buckling), by the central difference
+  /// (J(h u0, h) - J(-h u0, -h)) / 2h, constraints imposed at each end. D is a new matrix of
+  /// the Jacobian's pattern (the caller destroys it); the Jacobian matrix is overwritten.
+  /// Collective. (src/assembly/load_vector.cpp)
+  PetscErrorCode path_jacobian_derivative(Vec u0, double h, Mat *D);
   /// m = 1 on the free dofs, 0 on the constrained ones (owned part). Collective.
   PetscErrorCode free_mask(Vec m) const;
   /// The reactions of every support group at the converged state (u, lambda): at each held dof
