@@ -13,6 +13,7 @@ Assembler::Assembler() : plan_(std::make_unique<JacobianPlan>()) {}
 Assembler::~Assembler() {
   VecDestroy(&work_);
   MatDestroy(&J_);
+  MatDestroy(&P_);
 }
 
 int Assembler::jacobian_recordings() const {
@@ -23,6 +24,7 @@ PetscErrorCode Assembler::setup(const Model &model) {
   PetscFunctionBeginUser;
   PetscCall(VecDestroy(&work_)); // a second setup starts afresh
   PetscCall(MatDestroy(&J_));
+  PetscCall(MatDestroy(&P_));
   model_ = &model;
   const LocalMesh &m = model.mesh();
   const int nl = m.num_local(), no = m.num_owned;
@@ -334,6 +336,7 @@ PetscErrorCode Assembler::jacobian(Vec u, double lambda, Mat J) {
   const double t0 = MPI_Wtime();
   PetscCall(gather_local(u, lambda));
   PetscCall(plan_->assemble(*model_, ulocal_.data(), lambda, J));
+  if (P_) PetscCall(assemble_subdomains(lambda));
   assembly_seconds_ += MPI_Wtime() - t0;
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -59,6 +59,7 @@ PetscErrorCode Assembler::attach_near_null_space() {
   PetscCall(MatNullSpaceCreate(model_->mesh().comm, PETSC_FALSE,
                                static_cast<PetscInt>(modes.size()), modes.data(), &nsp));
   PetscCall(MatSetNearNullSpace(J_, nsp));
+  if (P_) PetscCall(MatSetNearNullSpace(P_, nsp));
   PetscCall(MatNullSpaceDestroy(&nsp));
   for (Vec &v : modes)
     PetscCall(VecDestroy(&v));

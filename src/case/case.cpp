@@ -296,7 +296,10 @@ const char *to_string(AnalysisKind m) {
   return m == AnalysisKind::Static ? "static" : "buckling";
 }
 const char *to_string(SolverPath m) {
-  return m == SolverPath::Auto ? "auto" : m == SolverPath::Direct ? "direct" : "iterative";
+  return m == SolverPath::Auto       ? "auto"
+         : m == SolverPath::Direct   ? "direct"
+         : m == SolverPath::Bddc     ? "bddc"
+                                     : "iterative";
 }
 
 namespace {
@@ -605,11 +608,13 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
   PetscCall(opt_choice<SolverPath>(
       PetscOptionsObject, comm, "-solver",
       "linear solver: auto (direct while its predicted factor fits the memory, else iterative), "
-      "direct (MUMPS Cholesky or LU), iterative (Krylov with algebraic multigrid); -ksp_type and "
-      "-pc_type override it",
+      "direct (MUMPS Cholesky or LU), iterative (Krylov with algebraic multigrid), bddc (Krylov "
+      "with domain decomposition, one subdomain per rank: PCBDDC); -ksp_type and -pc_type "
+      "override it",
       {{"auto", SolverPath::Auto},
        {"direct", SolverPath::Direct},
-       {"iterative", SolverPath::Iterative}},
+       {"iterative", SolverPath::Iterative},
+       {"bddc", SolverPath::Bddc}},
       c.solver.path));
   PetscCall(opt_bool(PetscOptionsObject, comm, "-solver_factor_reuse",
                      "direct path: solve with GMRES preconditioned by the last factorization "

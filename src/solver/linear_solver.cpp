@@ -6,10 +6,28 @@
 #include <cmath>
 #include <cstring>
 #include <sstream>
+#include <vector>
 
 namespace thinshell {
 
 namespace {
+
+// Option `name` equals `value`.
+bool option_is(const char *name, const char *value) {
+  char buf[64] = "";
+  PetscBool set = PETSC_FALSE;
+  PetscOptionsGetString(nullptr, nullptr, name, buf, sizeof buf, &set);
+  return set && std::strcmp(buf, value) == 0;
+}
+
+// Set an option unless the user did.
+PetscErrorCode default_option(const char *name, const char *value) {
+  PetscBool set;
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsHasName(nullptr, nullptr, name, &set));
+  if (!set) PetscCall(PetscOptionsSetValue(nullptr, name, value));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
 
 bool user_chose_solver() {
   PetscBool k = PETSC_FALSE, p = PETSC_FALSE;
@@ -46,9 +64,13 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
   PetscCallMPI(MPI_Comm_size(assembler.model().mesh().comm, &size));
   const double n = static_cast<double>(assembler.global_dofs());
   // The path.
+  bddc_ = c.solver.path == SolverPath::Bddc || option_is("-pc_type", PCBDDC);
   if (c.solver.path == SolverPath::Direct) {
     direct_ = true;
     reason_ = "-solver direct";
+  } else if (c.solver.path == SolverPath::Bddc) {
+    direct_ = false;
+    reason_ = "-solver bddc";
   } else if (c.solver.path == SolverPath::Iterative) {
     direct_ = false;
     reason_ = "-solver iterative";
@@ -90,8 +112,15 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
     reuse_ = false;
     PetscCall(KSPSetType(ksp, symmetric ? KSPCG : KSPGMRES));
     PetscCall(KSPSetTolerances(ksp, c.model.linear ? 1e-10 : 1e-8, 1e-50, PETSC_DEFAULT, 1000));
-    PetscCall(PCSetType(pc, PCHYPRE));
-    PetscCall(PCHYPRESetType(pc, "boomeramg"));
+    if (c.solver.path == SolverPath::Bddc) {
+      // One subdomain per rank; its Dirichlet and Neumann problems factored by MUMPS.
+      PetscCall(PCSetType(pc, PCBDDC));
+      PetscCall(default_option("-pc_bddc_dirichlet_pc_factor_mat_solver_type", MATSOLVERMUMPS));
+      PetscCall(default_option("-pc_bddc_neumann_pc_factor_mat_solver_type", MATSOLVERMUMPS));
+    } else {
+      PetscCall(PCSetType(pc, PCHYPRE));
+      PetscCall(PCHYPRESetType(pc, "boomeramg"));
+    }
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -135,7 +164,10 @@ PetscErrorCode LinearSolver::finish(KSP ksp, Assembler &assembler) {
   if (lu || cholesky) PetscCall(PCFactorGetMatSolverType(pc, &solver));
   const bool mumps = solver && std::strcmp(solver, MATSOLVERMUMPS) == 0;
   const bool factored = lu || cholesky;
-  path_ = user_chose_solver() ? "user" : direct_ ? "direct" : "iterative";
+  path_ = user_chose_solver()                   ? "user"
+          : direct_                             ? "direct"
+          : bddc_                               ? "bddc"
+                                                : "iterative";
   if (path_ == "user") reason_ = "PETSc options (-ksp_type, -pc_type) chose the solver";
   // Factor reuse needs a Krylov method around the factorization.
   reuse_ = reuse_ && factored && std::strcmp(ksptype, KSPPREONLY) != 0;
@@ -146,7 +178,25 @@ PetscErrorCode LinearSolver::finish(KSP ksp, Assembler &assembler) {
   PetscBool amg;
   PetscCall(PetscObjectTypeCompareAny(reinterpret_cast<PetscObject>(pc), &amg, PCGAMG, PCHYPRE,
                                       PCML, ""));
-  if (amg) PetscCall(assembler.attach_near_null_space());
+  PetscBool bddc;
+  PetscCall(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCBDDC, &bddc));
+  if (amg || bddc) PetscCall(assembler.attach_near_null_space());
+  if (bddc) {
+    PetscCheck(assembler.subdomain_matrix(), PetscObjectComm(reinterpret_cast<PetscObject>(ksp)),
+               PETSC_ERR_USER_INPUT, "-pc_type bddc needs the subdomain matrix (-solver bddc)");
+    IS is;
+    PetscCall(assembler.subdomain_dirichlet(&is));
+    PetscCall(PCBDDCSetDirichletBoundariesLocal(pc, is));
+    PetscCall(ISDestroy(&is));
+    PetscCall(assembler.subdomain_primal(&is));
+    PetscCall(PCBDDCSetPrimalVerticesLocalIS(pc, is));
+    PetscCall(ISDestroy(&is));
+    std::vector<IS> fields;
+    PetscCall(assembler.subdomain_fields(fields));
+    PetscCall(PCBDDCSetDofsSplittingLocal(pc, static_cast<PetscInt>(fields.size()), fields.data()));
+    for (IS &f : fields)
+      PetscCall(ISDestroy(&f));
+  }
   if (mumps) PetscCall(default_mumps_workspace(nullptr));
   inertia_ = cholesky && mumps;
   if (inertia_ && size > 1) {

@@ -37,11 +37,12 @@ PetscErrorCode Newton::form_jacobian(SNES, Vec u, Mat J, Mat P, void *ctx) {
   auto *s = static_cast<Newton *>(ctx);
   PetscFunctionBeginUser;
   try {
-    PetscCall(s->assembler_->jacobian(u, s->lambda_, P));
+    // J is the assembler's matrix, or (-snes_mf_operator) a matrix-free operator with P ours.
+    PetscCall(s->assembler_->jacobian(u, s->lambda_, J == s->assembler_->matrix() ? J : P));
   } catch (const std::bad_alloc &) {
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_MEM, "out of memory in the Jacobian");
   }
-  if (J != P) {
+  if (J != s->assembler_->matrix()) {
     PetscCall(MatAssemblyBegin(J, MAT_FINAL_ASSEMBLY));
     PetscCall(MatAssemblyEnd(J, MAT_FINAL_ASSEMBLY));
   }
@@ -185,6 +186,11 @@ PetscErrorCode Newton::setup(const Case &c, Model &model, Assembler &assembler) 
   // iteration once Newton's update is negligible against the displacement.
   PetscCall(SNESSetTolerances(snes_, 1e-50, 1e-9, 1e-10, 50, 10000));
   PetscCall(linear_.set_defaults(ksp(), c, assembler, model.conservative()));
+  if (linear_.needs_subdomain_matrix()) {
+    PetscCall(assembler.setup_subdomain_matrix());
+    PetscCall(SNESSetJacobian(snes_, assembler.matrix(), assembler.subdomain_matrix(),
+                              form_jacobian, this));
+  }
   // Krylov tolerances tied to Newton's on the iterative path (Eisenstat-Walker); a linear solve
   // that ends early (a reused factorization, a loose Krylov tolerance) still gives a usable
   // update: Newton's own test decides what is converged.
@@ -193,7 +199,8 @@ PetscErrorCode Newton::setup(const Case &c, Model &model, Assembler &assembler) 
     PCType pctype;
     PetscCall(KSPGetPC(ksp(), &pc));
     PetscCall(PCGetType(pc, &pctype));
-    if (pctype && std::strcmp(pctype, PCHYPRE) == 0) PetscCall(SNESKSPSetUseEW(snes_, PETSC_TRUE));
+    if (pctype && (std::strcmp(pctype, PCHYPRE) == 0 || std::strcmp(pctype, PCBDDC) == 0))
+      PetscCall(SNESKSPSetUseEW(snes_, PETSC_TRUE));
   }
   PetscCall(SNESSetMaxLinearSolveFailures(snes_, 1000));
   PetscCall(SNESSetFromOptions(snes_));

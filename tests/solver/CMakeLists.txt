@@ -362,7 +362,8 @@ endif()
 # of MUMPS LU (the reference: -solver direct with LU forced through the PETSc options) to 1e-8,
 # on a plate and a shell, hinge and morley, on 1 and 2 ranks: `direct` (MUMPS Cholesky, the
 # factor reused under GMRES across Newton iterations), `iterative` (CG + BoomerAMG with the
-# rigid-body modes, Eisenstat-Walker) and `auto`, through the nonlinear path. Newton is run to 1e-12 so that the comparison
+# rigid-body modes, Eisenstat-Walker), `auto` and `bddc` (CG + PCBDDC on the subdomain matrix of
+# each rank's own elements), through the nonlinear path. Newton is run to 1e-12 so that the comparison
 # sees the solvers, not the tolerance (at the default 1e-8 two paths differ by up to the Newton
 # tolerance). Each run is also checked for equilibrium (reactions balance the loads to 1e-8).
 set(SOLVER_LU -solver direct -ksp_type preonly -pc_type lu -pc_factor_mat_solver_type mumps)
@@ -376,7 +377,7 @@ foreach(scene plate shell)
   endif()
   foreach(model hinge morley)
     foreach(np 1 2)
-      foreach(path lu direct iterative auto)
+      foreach(path lu direct iterative auto bddc)
         set(name solver_${scene}_${model}_${path}_np${np})
         if(path STREQUAL "lu")
           set(path_args ${SOLVER_LU})
@@ -402,6 +403,18 @@ foreach(scene plate shell)
                            LABELS "solver;solvers"
                            FIXTURES_REQUIRED solver_${scene}_${model}_iterative_np${np})
     endforeach()
+    # bddc on 3 ranks: subdomains that meet at cross points (primal vertices of their own).
+    set(name solver_${scene}_${model}_bddc_np3)
+    add_test(NAME ${name}
+             COMMAND ${THINSHELL_MPIEXEC} -n 3 $<TARGET_FILE:thinshell_exe> ${scene_args}
+                     -model_bending ${model} ${SOLVER_TIGHT} -solver bddc -output ${RUN}/${name})
+    set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 3
+                         FIXTURES_SETUP ${name})
+    set(ref solver_${scene}_${model}_lu_np1)
+    add_test(NAME ${name}_same_as_lu
+             COMMAND ${CHECK_OUT} ${RUN}/${ref} --compare ${RUN}/${name} --rtol 1e-8)
+    set_tests_properties(${name}_same_as_lu PROPERTIES TIMEOUT 120 LABELS "solver;solvers"
+                         FIXTURES_REQUIRED "${ref};${name}")
   endforeach()
 endforeach()
 

@@ -17,6 +17,7 @@
 
 #include "thinshell/model/model.hpp"
 
+#include <petscis.h>
 #include <petscmat.h>
 #include <petscvec.h>
 
@@ -76,7 +77,8 @@ public:
   PetscErrorCode energy(Vec u, double lambda, double *E, EnergyParts *parts = nullptr);
   /// Residual F = dE/du (constrained rows: u_i - lambda u_bar_i). Collective.
   PetscErrorCode residual(Vec u, double lambda, Vec F);
-  /// Jacobian dF/du into J (same pattern every time: no new nonzeros). Collective.
+  /// Jacobian dF/du into J (same pattern every time: no new nonzeros), and into the subdomain
+  /// matrix if there is one. Collective.
   PetscErrorCode jacobian(Vec u, double lambda, Mat J);
   /// The displacement of every local vertex (owned and ghosts), constraints imposed. Collective.
   PetscErrorCode local_values(Vec u, double lambda, std::vector<double> &local);
@@ -109,8 +111,23 @@ public:
   /// near_null_space.cpp). The caller destroys them. Collective.
   PetscErrorCode rigid_body_modes(std::vector<Vec> &modes) const;
   /// Attach them to the matrix as its near null space (MatSetNearNullSpace), for algebraic
-  /// multigrid. Collective.
+  /// multigrid (and to the subdomain matrix, when there is one). Collective.
   PetscErrorCode attach_near_null_space();
+
+  /// Domain decomposition (src/assembly/subdomains.cpp): the Jacobian also as a MATIS whose
+  /// local matrix on each rank is the Hessian of the rank's own elements (its subdomain's
+  /// Neumann matrix), for PCBDDC; from then on jacobian() fills it too. Collective.
+  PetscErrorCode setup_subdomain_matrix();
+  Mat subdomain_matrix() const { return P_; }
+  /// The constrained dofs in the subdomain matrix's local numbering (the caller destroys it).
+  PetscErrorCode subdomain_dirichlet(IS *is) const;
+  /// The vertices some rank's elements touch without a triangle of that rank holding them (no
+  /// membrane stiffness there), as PCBDDC's primal vertices, in the local numbering. Collective.
+  PetscErrorCode subdomain_primal(IS *is);
+  /// The fields of the subdomain matrix's local dofs: x, y, z of the vertices and (with edge
+  /// unknowns) the edge rotations, so that PCBDDC averages each field apart. The caller destroys
+  /// them.
+  PetscErrorCode subdomain_fields(std::vector<IS> &fields) const;
 
   double assembly_seconds() const { return assembly_seconds_; }
   /// How many times the Jacobian's element positions were recorded: 1 after the first Jacobian,
@@ -145,10 +162,14 @@ private:
                                 const std::function<int(PetscInt)> &col_width);
   /// PETSc local-form index of the model-local dof d.
   PetscInt petsc_local(int d) const { return perm_.empty() ? d : perm_[d]; }
+  PetscErrorCode assemble_subdomains(double lambda);
 
   const Model *model_ = nullptr;
   Vec work_ = nullptr; ///< ghosted work vector
   Mat J_ = nullptr;
+  Mat P_ = nullptr;                 ///< the subdomain matrix (MATIS), when set up
+  std::vector<PetscInt> sub_dof_;   ///< model-local dof -> P_'s local index (-1: untouched)
+  std::vector<PetscInt> sub_fixed_; ///< P_'s local indices of the constrained dofs
   std::vector<double> ulocal_, glocal_;
   std::vector<char> constrained_; ///< per local dof
   std::unique_ptr<JacobianPlan> plan_;

@@ -119,12 +119,12 @@ struct RunSettings {
   double memory_limit = 0.0; ///< -memory_limit GB per machine (0: MemAvailable of /proc/meminfo)
 };
 
-enum class SolverPath { Auto, Direct, Iterative };
+enum class SolverPath { Auto, Direct, Iterative, Bddc };
 
 /// The linear-solver policy (src/solver/linear_solver.cpp); PETSc's -ksp_* / -pc_* options
 /// override whatever it chooses.
 struct SolverSettings {
-  SolverPath path = SolverPath::Auto; ///< -solver auto|direct|iterative
+  SolverPath path = SolverPath::Auto; ///< -solver auto|direct|iterative|bddc
   bool factor_reuse = true; ///< -solver_factor_reuse: direct path, a Krylov method on the last
                             ///< factor while it converges quickly
   int reuse_max_its = 5;    ///< -solver_reuse_max_its: refactor after a solve that took more

@@ -10,6 +10,9 @@
 // Iterative: CG (GMRES when unsymmetric) with algebraic multigrid (hypre BoomerAMG; the six
 // rigid-body modes as the matrix's near null space), Krylov tolerances tied to Newton's
 // (Eisenstat-Walker).
+// Bddc: CG (GMRES when unsymmetric) with balancing domain decomposition by constraints (PCBDDC,
+// one subdomain per rank, on the subdomain matrix the assembler builds from each rank's own
+// elements; the subdomain problems factored by MUMPS), Krylov tolerances as the iterative path.
 // Auto: direct while its predicted memory fits the machine (and the problem is within
 // -solver_direct_max_unknowns, if given), iterative beyond: on the 2-core machine measured
 // (docs/SCALING.md) the direct path was the faster at every size that fits.
@@ -40,6 +43,9 @@ public:
   /// multigrid; MUMPS in parallel: ICNTL(13) = 1 for the inertia, unless the user set it), the
   /// reuse hooks, and the description of the choice.
   PetscErrorCode finish(KSP ksp, Assembler &assembler);
+  /// The chosen path preconditions with PCBDDC: the KSP's preconditioning matrix must be the
+  /// assembler's subdomain matrix (set up before finish).
+  bool needs_subdomain_matrix() const { return bddc_; }
   /// The next solve factors afresh (when the path has a factorization to reuse).
   void refactor_next() { reuse_next_ = false; }
   /// ksp's factorization is of its current matrix (factored outside a solve): the next solves
@@ -55,7 +61,7 @@ public:
   const std::string &inertia_note() const { return inertia_note_; }
   /// Human-readable choice ("direct: MUMPS Cholesky (LDL^T)", ...).
   const std::string &description() const { return description_; }
-  /// The path ("direct", "iterative", or "user" when PETSc options chose the solver) and why.
+  /// The path ("direct", "iterative", "bddc", or "user" when PETSc options chose the solver) and why.
   const std::string &path() const { return path_; }
   const std::string &reason() const { return reason_; }
   /// summary.json's "solver" section.
@@ -78,7 +84,7 @@ private:
   bool inertia_ = false;
   std::string inertia_note_ = "the linear solver is not set up";
   std::string description_, path_, reason_;
-  bool direct_ = false, symmetric_ = true, reuse_ = false, reuse_next_ = false;
+  bool direct_ = false, bddc_ = false, symmetric_ = true, reuse_ = false, reuse_next_ = false;
   int reuse_max_its_ = 5;
   long factorizations_ = 0, solves_ = 0, krylov_its_ = 0;
 };
