@@ -196,9 +196,12 @@ struct NamedVector {
   std::vector<double> vertex, edge;
 };
 
+// fields: called with each field's dataset writer in turn; it gathers the next field (rank 0
+// holds one gathered field at a time: on a 4e6-unknown plate the fields are 0.8 GB a step).
 void append_step_h5(const std::string &path, int k, const StepRecord &step,
                     const std::vector<double> &u, const std::vector<double> &edge_rotation,
-                    const std::vector<NamedVector> &extra, const std::vector<Field> &fields) {
+                    const std::vector<NamedVector> &extra,
+                    const std::function<void(const std::function<void(const Field &)> &)> &fields) {
   H5Id file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "cannot open the file");
   {
     const std::string name = "/steps/" + std::to_string(k);
@@ -214,10 +217,11 @@ void append_step_h5(const std::string &path, int k, const StepRecord &step,
     if (!edge_rotation.empty())
       h5_dataset(group, "edge_rotation", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, edge_rotation.size(), 0,
                  edge_rotation.data());
-    for (const Field &f : fields)
+    fields([&](const Field &f) {
       h5_dataset(group, f.name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
                  field_shape(f, f.values.size() / static_cast<std::size_t>(f.components())),
                  f.values.data());
+    });
     const std::int64_t its = step.newton_iterations, steps = k + 1;
     h5_attribute(group, "load_factor", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &step.load_factor);
     h5_attribute(group, "newton_iterations", H5T_STD_I64LE, H5T_NATIVE_INT64, &its);
@@ -669,19 +673,31 @@ PetscErrorCode ResultWriter::gather_ordered(Vec u, std::vector<double> &ordered,
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+// Collective check of every field's size, so that a wrong field on one rank does not leave the
+// others in a gather.
+PetscErrorCode ResultWriter::check_fields(const std::vector<Field> &fields) const {
+  PetscFunctionBeginUser;
+  for (const Field &f : fields) {
+    const int nc = f.components();
+    const bool cell = f.center == FieldCenter::Cell;
+    const std::size_t items =
+        cell ? mesh_->tri.size() : static_cast<std::size_t>(mesh_->num_owned);
+    int ok = f.values.size() == items * static_cast<std::size_t>(nc), all_ok = 0;
+    PetscCallMPI(MPI_Allreduce(&ok, &all_ok, 1, MPI_INT, MPI_MIN, mesh_->comm));
+    PetscCheck(all_ok, mesh_->comm, PETSC_ERR_ARG_SIZ,
+               "ResultWriter: field '%s' must hold %d value(s) per %s of every rank (rank %d: %zu "
+               "values for %zu %s)",
+               f.name.c_str(), nc, cell ? "triangle" : "owned vertex", mesh_->rank,
+               f.values.size(), items, cell ? "triangles" : "owned vertices");
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// One field, checked by check_fields, to rank 0 in file order. Collective.
 PetscErrorCode ResultWriter::gather_field(const Field &f, Field &ordered) const {
   PetscFunctionBeginUser;
   const int nc = f.components();
   const bool cell = f.center == FieldCenter::Cell;
-  const std::size_t items = cell ? mesh_->tri.size() : static_cast<std::size_t>(mesh_->num_owned);
-  // Collective check, so that a wrong field on one rank does not leave the others in the gather.
-  int ok = f.values.size() == items * static_cast<std::size_t>(nc), all_ok = 0;
-  PetscCallMPI(MPI_Allreduce(&ok, &all_ok, 1, MPI_INT, MPI_MIN, mesh_->comm));
-  PetscCheck(all_ok, mesh_->comm, PETSC_ERR_ARG_SIZ,
-             "ResultWriter: field '%s' must hold %d value(s) per %s of every rank (rank %d: %zu "
-             "values for %zu %s)",
-             f.name.c_str(), nc, cell ? "triangle" : "owned vertex", mesh_->rank, f.values.size(),
-             items, cell ? "triangles" : "owned vertices");
   std::vector<double> all;
   PetscCall(gather_to_root(mesh_->comm, f.values, nc, MPI_DOUBLE, all));
   ordered = Field{f.name, f.center, f.type, {}, f.probe};
@@ -713,32 +729,49 @@ PetscErrorCode ResultWriter::write_step(const StepRecord &step, Vec u,
     extra[i].name = vectors[i].first;
     PetscCall(gather_ordered(vectors[i].second, extra[i].vertex, extra[i].edge));
   }
+  // The fields are gathered one at a time, each written (rank 0) before the next is gathered;
+  // the XDMF needs their names and types only.
+  const std::vector<Field> none;
+  const std::vector<Field> &local = step.fields ? *step.fields : none;
+  PetscCall(check_fields(local));
   std::vector<Field> fields;
-  if (step.fields)
-    for (const Field &f : *step.fields) {
-      fields.emplace_back();
-      PetscCall(gather_field(f, fields.back()));
-    }
+  for (const Field &f : local)
+    fields.push_back(Field{f.name, f.center, f.type, {}, f.probe});
+  Field te{"triangle_edge_rotation", FieldCenter::Cell, FieldType::Vector, {}, false};
   if (mesh_->has_edges()) {
     // The edge rotations as a cell field (ParaView has no edges on this grid): each triangle's
     // three edges' values.
-    Field te{"triangle_edge_rotation", FieldCenter::Cell, FieldType::Vector, {}, false};
     te.values.resize(tri_edges_.size());
     for (std::size_t i = 0; i < tri_edges_.size(); ++i)
       te.values[i] = rotation[tri_edges_[i]];
-    fields.push_back(std::move(te));
   }
   std::string err;
   const int k = steps_written_;
+  std::size_t gathered = 0;
   if (mesh_->rank == 0)
     err = append_h5([&](const std::string &tmp) {
-      append_step_h5(tmp, k, step, ordered, rotation, extra, fields);
+      append_step_h5(tmp, k, step, ordered, rotation, extra,
+                     [&](const std::function<void(const Field &)> &write) {
+                       for (; gathered < local.size();) {
+                         Field f;
+                         if (gather_field(local[gathered++], f) != PETSC_SUCCESS)
+                           throw std::runtime_error("cannot gather field " +
+                                                    local[gathered - 1].name);
+                         write(f);
+                       }
+                       if (mesh_->has_edges()) write(te);
+                     });
     });
+  // The gathers rank 0 did not reach (it failed to write before), so that every rank's gathers
+  // match.
+  for (; gathered < local.size(); ++gathered) {
+    Field f;
+    PetscCall(gather_field(local[gathered], f));
+  }
   PetscCall(raise_from_root(mesh_->comm, err, PETSC_ERR_FILE_WRITE));
+  if (mesh_->has_edges()) fields.push_back(Field{te.name, te.center, te.type, {}, te.probe});
   ++steps_written_;
   load_factors_.push_back(step.load_factor);
-  for (Field &f : fields)
-    f.values = std::vector<double>(); // the XDMF needs names and types only
   step_fields_.push_back(std::move(fields));
   PetscCall(write_xdmf());
   PetscFunctionReturn(PETSC_SUCCESS);

@@ -115,6 +115,10 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
     if (c.solver.path == SolverPath::Bddc) {
       // One subdomain per rank; its Dirichlet and Neumann problems factored by MUMPS.
       PetscCall(PCSetType(pc, PCBDDC));
+      // Tested on the true residual: on thin shells (Scordelis-Lo, t/R = 1e-4, 1.3e5 unknowns)
+      // the preconditioned norm converged while the residual had not (a failed Newton step).
+      PetscCall(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED));
+      if (!symmetric) PetscCall(KSPSetPCSide(ksp, PC_RIGHT));
       PetscCall(default_option("-pc_bddc_dirichlet_pc_factor_mat_solver_type", MATSOLVERMUMPS));
       PetscCall(default_option("-pc_bddc_neumann_pc_factor_mat_solver_type", MATSOLVERMUMPS));
     } else {

@@ -10,7 +10,7 @@
    The run must end by itself, non-zero, with summary.json saying "interrupted": true, the output
    must pass check_output.py, and no *.tmp may be left.
 3. CASE -restart DIR/stopped into DIR/restarted (must exit 0); check_output.py on it, and its
-   steps (those taken over and those computed) equal to DIR/full's to --rtol 1e-10.
+   steps (those taken over and those computed) equal to DIR/full's to --rtol (default 1e-10).
 """
 import argparse
 import glob
@@ -47,6 +47,7 @@ def main():
     ap.add_argument("--np", type=int, default=2)
     ap.add_argument("--check", required=True)
     ap.add_argument("--workdir", required=True)
+    ap.add_argument("--rtol", default="1e-10")
     ap.add_argument("case")
     args, extra = ap.parse_known_args()
     launcher = [args.thinshell] if args.np == 1 else args.mpiexec.split() + [
@@ -98,10 +99,10 @@ def main():
 
     run_checked(launcher + [args.case] + extra + ["-restart", stopped, "-output", restarted],
                 "restarted run")
-    run_checked([py, args.check, restarted, "--compare", full, "--rtol", "1e-10"],
+    run_checked([py, args.check, restarted, "--compare", full, "--rtol", args.rtol],
                 "restarted against uninterrupted")
     print(f"interrupted after {n_stopped} of {n_full} steps; the restarted run matches the "
-          "uninterrupted one to 1e-10")
+          "uninterrupted one to " + args.rtol)
 
 
 if __name__ == "__main__":

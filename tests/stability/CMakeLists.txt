@@ -92,13 +92,18 @@ stab_check(strip_postbuckling_elastica FIXTURES strip_postbuckling
            COMMAND ${CHECK_STAB} elastica ${STAB_RUN}/strip_postbuckling)
 
 # Interrupted and restarted arc-length run (the roof, 2 ranks): the restarted run takes the same
-# steps (it reads the path's tangent back) and reaches the uninterrupted run's states to 1e-10.
+# steps (it reads the path's tangent back) and reaches the uninterrupted run's states to 1e-8.
+# Two uninterrupted 2-rank runs differ by round-off (MUMPS assembles its fronts in the order
+# the ranks' contributions arrive: 1e-16 at the first step), which 38 steps along the path past
+# two limit points amplify to 1e-10 (measured: 1.2e-10 in the bottom stress at step 2); a
+# restart that lost or changed the path's tangent differs at the solution's first digits.
 string(REPLACE ";" " " mpiexec_str "${THINSHELL_MPIEXEC}")
 add_test(NAME roof_arclength_restart
          COMMAND ${THINSHELL_PYTHON} ${PROJECT_SOURCE_DIR}/tests/reliability/interrupt_restart.py
                  --thinshell $<TARGET_FILE:thinshell_exe> --mpiexec "${mpiexec_str}" --np 2
                  --check ${PROJECT_SOURCE_DIR}/tools/check_output.py
-                 --workdir ${STAB_RUN}/roof_restart ${EX}/hinged_roof.yaml -mesh_size 16)
+                 --workdir ${STAB_RUN}/roof_restart --rtol 1e-8 ${EX}/hinged_roof.yaml
+                 -mesh_size 16)
 set_tests_properties(roof_arclength_restart PROPERTIES LABELS "stability;reliability" PROCESSORS 2
                      TIMEOUT 900)
 
