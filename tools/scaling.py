@@ -19,7 +19,7 @@ Studies (names for --study):
   plate_thickness t/a from 1e-2 to 1e-5 at 1e5 unknowns, iterative path, hinge and morley
   shells          Scordelis-Lo (quarter) and the pinched hemisphere, hinge and morley, direct and
                   iterative, 1e4 .. 3e5 unknowns
-  roof_thickness  Scordelis-Lo at t/R = 1e-2 .. 1e-5 (1e5 unknowns), iterative path
+  roof_thickness  Scordelis-Lo at t/R = 1e-2 .. 1e-5 (1e5 unknowns), bddc and iterative paths
 Sizes above --max-unknowns are skipped; LU and Cholesky are skipped where their predicted
 memory exceeds the machine's (the run would stop with a clear message anyway).
 """
@@ -40,6 +40,7 @@ SOLVERS = {
            "-pc_factor_mat_solver_type", "mumps"],
     "direct": ["-solver", "direct"],
     "iterative": ["-solver", "iterative"],
+    "bddc": ["-solver", "bddc"],
     "auto": [],
 }
 
@@ -188,7 +189,7 @@ def study_roof_thickness(args, outdir):
     for model in ("hinge", "morley"):
         for tr in (1e-2, 1e-3, 1e-4, 1e-5):
             t = 25.0 * tr
-            for solver in ("iterative",):
+            for solver in args.roof_solvers.split(","):
                 name = f"roof_tr_{model}_{solver}_{tr:g}"
                 print(f"{name} ...", flush=True)
                 s, wall = run(args, name, case, [
@@ -282,6 +283,8 @@ def main():
     ap.add_argument("--np", type=int, default=2)
     ap.add_argument("--thinshell", default=os.path.join(ROOT, "build", "thinshell"))
     ap.add_argument("--gmsh", default="gmsh")
+    ap.add_argument("--roof-solvers", default="bddc,iterative",
+                    help="roof_thickness: the solver paths, comma-separated (default bddc,iterative)")
     ap.add_argument("--mpiexec", default="mpiexec --allow-run-as-root --oversubscribe "
                                          "--bind-to none")
     a = ap.parse_args()
