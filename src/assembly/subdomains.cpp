@@ -23,10 +23,15 @@ public:
       : A_(A), N_(N), sub_(sub), fixed_(fixed) {}
   void add(int n, const int *v, const double *H) override {
     if (err_) return;
-    PetscInt idx[64];
+    constexpr int kMax = 64;
+    PetscInt idx[kMax];
     int m = 0;
     for (int a = 0; a < n; ++a)
       for (int c = 0; c < N_.width(v[a]); ++c) {
+        if (m == kMax) {
+          err_ = PETSC_ERR_PLIB; // more dofs than any element has
+          return;
+        }
         const int d = N_.ldof(v[a]) + c;
         idx[m++] = fixed_[d] ? -1 : sub_[d];
       }
@@ -52,7 +57,6 @@ PetscErrorCode Assembler::setup_subdomain_matrix() {
   // The nodes this rank's elements touch, and their node adjacency.
   std::vector<std::vector<int>> adj(nnodes);
   model_->for_each_stencil([&](int n, const int *v) {
-    PetscCheckAbort(n <= 16, PETSC_COMM_SELF, PETSC_ERR_PLIB, "a stencil of %d nodes", n);
     for (int a = 0; a < n; ++a)
       for (int b = 0; b < n; ++b)
         adj[v[a]].push_back(v[b]);
@@ -82,9 +86,7 @@ PetscErrorCode Assembler::setup_subdomain_matrix() {
       w += N.width(b);
     for (int c = 0; c < N.width(n); ++c) {
       nnz[first[n] + c] = w;
-      if (constrained_[N.ldof(n) + c]) {
-        sub_fixed_.push_back(first[n] + c);
-      }
+      if (constrained_[N.ldof(n) + c]) sub_fixed_.push_back(first[n] + c);
     }
   }
   ISLocalToGlobalMapping map;
