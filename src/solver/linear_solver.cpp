@@ -98,10 +98,14 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
     reason_ = why.str();
   }
   PetscCall(KSPGetPC(ksp, &pc));
+  // A Krylov method the user names (-ksp_type) keeps PETSc's norm, preconditioning side and
+  // tolerances, not those of the factor reuse's GMRES (CG has no right preconditioning).
+  PetscBool user_ksp = PETSC_FALSE;
+  PetscCall(PetscOptionsHasName(nullptr, nullptr, "-ksp_type", &user_ksp));
   if (direct_) {
     reuse_ = c.solver.factor_reuse && !c.model.linear;
     PetscCall(KSPSetType(ksp, reuse_ ? KSPGMRES : KSPPREONLY));
-    if (reuse_) {
+    if (reuse_ && !user_ksp) {
       PetscCall(KSPSetTolerances(ksp, 1e-10, 1e-50, PETSC_DEFAULT, 30));
       PetscCall(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED));
       PetscCall(KSPSetPCSide(ksp, PC_RIGHT));
@@ -117,8 +121,10 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
       PetscCall(PCSetType(pc, PCBDDC));
       // Tested on the true residual: on thin shells (Scordelis-Lo, t/R = 1e-4, 1.3e5 unknowns)
       // the preconditioned norm converged while the residual had not (a failed Newton step).
-      PetscCall(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED));
-      if (!symmetric) PetscCall(KSPSetPCSide(ksp, PC_RIGHT));
+      if (!user_ksp) {
+        PetscCall(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED));
+        if (!symmetric) PetscCall(KSPSetPCSide(ksp, PC_RIGHT));
+      }
       PetscCall(default_option("-pc_bddc_dirichlet_pc_factor_mat_solver_type", MATSOLVERMUMPS));
       PetscCall(default_option("-pc_bddc_neumann_pc_factor_mat_solver_type", MATSOLVERMUMPS));
     } else {

@@ -418,6 +418,28 @@ foreach(scene plate shell)
   endforeach()
 endforeach()
 
+# PETSc's options take over from the policy: a Krylov method the user names keeps PETSc's norm
+# and side (-ksp_type cg was an error against the factor reuse's right-preconditioned GMRES).
+foreach(user cg_hypre cg_bddc)
+  set(name solver_plate_hinge_user_${user}_np2)
+  if(user STREQUAL "cg_hypre")
+    set(user_args -ksp_type cg -pc_type hypre -ksp_rtol 1e-12)
+  else()
+    set(user_args -ksp_type cg -pc_type bddc -ksp_rtol 1e-12)
+  endif()
+  add_test(NAME ${name}
+           COMMAND ${THINSHELL_MPIEXEC} -n 2 $<TARGET_FILE:thinshell_exe>
+                   ${EX}/plate_clamped.yaml -mesh_size 0.04 -load_pressure 1 -load_steps 2
+                   -model_bending hinge ${SOLVER_TIGHT} ${user_args} -output ${RUN}/${name})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2
+                       FIXTURES_SETUP ${name})
+  add_test(NAME ${name}_same_as_lu
+           COMMAND ${CHECK_OUT} ${RUN}/solver_plate_hinge_lu_np1 --compare ${RUN}/${name}
+                   --rtol 1e-8)
+  set_tests_properties(${name}_same_as_lu PROPERTIES TIMEOUT 120 LABELS "solver;solvers"
+                       FIXTURES_REQUIRED "solver_plate_hinge_lu_np1;${name}")
+endforeach()
+
 # The near null space of the iterative path: the rigid-body modes are zero-energy modes of a
 # free shell's tangent stiffness, for every bending model.
 add_executable(test_near_null_space test_near_null_space.cpp
