@@ -117,7 +117,7 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
     PetscCall(KSPSetType(ksp, symmetric ? KSPCG : KSPGMRES));
     PetscCall(KSPSetTolerances(ksp, c.model.linear ? 1e-10 : 1e-8, 1e-50, PETSC_DEFAULT, 1000));
     if (c.solver.path == SolverPath::Bddc) {
-      // One subdomain per rank; its Dirichlet and Neumann problems factored by MUMPS.
+      // One subdomain per rank.
       PetscCall(PCSetType(pc, PCBDDC));
       // Tested on the true residual: on thin shells (Scordelis-Lo, t/R = 1e-4, 1.3e5 unknowns)
       // the preconditioned norm converged while the residual had not (a failed Newton step).
@@ -125,12 +125,14 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
         PetscCall(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED));
         if (!symmetric) PetscCall(KSPSetPCSide(ksp, PC_RIGHT));
       }
-      PetscCall(default_option("-pc_bddc_dirichlet_pc_factor_mat_solver_type", MATSOLVERMUMPS));
-      PetscCall(default_option("-pc_bddc_neumann_pc_factor_mat_solver_type", MATSOLVERMUMPS));
     } else {
       PetscCall(PCSetType(pc, PCHYPRE));
       PetscCall(PCHYPRESetType(pc, "boomeramg"));
     }
+  }
+  if (bddc_) { // -solver bddc or -pc_type bddc: the subdomain problems factored by MUMPS
+    PetscCall(default_option("-pc_bddc_dirichlet_pc_factor_mat_solver_type", MATSOLVERMUMPS));
+    PetscCall(default_option("-pc_bddc_neumann_pc_factor_mat_solver_type", MATSOLVERMUMPS));
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
