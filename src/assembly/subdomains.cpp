@@ -90,11 +90,11 @@ PetscErrorCode Assembler::setup_subdomain_matrix() {
     }
   }
   ISLocalToGlobalMapping map;
-  PetscCall(ISLocalToGlobalMappingCreate(model_->mesh().comm, 1, nsub, l2g.data(), PETSC_COPY_VALUES,
-                                         &map));
+  PetscCall(ISLocalToGlobalMappingCreate(model_->mesh().comm, 1, nsub, l2g.data(),
+                                         PETSC_COPY_VALUES, &map));
   const PetscInt owned = N.owned_dofs();
-  PetscCall(MatCreateIS(model_->mesh().comm, 1, owned, owned, PETSC_DETERMINE, PETSC_DETERMINE,
-                        map, map, &P_));
+  PetscCall(MatCreateIS(model_->mesh().comm, 1, owned, owned, PETSC_DETERMINE, PETSC_DETERMINE, map,
+                        map, &P_));
   PetscCall(ISLocalToGlobalMappingDestroy(&map));
   Mat A;
   PetscCall(MatCreateSeqAIJ(PETSC_COMM_SELF, nsub, nsub, 0, nnz.data(), &A));
@@ -130,9 +130,8 @@ PetscErrorCode Assembler::subdomain_primal(IS *is) {
   for (const auto &t : model_->mesh().tri)
     for (int v : t)
       in_triangle[v] = 1;
-  PetscCall(VecZeroEntries(work_));
   PetscCall(VecGhostGetLocalForm(work_, &loc));
-  PetscCall(VecZeroEntries(loc));
+  PetscCall(VecZeroEntries(loc)); // owned and ghost entries
   PetscCall(VecGetArray(loc, &a));
   for (int v = 0; v < N.nl; ++v)
     if (!in_triangle[v] && sub_dof_[N.ldof(v)] >= 0) a[N.plocal(v)] = 1.0;
@@ -162,7 +161,7 @@ PetscErrorCode Assembler::subdomain_fields(std::vector<IS> &fields) const {
   const NodeMap &N = nodes_;
   PetscFunctionBeginUser;
   PetscCheck(P_, PETSC_COMM_SELF, PETSC_ERR_ORDER, "no subdomain matrix (setup_subdomain_matrix)");
-  std::vector<std::vector<PetscInt>> f(N.nel > 0 || model_->edge_dofs() ? 4 : 3);
+  std::vector<std::vector<PetscInt>> f(model_->edge_dofs() ? 4 : 3);
   for (int n = 0; n < N.nl + N.nel; ++n)
     for (int c = 0; c < N.width(n); ++c) {
       const PetscInt d = sub_dof_[N.ldof(n) + c];
@@ -175,7 +174,9 @@ PetscErrorCode Assembler::subdomain_fields(std::vector<IS> &fields) const {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-// The state is in ulocal_ (gather_local was called for the Jacobian).
+// The state is in ulocal_ (gather_local was called for the Jacobian). The element Hessians are
+// evaluated a second time here, after the MPIAIJ's plan: only on the bddc path, where they are a
+// few % of a solve (Scordelis-Lo at 1.3e5 unknowns: 4.4 s of assembly in 230 s).
 PetscErrorCode Assembler::assemble_subdomains(double lambda) {
   Mat A;
   PetscFunctionBeginUser;

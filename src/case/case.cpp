@@ -296,10 +296,10 @@ const char *to_string(AnalysisKind m) {
   return m == AnalysisKind::Static ? "static" : "buckling";
 }
 const char *to_string(SolverPath m) {
-  return m == SolverPath::Auto       ? "auto"
-         : m == SolverPath::Direct   ? "direct"
-         : m == SolverPath::Bddc     ? "bddc"
-                                     : "iterative";
+  return m == SolverPath::Auto     ? "auto"
+         : m == SolverPath::Direct ? "direct"
+         : m == SolverPath::Bddc   ? "bddc"
+                                   : "iterative";
 }
 
 namespace {

@@ -163,8 +163,10 @@ public:
 
 private:
   PetscErrorCode write_xdmf() const;
-  /// Rank 0: one field in file order (Cell: /topology/triangles' rows; Node: the vertices').
+  /// Every field holds one value set per owned item of every rank (collective: a wrong one
+  /// stops every rank before a gather).
   PetscErrorCode check_fields(const std::vector<Field> &fields) const;
+  /// Rank 0: one field in file order (Cell: /topology/triangles' rows; Node: the vertices').
   PetscErrorCode gather_field(const Field &f, Field &ordered) const;
   /// Rank 0: u in gmsh order (nv x 3) and the edge rotations in canonical edge order.
   PetscErrorCode gather_ordered(Vec u, std::vector<double> &ordered,

@@ -61,7 +61,8 @@ public:
   const std::string &inertia_note() const { return inertia_note_; }
   /// Human-readable choice ("direct: MUMPS Cholesky (LDL^T)", ...).
   const std::string &description() const { return description_; }
-  /// The path ("direct", "iterative", "bddc", or "user" when PETSc options chose the solver) and why.
+  /// The path ("direct", "iterative", "bddc", or "user" when PETSc options chose the solver) and
+  /// why.
   const std::string &path() const { return path_; }
   const std::string &reason() const { return reason_; }
   /// summary.json's "solver" section.
