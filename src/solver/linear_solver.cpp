@@ -128,6 +128,12 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
     } else {
       PetscCall(PCSetType(pc, PCHYPRE));
       PetscCall(PCHYPRESetType(pc, "boomeramg"));
+      // Chebyshev smoothing instead of hypre's hybrid symmetric Gauss-Seidel: a V-cycle cost
+      // 25 matrix-vector products with the latter; with Chebyshev the CG takes a few more
+      // iterations, and the solves are 1.1-2.5x faster (docs/SCALING.md: the clamped plate at 1e6
+      // unknowns 100 -> 39 s of solve, Scordelis-Lo 2.1x, the pinched hemisphere 1.1x).
+      if (!user_chose_solver())
+        PetscCall(default_option("-pc_hypre_boomeramg_relax_type_all", "Chebyshev"));
     }
   }
   if (bddc_) { // -solver bddc or -pc_type bddc: the subdomain problems factored by MUMPS
