@@ -623,6 +623,12 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
   PetscCall(opt_int(PetscOptionsObject, comm, "-solver_reuse_max_its",
                     "factor reuse: refactor after a solve that took more Krylov iterations",
                     c.solver.reuse_max_its, 1));
+  PetscCall(opt_bool(PetscOptionsObject, comm, "-solver_pc_reuse",
+                     "iterative and bddc paths: keep the preconditioner's setup (multigrid "
+                     "hierarchy, BDDC factorizations) from the first Newton iteration of a load "
+                     "step while the Krylov solves reduce the residual at least 2/3 as fast per "
+                     "iteration, set it up afresh when not",
+                     c.solver.pc_reuse));
   PetscCall(opt_real(PetscOptionsObject, comm, "-solver_direct_max_unknowns",
                      "auto: the largest problem solved directly (0: no bound but the "
                      "memory)",

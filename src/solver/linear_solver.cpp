@@ -113,7 +113,7 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
     PetscCall(PCSetType(pc, symmetric ? PCCHOLESKY : PCLU));
     PetscCall(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
   } else {
-    reuse_ = false;
+    reuse_ = c.solver.pc_reuse && !c.model.linear;
     PetscCall(KSPSetType(ksp, symmetric ? KSPCG : KSPGMRES));
     PetscCall(KSPSetTolerances(ksp, c.model.linear ? 1e-10 : 1e-8, 1e-50, PETSC_DEFAULT, 1000));
     if (c.solver.path == SolverPath::Bddc) {
@@ -147,12 +147,15 @@ PetscErrorCode LinearSolver::pre_solve(KSP ksp, Vec, Vec, void *ctx) {
   auto *s = static_cast<LinearSolver *>(ctx);
   PetscFunctionBeginUser;
   PetscCall(KSPSetReusePreconditioner(ksp, s->reuse_next_ ? PETSC_TRUE : PETSC_FALSE));
+  s->reused_ = s->reuse_next_;
   if (!s->reuse_next_) ++s->factorizations_;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 // A solve that took more than reuse_max_its iterations (or failed) with a reused factorization:
-// the next solve factors afresh.
+// the next solve factors afresh. On the iterative and bddc paths: a failed solve, or one with a
+// reused setup that reduced the residual less than 2/3 as fast per iteration as the last solve
+// right after a setup.
 PetscErrorCode LinearSolver::post_solve(KSP ksp, Vec, Vec, void *ctx) {
   auto *s = static_cast<LinearSolver *>(ctx);
   PetscInt its;
@@ -162,7 +165,25 @@ PetscErrorCode LinearSolver::post_solve(KSP ksp, Vec, Vec, void *ctx) {
   PetscCall(KSPGetConvergedReason(ksp, &r));
   ++s->solves_;
   s->krylov_its_ += its;
-  s->reuse_next_ = s->reuse_ && r > 0 && its <= s->reuse_max_its_;
+  if (!s->rate_reuse_) {
+    s->reuse_next_ = s->reuse_ && r > 0 && its <= s->reuse_max_its_;
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  const PetscReal *h = nullptr;
+  PetscInt nh = 0;
+  PetscCall(KSPGetResidualHistory(ksp, &h, &nh));
+  double rate = 0; // decades per iteration
+  if (its > 0 && nh >= 2 && h[0] > 0 && h[nh - 1] > 0)
+    rate = std::log10(h[0] / h[nh - 1]) / static_cast<double>(its);
+  else if (its == 0)
+    rate = PETSC_MAX_REAL; // nothing to solve: no evidence against the setup
+  if (!s->reused_ || !s->fresh_rate_known_) {
+    s->fresh_rate_ = rate;
+    s->fresh_rate_known_ = true;
+    s->reuse_next_ = r > 0;
+  } else {
+    s->reuse_next_ = r > 0 && rate >= s->fresh_rate_ / 1.5;
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -184,9 +205,13 @@ PetscErrorCode LinearSolver::finish(KSP ksp, Assembler &assembler) {
   const bool factored = lu || cholesky;
   path_ = user_chose_solver() ? "user" : direct_ ? "direct" : bddc_ ? "bddc" : "iterative";
   if (path_ == "user") reason_ = "PETSc options (-ksp_type, -pc_type) chose the solver";
-  // Factor reuse needs a Krylov method around the factorization.
-  reuse_ = reuse_ && factored && std::strcmp(ksptype, KSPPREONLY) != 0;
+  // Factor reuse needs a Krylov method around the factorization ...
+  const bool factor_reuse = reuse_ && factored && std::strcmp(ksptype, KSPPREONLY) != 0;
   reuse_next_ = false;
+  // ... and so does preconditioner reuse on the iterative and bddc paths (thinshell's choice).
+  rate_reuse_ = reuse_ && !factored && (path_ == "iterative" || path_ == "bddc");
+  reuse_ = factor_reuse || rate_reuse_;
+  if (rate_reuse_) PetscCall(KSPSetResidualHistory(ksp, nullptr, PETSC_DECIDE, PETSC_TRUE));
   PetscCall(KSPSetPreSolve(ksp, pre_solve, this));
   PetscCall(KSPSetPostSolve(ksp, post_solve, this));
   // Multigrid needs the rigid-body modes.
@@ -242,7 +267,8 @@ PetscErrorCode LinearSolver::finish(KSP ksp, Assembler &assembler) {
   description_ = factored ? std::string("direct: ") + (solver ? solver : "petsc") + " " +
                                 (cholesky ? "Cholesky (LDL^T)" : "LU") +
                                 (reuse_ ? std::string(", reused under ") + ksptype : "")
-                          : std::string("iterative: ") + ksptype + " + " + pctype;
+                          : std::string("iterative: ") + ksptype + " + " + pctype +
+                                (rate_reuse_ ? ", setup reused within a load step" : "");
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -250,7 +276,8 @@ std::string LinearSolver::summary_json() const {
   return json::object({{"path", json::string(path_)},
                        {"reason", json::string(reason_)},
                        {"description", json::string(description_)},
-                       {"factor_reuse", json::boolean(reuse_)},
+                       {"factor_reuse", json::boolean(reuse_ && !rate_reuse_)},
+                       {"pc_reuse", json::boolean(rate_reuse_)},
                        {"solves", json::integer(solves_)},
                        {"setups", json::integer(factorizations_)},
                        {"krylov_iterations", json::integer(krylov_its_)}});

@@ -440,6 +440,38 @@ foreach(user cg_hypre cg_bddc)
                        FIXTURES_REQUIRED "solver_plate_hinge_lu_np1;${name}")
 endforeach()
 
+# Preconditioner reuse on the iterative path (-solver_pc_reuse): the multigrid setup of a load
+# step's first Newton iteration is kept while the solves converge as fast per iteration, and
+# renewed when they slow down. A clamped plate at w = 8.6 t in one load step (8 Newton
+# iterations; the tangent stiffens as the membrane takes over): with reuse, more than one setup
+# and fewer than one per solve; without, one per solve; the same answer to 1e-8.
+set(CHECK_SETUPS ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_setups.py)
+foreach(reuse on off)
+  set(name solver_plate_pc_reuse_${reuse}_np2)
+  if(reuse STREQUAL "on")
+    set(reuse_arg 1)
+  else()
+    set(reuse_arg 0)
+  endif()
+  add_test(NAME ${name}
+           COMMAND ${THINSHELL_MPIEXEC} -n 2 $<TARGET_FILE:thinshell_exe> ${EX}/plate_clamped.yaml
+                   -mesh_size 0.02 -load_pressure 300 -load_steps 1 -model_bending hinge
+                   -solver iterative -solver_pc_reuse ${reuse_arg} ${SOLVER_TIGHT}
+                   -output ${RUN}/${name})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2
+                       FIXTURES_SETUP ${name})
+  add_test(NAME ${name}_setups COMMAND ${CHECK_SETUPS} ${RUN}/${name} --reuse ${reuse}
+                                       --min-setups 2)
+  set_tests_properties(${name}_setups PROPERTIES TIMEOUT 60 LABELS "solver;solvers"
+                       FIXTURES_REQUIRED ${name})
+endforeach()
+add_test(NAME solver_plate_pc_reuse_same_answer
+         COMMAND ${CHECK_OUT} ${RUN}/solver_plate_pc_reuse_off_np2
+                 --compare ${RUN}/solver_plate_pc_reuse_on_np2 --rtol 1e-8)
+set_tests_properties(solver_plate_pc_reuse_same_answer PROPERTIES TIMEOUT 120
+                     LABELS "solver;solvers"
+                     FIXTURES_REQUIRED "solver_plate_pc_reuse_on_np2;solver_plate_pc_reuse_off_np2")
+
 # The near null space of the iterative path: the rigid-body modes are zero-energy modes of a
 # free shell's tangent stiffness, for every bending model.
 add_executable(test_near_null_space test_near_null_space.cpp

@@ -128,6 +128,8 @@ struct SolverSettings {
   bool factor_reuse = true; ///< -solver_factor_reuse: direct path, a Krylov method on the last
                             ///< factor while it converges quickly
   int reuse_max_its = 5;    ///< -solver_reuse_max_its: refactor after a solve that took more
+  bool pc_reuse = true;     ///< -solver_pc_reuse: iterative and bddc paths, the preconditioner's
+                            ///< setup kept within a load step while it converges as fast
   double direct_max_unknowns = 0; ///< -solver_direct_max_unknowns (0: memory only)
 };
 

@@ -7,9 +7,12 @@
 // otherwise; with factor reuse (-solver_factor_reuse, default on) the KSP is GMRES preconditioned
 // by the last factorization, refactored at the first iteration of every solve and after any
 // solve that took more than -solver_reuse_max_its iterations (or failed).
-// Iterative: CG (GMRES when unsymmetric) with algebraic multigrid (hypre BoomerAMG; the six
-// rigid-body modes as the matrix's near null space), Krylov tolerances tied to Newton's
-// (Eisenstat-Walker).
+// Iterative: CG (GMRES when unsymmetric) with algebraic multigrid (hypre BoomerAMG, Chebyshev
+// smoothing; the six rigid-body modes as the matrix's near null space), Krylov tolerances tied to
+// Newton's (Eisenstat-Walker); with -solver_pc_reuse (default on) the hierarchy of the first
+// Newton iteration of a load step is kept while the solves reduce the residual at least 2/3 as
+// fast per iteration as the solve right after a setup (and converge), set up afresh when not.
+// The bddc path reuses its setup the same way.
 // Bddc: CG (GMRES when unsymmetric) with balancing domain decomposition by constraints (PCBDDC,
 // one subdomain per rank, on the subdomain matrix the assembler builds from each rank's own
 // elements; the subdomain problems factored by MUMPS), Krylov tolerances as the iterative path.
@@ -52,6 +55,7 @@ public:
   /// may use it.
   void factored() {
     reuse_next_ = true;
+    fresh_rate_known_ = false;
     ++factorizations_;
   }
 
@@ -87,6 +91,11 @@ private:
   std::string description_, path_, reason_;
   bool direct_ = false, bddc_ = false, symmetric_ = true, reuse_ = false, reuse_next_ = false;
   int reuse_max_its_ = 5;
+  // Preconditioner reuse on the iterative and bddc paths: judged by the convergence rate
+  // (decades of residual reduction per Krylov iteration) against that of the last solve right
+  // after a setup (fresh_rate_; unknown when the setup happened outside a solve).
+  bool rate_reuse_ = false, reused_ = false, fresh_rate_known_ = false;
+  double fresh_rate_ = 0;
   long factorizations_ = 0, solves_ = 0, krylov_its_ = 0;
 };
 
