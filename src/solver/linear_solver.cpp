@@ -78,10 +78,11 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
     MemoryEstimate est;
     PetscCall(
         estimate_memory(c, assembler, symmetric ? FactorKind::Cholesky : FactorKind::LU, &est));
-    // The direct path was faster than the iterative one at every size measured on this
-    // machine (docs/SCALING.md: clamped plate, 1e4 to 1e6 unknowns on 2 ranks; AMG needs more
-    // iterations the finer the mesh on the plate's fourth-order bending), so auto bounds it by
-    // memory only, unless -solver_direct_max_unknowns says otherwise.
+    // The direct path costs about what the iterative one does on the plate (docs/SCALING.md:
+    // clamped plate, 1e4 to 1e6 unknowns on 2 ranks; AMG needs more iterations the finer the
+    // mesh on the plate's fourth-order bending), 2-12 times less on shells, whatever the
+    // thickness, and gives the inertia (the stability report): auto bounds it by memory only,
+    // unless -solver_direct_max_unknowns says otherwise.
     const bool bounded = c.solver.direct_max_unknowns > 0;
     const bool within = !bounded || n <= c.solver.direct_max_unknowns;
     const bool fits = est.limit <= 0 || est.needed <= 0.8 * est.limit;
@@ -129,11 +130,15 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
       PetscCall(PCSetType(pc, PCHYPRE));
       PetscCall(PCHYPRESetType(pc, "boomeramg"));
       // Chebyshev smoothing instead of hypre's hybrid symmetric Gauss-Seidel: a V-cycle cost
-      // 25 matrix-vector products with the latter; with Chebyshev the CG takes a few more
-      // iterations, and the solves are 1.1-2.5x faster (docs/SCALING.md: the clamped plate at 1e6
-      // unknowns 100 -> 39 s of solve, Scordelis-Lo 2.1x, the pinched hemisphere 1.1x).
-      if (!user_chose_solver())
+      // 25 matrix-vector products with the latter; with Chebyshev the CG takes more iterations
+      // (10-50 % on shells), and the solves are 1.1-2.5x faster (docs/SCALING.md: the clamped
+      // plate at 1e6 unknowns 100 -> 39 s of solve, Scordelis-Lo 2.1x, the pinched hemisphere
+      // 1.1-1.2x). Shells need many: the morley hemisphere at 4e4 unknowns 1001 (655 with
+      // Gauss-Seidel), so up to 5000 iterations.
+      if (!user_chose_solver()) {
         PetscCall(default_option("-pc_hypre_boomeramg_relax_type_all", "Chebyshev"));
+        PetscCall(KSPSetTolerances(ksp, c.model.linear ? 1e-10 : 1e-8, 1e-50, PETSC_DEFAULT, 5000));
+      }
     }
   }
   if (bddc_) { // -solver bddc or -pc_type bddc: the subdomain problems factored by MUMPS

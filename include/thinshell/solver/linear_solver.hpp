@@ -18,7 +18,8 @@
 // elements; the subdomain problems factored by MUMPS), Krylov tolerances as the iterative path.
 // Auto: direct while its predicted memory fits the machine (and the problem is within
 // -solver_direct_max_unknowns, if given), iterative beyond: on the 2-core machine measured
-// (docs/SCALING.md) the direct path was the faster at every size that fits.
+// (docs/SCALING.md) the direct path costs about what the iterative one does on the plate and
+// 2-12 times less on shells, does not depend on the thickness, and gives the inertia.
 #pragma once
 
 #include "thinshell/petsc_compat.hpp"
