@@ -129,15 +129,31 @@ PetscErrorCode LoadControlAnalysis::run(ResultWriter *writer, SolveOutcome &out,
                             "iteration(s), |F| %.3e\n",
                             k, nsteps, lam, nr.reason_text.c_str(), nr.iterations,
                             nr.residual_norm));
-      if (cutbacks >= case_->steps.max_cutbacks) {
+      // A linear model's failed linear solve fails the same at any load: no cutback.
+      if (cutbacks >= case_->steps.max_cutbacks || nr.linear_solve_failed) {
         std::ostringstream msg;
-        msg << "Newton failed (" << nr.reason_text << ") at load factor " << lam << " after "
-            << cutbacks << " cutback(s) from load factor " << done << "; " << out.steps.size()
-            << " converged step(s) are saved" << saved_in
-            << "; try more load steps (-load_steps), more cutbacks (-load_max_cutbacks), another "
-               "line search (-snes_linesearch_type l2 or cp) or more iterations (-snes_max_it); "
-               "if the load has reached a limit point (the structure snaps through), follow the "
-               "path past it with -load_control arclength";
+        if (nr.linear_solve_failed) {
+          msg << "the linear solver (" << newton_.linear_solver().description()
+              << ") did not converge (" << nr.reason_text << " after " << nr.linear_iterations
+              << " iteration(s)) at load factor " << lam << "; the model is linear, so a smaller "
+              << "load would not help; " << out.steps.size() << " converged step(s) are saved"
+              << saved_in;
+          if (newton_.linear_solver().path() == "direct")
+            msg << "; a factorization that fails on a linear model has met a singular "
+                   "stiffness: a mechanism, the shell not held against some rigid-body motion "
+                   "(check the supports, -bc_*)";
+          else
+            msg << "; try -solver direct (MUMPS, while it fits in memory), -solver bddc on more "
+                   "ranks, or more Krylov iterations (-ksp_max_it)";
+        } else {
+          msg << "Newton failed (" << nr.reason_text << ") at load factor " << lam << " after "
+              << cutbacks << " cutback(s) from load factor " << done << "; " << out.steps.size()
+              << " converged step(s) are saved" << saved_in
+              << "; try more load steps (-load_steps), more cutbacks (-load_max_cutbacks), "
+                 "another line search (-snes_linesearch_type l2 or cp) or more iterations "
+                 "(-snes_max_it); if the load has reached a limit point (the structure snaps "
+                 "through), follow the path past it with -load_control arclength";
+        }
         out.message = msg.str();
         StepRecord failed;
         failed.load_factor = lam;

@@ -302,6 +302,10 @@ PetscErrorCode Newton::solve(Vec u, double lambda, double f_ref, NewtonResult &r
     r.reference = f0norm;
     const bool small = fnorm <= atol_ || fnorm <= std::sqrt(rtol_) * f0norm;
     r.converged = kr > 0 && small && std::isfinite(static_cast<double>(fnorm)) && !abandoned_;
+    r.linear_solve_failed = kr <= 0 && !abandoned_;
+    PetscInt kits;
+    PetscCall(KSPGetIterationNumber(ksp(), &kits));
+    r.linear_iterations = static_cast<int>(kits);
     r.reason_text = r.converged ? "CONVERGED_ITS"
                     : kr <= 0   ? KSPConvergedReasons[kr]
                                 : "LINEAR_RESIDUAL_TOO_LARGE";

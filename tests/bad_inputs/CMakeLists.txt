@@ -69,6 +69,12 @@ thinshell_bad(probe_off_surface EXIT_CODE 2
 thinshell_bad(memory_limit CASE good EXIT_CODE 2 ARGS -memory_limit 0.001
   MATCH "not enough memory: the run would need about [0-9.e+-]+ GB [^\n]*0.001 GB is the limit \\(-memory_limit\\). try the iterative solver[^\n]*-solver iterative")
 # A linear-solver path that does not exist: one line with the known ones.
+# Not bad input but a linear solve that fails (3 CG iterations allowed) on a linear model: one
+# clear error naming the solver, at the full load (no cutbacks: a smaller load would fail the
+# same), exit 1; the output folder holds the run's summary (no converged step).
+thinshell_bad(linear_solve_fails CASE good EXIT_CODE 1 ALLOW_OUTPUT
+  ARGS -model_linear true -solver iterative -ksp_max_it 3
+  MATCH "the linear solver \\(iterative: cg \\+ hypre\\) did not converge \\(DIVERGED_ITS after 3 iteration.s.\\) at load factor 1. the model is linear, so a smaller load would not help.*-solver direct")
 thinshell_bad(solver_value CASE good EXIT_CODE 2 ARGS -solver mumps
   MATCH "option -solver: unknown value 'mumps'. known: auto, direct, iterative")
 # A case file that is not YAML, or YAML that is not a mapping of options: one line naming the

@@ -23,6 +23,10 @@ struct NewtonResult {
   double residual_norm = 0; ///< |F| at the returned state
   double reference = 0;     ///< |F_ref|, the residual the relative tests are taken against
   bool abandoned = false;   ///< stopped by a signal (SIGINT, SIGTERM)
+  /// Linear model: the linear solve itself failed (KSP reason <= 0); a smaller load would not
+  /// help (the solve does not depend on the load's size). linear_iterations: that solve's.
+  bool linear_solve_failed = false;
+  int linear_iterations = 0;
 };
 
 class Newton {
