@@ -151,9 +151,15 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
 PetscErrorCode LinearSolver::pre_solve(KSP ksp, Vec, Vec, void *ctx) {
   auto *s = static_cast<LinearSolver *>(ctx);
   PetscFunctionBeginUser;
-  PetscCall(KSPSetReusePreconditioner(ksp, s->reuse_next_ ? PETSC_TRUE : PETSC_FALSE));
-  s->reused_ = s->reuse_next_;
-  if (!s->reuse_next_) ++s->factorizations_;
+  if (s->user_lag_ && !s->reuse_next_) { // -snes_lag_preconditioner: SNES decides
+    PetscBool r;
+    PetscCall(KSPGetReusePreconditioner(ksp, &r));
+    s->reused_ = r;
+  } else {
+    PetscCall(KSPSetReusePreconditioner(ksp, s->reuse_next_ ? PETSC_TRUE : PETSC_FALSE));
+    s->reused_ = s->reuse_next_;
+  }
+  if (!s->reused_) ++s->factorizations_;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -216,6 +222,11 @@ PetscErrorCode LinearSolver::finish(KSP ksp, Assembler &assembler) {
   // ... and so does preconditioner reuse on the iterative and bddc paths (thinshell's choice).
   rate_reuse_ = reuse_ && !factored && (path_ == "iterative" || path_ == "bddc");
   reuse_ = factor_reuse || rate_reuse_;
+  // The user's -snes_lag_preconditioner decides instead.
+  PetscBool lag = PETSC_FALSE;
+  PetscCall(PetscOptionsHasName(nullptr, nullptr, "-snes_lag_preconditioner", &lag));
+  user_lag_ = lag;
+  if (lag) reuse_ = rate_reuse_ = false;
   if (rate_reuse_) PetscCall(KSPSetResidualHistory(ksp, nullptr, PETSC_DECIDE, PETSC_TRUE));
   PetscCall(KSPSetPreSolve(ksp, pre_solve, this));
   PetscCall(KSPSetPostSolve(ksp, post_solve, this));

@@ -465,6 +465,18 @@ foreach(reuse on off)
   set_tests_properties(${name}_setups PROPERTIES TIMEOUT 60 LABELS "solver;solvers"
                        FIXTURES_REQUIRED ${name})
 endforeach()
+# The user's -snes_lag_preconditioner replaces thinshell's reuse (PETSc options override the
+# policy): lag 1 is a setup per solve.
+add_test(NAME solver_plate_user_lag_np2
+         COMMAND ${THINSHELL_MPIEXEC} -n 2 $<TARGET_FILE:thinshell_exe> ${EX}/plate_clamped.yaml
+                 -mesh_size 0.02 -load_pressure 300 -load_steps 1 -model_bending hinge
+                 -solver iterative -snes_lag_preconditioner 1 -output ${RUN}/solver_plate_user_lag_np2)
+set_tests_properties(solver_plate_user_lag_np2 PROPERTIES TIMEOUT 300 LABELS "solver;solvers"
+                     PROCESSORS 2 FIXTURES_SETUP solver_plate_user_lag_np2)
+add_test(NAME solver_plate_user_lag_np2_setups
+         COMMAND ${CHECK_SETUPS} ${RUN}/solver_plate_user_lag_np2 --reuse off)
+set_tests_properties(solver_plate_user_lag_np2_setups PROPERTIES TIMEOUT 60
+                     LABELS "solver;solvers" FIXTURES_REQUIRED solver_plate_user_lag_np2)
 add_test(NAME solver_plate_pc_reuse_same_answer
          COMMAND ${CHECK_OUT} ${RUN}/solver_plate_pc_reuse_off_np2
                  --compare ${RUN}/solver_plate_pc_reuse_on_np2 --rtol 1e-8)

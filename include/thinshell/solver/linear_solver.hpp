@@ -96,6 +96,7 @@ private:
   // (decades of residual reduction per Krylov iteration) against that of the last solve right
   // after a setup (fresh_rate_; unknown when the setup happened outside a solve).
   bool rate_reuse_ = false, reused_ = false, fresh_rate_known_ = false;
+  bool user_lag_ = false; // -snes_lag_preconditioner given: SNES's lagging replaces the reuse
   double fresh_rate_ = 0;
   long factorizations_ = 0, solves_ = 0, krylov_its_ = 0;
 };
