@@ -627,7 +627,8 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
                      "iterative and bddc paths: keep the preconditioner's setup (multigrid "
                      "hierarchy, BDDC factorizations) from the first Newton iteration of a load "
                      "step while the Krylov solves reduce the residual at least 2/3 as fast per "
-                     "iteration, set it up afresh when not",
+                     "iteration, set it up afresh when not (-snes_lag_preconditioner replaces "
+                     "it)",
                      c.solver.pc_reuse));
   PetscCall(opt_real(PetscOptionsObject, comm, "-solver_direct_max_unknowns",
                      "auto: the largest problem solved directly (0: no bound but the "

@@ -116,7 +116,11 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
   } else {
     reuse_ = c.solver.pc_reuse && !c.model.linear;
     PetscCall(KSPSetType(ksp, symmetric ? KSPCG : KSPGMRES));
-    PetscCall(KSPSetTolerances(ksp, c.model.linear ? 1e-10 : 1e-8, 1e-50, PETSC_DEFAULT, 1000));
+    // BoomerAMG as thinshell sets it up (Chebyshev smoothing, below) needs up to 5000
+    // iterations on shells; 1000 otherwise.
+    const bool own_amg = c.solver.path != SolverPath::Bddc && !user_chose_solver();
+    PetscCall(KSPSetTolerances(ksp, c.model.linear ? 1e-10 : 1e-8, 1e-50, PETSC_DEFAULT,
+                               own_amg ? 5000 : 1000));
     if (c.solver.path == SolverPath::Bddc) {
       // One subdomain per rank.
       PetscCall(PCSetType(pc, PCBDDC));
@@ -135,10 +139,7 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
       // plate at 1e6 unknowns 100 -> 39 s of solve, Scordelis-Lo 2.1x, the pinched hemisphere
       // 1.1-1.2x). Shells need many: the morley hemisphere at 4e4 unknowns 1001 (655 with
       // Gauss-Seidel), so up to 5000 iterations.
-      if (!user_chose_solver()) {
-        PetscCall(default_option("-pc_hypre_boomeramg_relax_type_all", "Chebyshev"));
-        PetscCall(KSPSetTolerances(ksp, c.model.linear ? 1e-10 : 1e-8, 1e-50, PETSC_DEFAULT, 5000));
-      }
+      if (own_amg) PetscCall(default_option("-pc_hypre_boomeramg_relax_type_all", "Chebyshev"));
     }
   }
   if (bddc_) { // -solver bddc or -pc_type bddc: the subdomain problems factored by MUMPS
@@ -217,16 +218,16 @@ PetscErrorCode LinearSolver::finish(KSP ksp, Assembler &assembler) {
   path_ = user_chose_solver() ? "user" : direct_ ? "direct" : bddc_ ? "bddc" : "iterative";
   if (path_ == "user") reason_ = "PETSc options (-ksp_type, -pc_type) chose the solver";
   // Factor reuse needs a Krylov method around the factorization ...
-  const bool factor_reuse = reuse_ && factored && std::strcmp(ksptype, KSPPREONLY) != 0;
+  factor_reuse_ = reuse_ && factored && std::strcmp(ksptype, KSPPREONLY) != 0;
   reuse_next_ = false;
   // ... and so does preconditioner reuse on the iterative and bddc paths (thinshell's choice).
   rate_reuse_ = reuse_ && !factored && (path_ == "iterative" || path_ == "bddc");
-  reuse_ = factor_reuse || rate_reuse_;
   // The user's -snes_lag_preconditioner decides instead.
   PetscBool lag = PETSC_FALSE;
   PetscCall(PetscOptionsHasName(nullptr, nullptr, "-snes_lag_preconditioner", &lag));
   user_lag_ = lag;
-  if (lag) reuse_ = rate_reuse_ = false;
+  if (lag) factor_reuse_ = rate_reuse_ = false;
+  reuse_ = factor_reuse_ || rate_reuse_;
   if (rate_reuse_) PetscCall(KSPSetResidualHistory(ksp, nullptr, PETSC_DECIDE, PETSC_TRUE));
   PetscCall(KSPSetPreSolve(ksp, pre_solve, this));
   PetscCall(KSPSetPostSolve(ksp, post_solve, this));
@@ -282,7 +283,7 @@ PetscErrorCode LinearSolver::finish(KSP ksp, Assembler &assembler) {
   }
   description_ = factored ? std::string("direct: ") + (solver ? solver : "petsc") + " " +
                                 (cholesky ? "Cholesky (LDL^T)" : "LU") +
-                                (reuse_ ? std::string(", reused under ") + ksptype : "")
+                                (factor_reuse_ ? std::string(", reused under ") + ksptype : "")
                           : std::string("iterative: ") + ksptype + " + " + pctype +
                                 (rate_reuse_ ? ", setup reused within a load step" : "");
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -292,7 +293,7 @@ std::string LinearSolver::summary_json() const {
   return json::object({{"path", json::string(path_)},
                        {"reason", json::string(reason_)},
                        {"description", json::string(description_)},
-                       {"factor_reuse", json::boolean(reuse_ && !rate_reuse_)},
+                       {"factor_reuse", json::boolean(factor_reuse_)},
                        {"pc_reuse", json::boolean(rate_reuse_)},
                        {"solves", json::integer(solves_)},
                        {"setups", json::integer(factorizations_)},

@@ -90,7 +90,10 @@ private:
   bool inertia_ = false;
   std::string inertia_note_ = "the linear solver is not set up";
   std::string description_, path_, reason_;
+  // reuse_: some reuse is on (set_defaults: the one the path asks for; finish: factor_reuse_ ||
+  // rate_reuse_, what the solver the options made can do).
   bool direct_ = false, bddc_ = false, symmetric_ = true, reuse_ = false, reuse_next_ = false;
+  bool factor_reuse_ = false; // a factorization reused under a Krylov method (direct path)
   int reuse_max_its_ = 5;
   // Preconditioner reuse on the iterative and bddc paths: judged by the convergence rate
   // (decades of residual reduction per Krylov iteration) against that of the last solve right
