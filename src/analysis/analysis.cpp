@@ -24,6 +24,8 @@ Analysis::~Analysis() {
   VecDestroy(&u_);
   VecDestroy(&mask_);
   VecDestroy(&eig_warm_);
+  for (Vec &v : eig_block_)
+    VecDestroy(&v);
 }
 
 PetscErrorCode Analysis::setup(const Case &c, Model &model, Assembler &assembler) {
@@ -45,13 +47,27 @@ std::vector<std::pair<std::string, std::string>> Analysis::summary_sections() co
                  json::object({{"type", json::string(to_string(case_->analysis))},
                                {"load_control", json::string(to_string(case_->steps.control))},
                                {"linear", json::boolean(case_->model.linear)}}));
+  std::string note;
+  if (ls.inertia_available())
+    note = "negative eigenvalues of the tangent stiffness on the free dofs, from the inertia of "
+           "its LDL^T factorization";
+  else if (ls.eigen_stability())
+    note = "negative eigenvalues of the tangent stiffness on the free dofs among its " +
+           std::to_string(ls.stability_modes()) +
+           " lowest (Jacobi-Davidson, SLEPc, with the linear solver's preconditioner; when all are "
+           "negative, at "
+           "least that many): " + ls.inertia_note();
+  else
+    note = "not available: " + ls.inertia_note();
   s.emplace_back("stability",
                  json::object({{"inertia", json::boolean(ls.inertia_available())},
-                               {"note", json::string(ls.inertia_available()
-                                                         ? "negative eigenvalues of the tangent "
-                                                           "stiffness on the free dofs, from the "
-                                                           "inertia of its LDL^T factorization"
-                                                         : "not available: " + ls.inertia_note())},
+                               {"method", json::string(ls.inertia_available() ? "inertia"
+                                                       : ls.eigen_stability() ? "jacobi-davidson"
+                                                                              : "none")},
+                               {"note", json::string(note)},
+                               {"eigensolves", json::integer(eigen_solves_)},
+                               {"eigensolver_iterations", json::integer(eigen_iterations_)},
+                               {"eigensolver_failures", json::integer(eigen_failures_)},
                                {"linear_solver", json::string(ls.description())}}));
   s.emplace_back("solver", ls.summary_json());
   return s;
@@ -97,7 +113,9 @@ PetscErrorCode Analysis::factor_tangent(Vec u, double lambda) {
   Mat J = assembler_->matrix();
   PetscFunctionBeginUser;
   PetscCall(assembler_->jacobian(u, lambda, J));
-  PetscCall(KSPSetOperators(k, J, J));
+  // The bddc path preconditions with the subdomain matrix (assembled with J).
+  Mat P = assembler_->subdomain_matrix() ? assembler_->subdomain_matrix() : J;
+  PetscCall(KSPSetOperators(k, J, P));
   PetscCall(KSPSetReusePreconditioner(k, PETSC_FALSE));
   PetscCall(KSPSetUp(k));
   newton_.linear_solver().factored();
@@ -107,6 +125,35 @@ PetscErrorCode Analysis::factor_tangent(Vec u, double lambda) {
 PetscErrorCode Analysis::stability(Vec u, double lambda, bool refactor, StepRecord &rec) {
   const LinearSolver &ls = newton_.linear_solver();
   PetscFunctionBeginUser;
+  if (!ls.inertia_available() && ls.eigen_stability()) {
+    // No factorization: the lowest eigenvalues by Jacobi-Davidson with the path's preconditioner. The
+    // negative ones are counted up to -stability_modes (all of them negative: at least that
+    // many); the eigenvalue nearest zero among them.
+    if (refactor) PetscCall(factor_tangent(u, lambda));
+    LinearSolver::LowestEigenvalues le;
+    PetscCall(ls.lowest_eigenvalues(ksp(), assembler_->matrix(), mask_, &eig_block_, &le));
+    eigen_iterations_ += le.iterations;
+    ++eigen_solves_;
+    if (!le.converged) {
+      ++eigen_failures_;
+      PetscCall(PetscPrintf(model_->mesh().comm,
+                            "warning: the stability check did not converge at load factor %g "
+                            "(Jacobi-Davidson: %d of %d eigenvalue(s) in %d iterations): no count of "
+                            "negative eigenvalues for this step\n",
+                            lambda, static_cast<int>(le.values.size()), ls.stability_modes(),
+                            le.iterations));
+      PetscFunctionReturn(PETSC_SUCCESS);
+    }
+    int neg = 0;
+    double nearest = le.values.front();
+    for (double v : le.values) {
+      if (v < 0) ++neg;
+      if (std::abs(v) < std::abs(nearest)) nearest = v;
+    }
+    rec.negative_eigenvalues = neg;
+    if (case_->stability.lowest_eigenvalue) rec.lowest_eigenvalue = nearest;
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   if (!ls.inertia_available()) PetscFunctionReturn(PETSC_SUCCESS);
   if (refactor) PetscCall(factor_tangent(u, lambda));
   PetscInt neg;

@@ -50,8 +50,13 @@ private:
   };
   /// Scaled inner product x.y / u0^2 + a b.
   PetscErrorCode sdot(Vec x, double a, Vec y, double b, double *r) const;
-  /// b_ = K^-1 q(u, lambda) with ksp's current factorization; also q_ and its norm.
+  /// b_ = K^-1 q(u, lambda) with ksp's current factorization; also q_ and its norm. A solve
+  /// that did not converge leaves its description in tangent_failure_ ("" when it did).
   PetscErrorCode tangent(Vec u, double lambda);
+  /// The run ends on a failed tangent solve: out's message (what failed, the steps saved, what
+  /// to try) and state.
+  PetscErrorCode fail_on_tangent(ResultWriter *writer, SolveOutcome &out, double t_start);
+  std::string tangent_failure_;
   /// Newton on the bordered system from the predictor (u_, lambda) around (un_, ln) and ds.
   PetscErrorCode correct(double &lambda, double ln, double ds, double f_ref, Corrector &c);
   /// A load-control Newton solve at lambda = target from the interpolation between (un_, ln)
@@ -85,8 +90,29 @@ PetscErrorCode ArcLengthAnalysis::tangent(Vec u, double lambda) {
   qnorm_ = n;
   PetscCall(KSPSolve(ksp(), q_, b_));
   PetscCall(KSPGetConvergedReason(ksp(), &kr));
-  PetscCheck(kr > 0, model_->mesh().comm, PETSC_ERR_NOT_CONVERGED,
-             "arc-length: the solve for the path's tangent failed (%s)", KSPConvergedReasons[kr]);
+  tangent_failure_.clear();
+  if (kr <= 0) {
+    PetscInt its;
+    PetscCall(KSPGetIterationNumber(ksp(), &its));
+    std::ostringstream m;
+    m << "the solve for the path's tangent at load factor " << lambda << " did not converge ("
+      << KSPConvergedReasons[kr] << " after " << its << " iteration(s), "
+      << newton_.linear_solver().description() << ")";
+    tangent_failure_ = m.str();
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode ArcLengthAnalysis::fail_on_tangent(ResultWriter *writer, SolveOutcome &out,
+                                                  double t_start) {
+  PetscFunctionBeginUser;
+  std::ostringstream msg;
+  msg << "arc-length: " << tangent_failure_ << "; " << out.steps.size()
+      << " converged step(s) are saved" << (writer ? " in " + writer->dir() : std::string())
+      << "; try -solver direct (MUMPS, any tangent), or more Krylov iterations (-ksp_max_it)";
+  out.message = msg.str();
+  out.converged = false;
+  out.solve_seconds = MPI_Wtime() - t_start;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -211,6 +237,10 @@ PetscErrorCode ArcLengthAnalysis::run(ResultWriter *writer, SolveOutcome &out,
   PetscCall(assembler_->impose_constraints(u_, 0.0));
   PetscCall(factor_tangent(u_, 0.0));
   PetscCall(tangent(u_, 0.0));
+  if (!tangent_failure_.empty()) {
+    PetscCall(fail_on_tangent(writer, out, t_start));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   {
     PetscScalar bb;
     PetscCall(VecDot(b_, b_, &bb));
@@ -251,6 +281,10 @@ PetscErrorCode ArcLengthAnalysis::run(ResultWriter *writer, SolveOutcome &out,
     } else {
       PetscCall(factor_tangent(un_, ln));
       PetscCall(tangent(un_, ln));
+      if (!tangent_failure_.empty()) {
+        PetscCall(fail_on_tangent(writer, out, t_start));
+        PetscFunctionReturn(PETSC_SUCCESS);
+      }
     }
   } else {
     PetscCall(VecCopy(u_, un_));
@@ -379,9 +413,14 @@ PetscErrorCode ArcLengthAnalysis::run(ResultWriter *writer, SolveOutcome &out,
     dl_prev = lambda - ln;
     has_prev = true;
     PetscCall(tangent(u_, lambda));
-    PetscCall(direction(&sigma, &norm_t));
-    PetscCall(VecCopy(b_, bn));
-    qn = qnorm_;
+    // Without the tangent the path cannot go on: the step (an equilibrium) is saved, then the
+    // run ends.
+    const bool tangent_ok = tangent_failure_.empty();
+    if (tangent_ok) {
+      PetscCall(direction(&sigma, &norm_t));
+      PetscCall(VecCopy(b_, bn));
+      qn = qnorm_;
+    }
     const int its = cr.effective >= 0 ? cr.effective : cr.iterations;
     const double grow = static_cast<double>(st.arclength_target_its) / std::max(1, its);
     const double ds_next =
@@ -398,6 +437,12 @@ PetscErrorCode ArcLengthAnalysis::run(ResultWriter *writer, SolveOutcome &out,
                           "iteration(s), |F| %.3e, %s, arc length %.4g%s\n",
                           k, nmax, lambda, nr.reason_text.c_str(), nr.iterations, nr.residual_norm,
                           energy_text(rec.energy).c_str(), ds_used, stab.c_str()));
+    if (!tangent_ok) {
+      PetscCall(save_step(rec, u_, writer, out, on_step));
+      PetscCall(fail_on_tangent(writer, out, t_start));
+      PetscCall(VecDestroy(&bn));
+      PetscFunctionReturn(PETSC_SUCCESS);
+    }
     PetscCall(save_step(rec, u_, writer, out, on_step, {{"path_tangent", bn}}));
     PetscCall(VecCopy(u_, un_));
     ln = lambda;

@@ -558,6 +558,20 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
                      "report the tangent stiffness's eigenvalue nearest zero at every step (a few "
                      "solves with the step's factorization)",
                      c.stability.lowest_eigenvalue));
+  using StabIt = StabilitySettings::Iterative;
+  PetscCall(opt_choice<StabIt>(
+      PetscOptionsObject, comm, "-stability_iterative",
+      "without a factorization (the iterative and bddc paths: no inertia), the stability at "
+      "every step from the tangent's lowest eigenvalues by Jacobi-Davidson (SLEPc) with the "
+      "path's preconditioner (about the cost of the step's linear solves again); auto: with "
+      "-load_control arclength (under load control CG stops at an indefinite tangent); false: "
+      "no stability report there",
+      {{"auto", StabIt::Auto}, {"true", StabIt::On}, {"false", StabIt::Off}},
+      c.stability.iterative));
+  PetscCall(opt_int(PetscOptionsObject, comm, "-stability_modes",
+                    "-stability_iterative: how many lowest eigenvalues it computes (negative "
+                    "eigenvalues are counted up to this number)",
+                    c.stability.modes, 1));
   PetscOptionsEnd();
 
   PetscOptionsBegin(comm, nullptr, "thinshell: output", "thinshell");
@@ -737,7 +751,11 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode check_unused_options(MPI_Comm comm, bool all, const char *defer) {
+const char *const kStabilitySlepc[] = {"stability_eps_", "stability_st_", "stability_bv_",
+                                       "stability_ds_"};
+
+PetscErrorCode check_unused_options(MPI_Comm comm, bool all, const char *defer,
+                                    bool stability_later) {
   PetscInt n;
   char **names, **values;
   std::string bad;
@@ -748,6 +766,10 @@ PetscErrorCode check_unused_options(MPI_Comm comm, bool all, const char *defer) 
     bool ours = all && !(defer && std::strncmp(nm, defer, std::strlen(defer)) == 0);
     for (const char *p : kPrefixes)
       ours = ours || std::strncmp(nm, p, std::strlen(p)) == 0;
+    // SLEPc's options of the stability check (-stability_eps_monitor, ...) are read when the
+    // first step is checked (which checks them).
+    for (const char *p : kStabilitySlepc)
+      ours = ours && !((!all || stability_later) && std::strncmp(nm, p, std::strlen(p)) == 0);
     if (ours) bad += (bad.empty() ? "-" : ", -") + std::string(nm);
   }
   PetscCall(PetscOptionsLeftRestore(nullptr, &n, &names, &values));

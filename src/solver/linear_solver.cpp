@@ -3,6 +3,9 @@
 #include "thinshell/io/json.hpp"
 #include "thinshell/solver/memory.hpp"
 
+#include <slepceps.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -60,6 +63,12 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
   PetscMPIInt size;
   PetscFunctionBeginUser;
   symmetric_ = symmetric;
+  linear_ = c.model.linear;
+  stability_iterative_ =
+      c.stability.iterative == StabilitySettings::Iterative::On ||
+      (c.stability.iterative == StabilitySettings::Iterative::Auto &&
+       c.steps.control == LoadControl::ArcLength);
+  stability_modes_ = c.stability.modes;
   reuse_max_its_ = c.solver.reuse_max_its;
   PetscCallMPI(MPI_Comm_size(assembler.model().mesh().comm, &size));
   const double n = static_cast<double>(assembler.global_dofs());
@@ -115,7 +124,17 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
     PetscCall(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
   } else {
     reuse_ = c.solver.pc_reuse && !c.model.linear;
-    PetscCall(KSPSetType(ksp, symmetric ? KSPCG : KSPGMRES));
+    // Arc-length follows the path through limit points, where the tangent is singular and then
+    // indefinite: CG stops there (DIVERGED_INDEFINITE_MAT, the hinged roof at its upper limit
+    // point); MINRES solves symmetric indefinite systems at CG's cost per iteration.
+    // PCBDDC on an indefinite tangent is an indefinite preconditioner, which MINRES cannot take
+    // (DIVERGED_INDEFINITE_MAT at its first iteration past the roof's limit point): GMRES there.
+    const bool arclength = c.steps.control == LoadControl::ArcLength;
+    const bool bddc_path = c.solver.path == SolverPath::Bddc;
+    minres_ = symmetric && arclength && !bddc_path;
+    const bool gmres = !symmetric || (arclength && bddc_path);
+    PetscCall(KSPSetType(ksp, gmres ? KSPGMRES : minres_ ? KSPMINRES : KSPCG));
+    if (gmres && symmetric) PetscCall(KSPGMRESSetRestart(ksp, 100));
     // BoomerAMG as thinshell sets it up (Chebyshev smoothing, below) needs up to 5000
     // iterations on shells; 1000 otherwise.
     const bool own_amg = c.solver.path != SolverPath::Bddc && !user_chose_solver();
@@ -126,9 +145,11 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
       PetscCall(PCSetType(pc, PCBDDC));
       // Tested on the true residual: on thin shells (Scordelis-Lo, t/R = 1e-4, 1.3e5 unknowns)
       // the preconditioned norm converged while the residual had not (a failed Newton step).
-      if (!user_ksp) {
+      // MINRES (PETSc 3.18) has the preconditioned norm only; arc-length's corrector tests the
+      // residual itself.
+      if (!user_ksp && !minres_) {
         PetscCall(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED));
-        if (!symmetric) PetscCall(KSPSetPCSide(ksp, PC_RIGHT));
+        if (gmres) PetscCall(KSPSetPCSide(ksp, PC_RIGHT));
       }
     } else {
       PetscCall(PCSetType(pc, PCHYPRE));
@@ -177,6 +198,8 @@ PetscErrorCode LinearSolver::post_solve(KSP ksp, Vec, Vec, void *ctx) {
   PetscCall(KSPGetConvergedReason(ksp, &r));
   ++s->solves_;
   s->krylov_its_ += its;
+  if (r == KSP_DIVERGED_INDEFINITE_MAT || r == KSP_DIVERGED_INDEFINITE_PC)
+    s->indefinite_seen_ = true;
   if (!s->rate_reuse_) {
     s->reuse_next_ = s->reuse_ && r > 0 && its <= s->reuse_max_its_;
     PetscFunctionReturn(PETSC_SUCCESS);
@@ -269,6 +292,8 @@ PetscErrorCode LinearSolver::finish(KSP ksp, Assembler &assembler) {
                       "without ScaLAPACK on the root front)";
     }
   }
+  // Without inertia: the lowest eigenvalues by Jacobi-Davidson with the path's preconditioner.
+  eigen_stability_ = !inertia_ && !factored && symmetric_ && !linear_ && stability_iterative_;
   if (inertia_) {
     inertia_note_.clear();
   } else if (inertia_note_.empty() || inertia_note_ == "the linear solver is not set up") {
@@ -279,7 +304,11 @@ PetscErrorCode LinearSolver::finish(KSP ksp, Assembler &assembler) {
                              : std::string("the iterative solver (-ksp_type ") + ksptype +
                                    " -pc_type " + pctype +
                                    ") has no factorization to count negative pivots of; "
-                                   "-solver direct has";
+                                   "-solver direct has" +
+                                   (eigen_stability_ || !symmetric_ || linear_
+                                        ? std::string()
+                                        : std::string(", or -stability_iterative true (the "
+                                                      "lowest eigenvalues by Jacobi-Davidson)"));
   }
   description_ = factored ? std::string("direct: ") + (solver ? solver : "petsc") + " " +
                                 (cholesky ? "Cholesky (LDL^T)" : "LU") +
@@ -312,46 +341,221 @@ PetscErrorCode LinearSolver::negative_eigenvalues(KSP ksp, PetscInt *negative) c
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-// Inverse iteration x <- A^-1 x on the free dofs, Rayleigh quotient mu = x.Ax / x.x: converges
-// to the eigenvalue nearest zero at the rate |mu_1 / mu_2|; warm-started from the last call
-// (the tangent changes little from one step to the next), a few iterations suffice.
+namespace {
+
+// The operator of lowest_eigenvalues: y = A x + (shift - 1) (1 - m) x, m the free mask: A with
+// its constrained (identity) rows and columns moved to the eigenvalue `shift`, above the part of
+// the spectrum the eigensolver looks for.
+struct ShiftedOperator {
+  Mat A;
+  Vec fixed; // 1 - m
+  Vec work;
+  double shift;
+  PC pc; // the path's preconditioner (of A)
+};
+
+PetscErrorCode shifted_mult(Mat S, Vec x, Vec y) {
+  ShiftedOperator *op;
+  PetscFunctionBeginUser;
+  PetscCall(MatShellGetContext(S, &op));
+  PetscCall(MatMult(op->A, x, y));
+  PetscCall(VecPointwiseMult(op->work, op->fixed, x));
+  PetscCall(VecAXPY(y, op->shift - 1.0, op->work));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// The preconditioner of the shifted operator: the path's on the free dofs, 1/shift on the
+// constrained ones (where A is the identity, and the path's preconditioner nearly so).
+PetscErrorCode shifted_pc_apply(PC pc, Vec x, Vec y) {
+  ShiftedOperator *op;
+  PetscFunctionBeginUser;
+  PetscCall(PCShellGetContext(pc, &op));
+  PetscCall(PCApply(op->pc, x, y));
+  PetscCall(VecPointwiseMult(op->work, op->fixed, y));
+  PetscCall(VecAXPY(y, -1.0, op->work));
+  PetscCall(VecPointwiseMult(op->work, op->fixed, x));
+  PetscCall(VecAXPY(y, 1.0 / op->shift, op->work));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// The shifted operator's pieces for A, ksp's preconditioner and the free mask.
+PetscErrorCode make_shifted(Mat A, KSP ksp, Vec free_mask, ShiftedOperator *op) {
+  PetscFunctionBeginUser;
+  op->A = A;
+  PetscCall(KSPGetPC(ksp, &op->pc));
+  PetscCall(VecDuplicate(free_mask, &op->fixed));
+  PetscCall(VecDuplicate(free_mask, &op->work));
+  PetscCall(MatGetDiagonal(A, op->work));
+  PetscCall(VecPointwiseMult(op->work, op->work, free_mask));
+  PetscReal dmax;
+  PetscCall(VecNorm(op->work, NORM_INFINITY, &dmax));
+  op->shift = dmax > 0 ? 2.0 * dmax : 1.0;
+  PetscCall(VecSet(op->fixed, 1.0));
+  PetscCall(VecAXPY(op->fixed, -1.0, free_mask));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// The inverse of the shifted operator by the factorization: a matrix-free operator.
+PetscErrorCode inverse_mult(Mat T, Vec x, Vec y) {
+  ShiftedOperator *op;
+  PetscFunctionBeginUser;
+  PetscCall(MatShellGetContext(T, &op));
+  PetscCall(PCApply(op->pc, x, y));
+  PetscCall(VecPointwiseMult(op->work, op->fixed, y));
+  PetscCall(VecAXPY(y, -1.0, op->work));
+  PetscCall(VecPointwiseMult(op->work, op->fixed, x));
+  PetscCall(VecAXPY(y, 1.0 / op->shift, op->work));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+} // namespace
+
+// Lanczos (SLEPc's Krylov-Schur) on the inverse: the largest eigenvalue in magnitude of A^-1
+// (ksp's factorization) on the free dofs is 1 / the eigenvalue of A nearest zero; reported as
+// the Rayleigh quotient of its eigenvector with A. Inverse
+// iteration, used before, converges at the rate |mu_1 / mu_2|: on the clamped plate (h = 0.05,
+// the two lowest eigenvalues 6 % apart) its 12 iterations stopped 21 % above the eigenvalue
+// (0.191 against 0.158, Jacobi-Davidson and LOBPCG agreeing to 1e-11). Warm-started from the
+// last call (the tangent changes little from one step to the next).
 PetscErrorCode LinearSolver::eigenvalue_nearest_zero(KSP ksp, Mat A, Vec free_mask, Vec *warm,
                                                      double *mu) const {
-  PC pc;
-  Vec y, z;
+  MPI_Comm comm = PetscObjectComm(reinterpret_cast<PetscObject>(ksp));
+  ShiftedOperator op;
+  PetscInt m, M;
   PetscFunctionBeginUser;
-  PetscCall(KSPGetPC(ksp, &pc));
-  if (!*warm) {
-    PetscCall(VecDuplicate(free_mask, warm));
-    PetscRandom rnd;
-    PetscCall(PetscRandomCreate(PetscObjectComm(reinterpret_cast<PetscObject>(ksp)), &rnd));
-    PetscCall(PetscRandomSetSeed(rnd, 20261216));
-    PetscCall(PetscRandomSeed(rnd));
-    PetscCall(VecSetRandom(*warm, rnd));
-    PetscCall(PetscRandomDestroy(&rnd));
+  PetscCall(make_shifted(A, ksp, free_mask, &op));
+  PetscCall(VecGetLocalSize(free_mask, &m));
+  PetscCall(VecGetSize(free_mask, &M));
+  Mat T;
+  PetscCall(MatCreateShell(comm, m, m, M, M, &op, &T));
+  PetscCall(MatShellSetOperation(T, MATOP_MULT, reinterpret_cast<void (*)(void)>(inverse_mult)));
+  PetscCall(MatSetOption(T, MAT_SYMMETRIC, PETSC_TRUE));
+  EPS eps;
+  PetscCall(EPSCreate(comm, &eps));
+  PetscCall(EPSSetOperators(eps, T, nullptr));
+  PetscCall(EPSSetProblemType(eps, EPS_HEP));
+  PetscCall(EPSSetType(eps, EPSKRYLOVSCHUR));
+  PetscCall(EPSSetWhichEigenpairs(eps, EPS_LARGEST_MAGNITUDE));
+  PetscCall(EPSSetDimensions(eps, 1, PETSC_DEFAULT, PETSC_DEFAULT));
+  PetscCall(EPSSetTolerances(eps, 1e-8, 200));
+  if (*warm) PetscCall(EPSSetInitialSpace(eps, 1, warm));
+  PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, nullptr));
+  PetscErrorCode ierr = EPSSolve(eps);
+  PetscCall(PetscPopErrorHandler());
+  PetscInt nconv = 0;
+  if (ierr == PETSC_SUCCESS) PetscCall(EPSGetConverged(eps, &nconv));
+  *mu = std::nan("");
+  if (nconv > 0) {
+    PetscScalar t;
+    if (!*warm) PetscCall(VecDuplicate(free_mask, warm));
+    PetscCall(EPSGetEigenpair(eps, 0, &t, nullptr, *warm, nullptr));
+    // The Rayleigh quotient with A itself: the factorization may be of an earlier Newton
+    // iterate (factor reuse), A is the tangent at the last one.
+    PetscCall(VecPointwiseMult(*warm, *warm, free_mask));
+    PetscCall(MatMult(A, *warm, op.work));
+    PetscScalar xax, xx;
+    PetscCall(VecDot(*warm, op.work, &xax));
+    PetscCall(VecDot(*warm, *warm, &xx));
+    if (PetscRealPart(xx) > 0) *mu = PetscRealPart(xax) / PetscRealPart(xx);
   }
-  PetscCall(VecDuplicate(free_mask, &y));
-  PetscCall(VecDuplicate(free_mask, &z));
-  Vec x = *warm;
-  PetscCall(VecPointwiseMult(x, x, free_mask));
-  PetscReal nx;
-  PetscCall(VecNormalize(x, &nx));
-  double m = 0, m_prev = PETSC_MAX_REAL;
-  for (int it = 0; it < 12; ++it) {
-    PetscCall(PCApply(pc, x, y));
-    PetscCall(VecPointwiseMult(y, y, free_mask));
-    PetscCall(VecNormalize(y, &nx));
-    PetscCall(MatMult(A, y, z));
-    PetscScalar q;
-    PetscCall(VecDot(y, z, &q));
-    m = PetscRealPart(q);
-    PetscCall(VecCopy(y, x));
-    if (it >= 2 && std::abs(m - m_prev) <= 1e-6 * std::abs(m)) break;
-    m_prev = m;
+  PetscCall(EPSDestroy(&eps));
+  PetscCall(MatDestroy(&T));
+  PetscCall(VecDestroy(&op.fixed));
+  PetscCall(VecDestroy(&op.work));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+
+// Jacobi-Davidson (SLEPc's EPSJD) grows a search space from corrections solved approximately
+// with the Newton solves' preconditioner (a few MINRES iterations: the tangent may be
+// indefinite) and takes the Ritz values in it. Measured against the alternatives (docs/SCALING.md,
+// "Stability without a factorization"): LOBPCG with one V-cycle as its preconditioner did not
+// converge in 500 iterations on the hinged roof, with 30 MINRES iterations it broke down on the
+// clamped plate (LAPACK sygvd: a Gram matrix not positive definite); Generalized Davidson with
+// one V-cycle took 97 iterations on the plate. The shift of the constrained dofs: twice the
+// largest diagonal entry of A on the free dofs, above every eigenvalue of interest (the lowest
+// few of a stiffness matrix are orders of magnitude below its diagonal).
+PetscErrorCode LinearSolver::lowest_eigenvalues(KSP ksp, Mat A, Vec free_mask,
+                                                std::vector<Vec> *warm,
+                                                LowestEigenvalues *out) const {
+  MPI_Comm comm = PetscObjectComm(reinterpret_cast<PetscObject>(ksp));
+  ShiftedOperator op;
+  PetscInt m, M;
+  PetscFunctionBeginUser;
+  *out = LowestEigenvalues();
+  PetscCall(make_shifted(A, ksp, free_mask, &op));
+  PetscCall(VecGetLocalSize(free_mask, &m));
+  PetscCall(VecGetSize(free_mask, &M));
+  Mat S;
+  PetscCall(MatCreateShell(comm, m, m, M, M, &op, &S));
+  PetscCall(MatShellSetOperation(S, MATOP_MULT, reinterpret_cast<void (*)(void)>(shifted_mult)));
+  PetscCall(MatSetOption(S, MAT_SYMMETRIC, PETSC_TRUE));
+  EPS eps;
+  ST st;
+  KSP sk;
+  PC spc;
+  PetscCall(EPSCreate(comm, &eps));
+  PetscCall(EPSSetOperators(eps, S, nullptr));
+  PetscCall(EPSSetProblemType(eps, EPS_HEP));
+  PetscCall(EPSSetType(eps, EPSJD));
+  PetscCall(EPSSetWhichEigenpairs(eps, EPS_SMALLEST_REAL));
+  const PetscInt nev = std::min<PetscInt>(stability_modes_, M);
+  PetscCall(EPSSetDimensions(eps, nev, PETSC_DEFAULT, PETSC_DEFAULT));
+  // Relative to |lambda|: the sign of each eigenvalue is certain (|error| <= |residual|), its
+  // value accurate to about the square of the tolerance.
+  PetscCall(EPSSetTolerances(eps, 1e-3, 500));
+  PetscCall(EPSGetST(eps, &st));
+  PetscCall(STSetType(st, STPRECOND));
+  // The correction equation: up to 30 MINRES iterations (any sign of the tangent) with the
+  // path's preconditioner, to 1e-2.
+  PetscCall(STGetKSP(st, &sk));
+  PetscCall(KSPSetType(sk, KSPMINRES));
+  PetscCall(KSPSetTolerances(sk, 1e-2, 1e-50, PETSC_DEFAULT, 30));
+  PetscCall(KSPGetPC(sk, &spc));
+  PetscCall(PCSetType(spc, PCSHELL));
+  PetscCall(PCShellSetContext(spc, &op));
+  PetscCall(PCShellSetApply(spc, shifted_pc_apply));
+  PetscCall(EPSSetOptionsPrefix(eps, "stability_"));
+  PetscCall(EPSSetFromOptions(eps));
+  if (!eigen_options_checked_) PetscCall(check_unused_options(comm, true));
+  eigen_options_checked_ = true;
+  // A breakdown inside SLEPc (BVOrthogonalize: linearly dependent columns, seen with the bddc
+  // preconditioner next to a limit point) is a failed check, not a failed run: caught, then
+  // tried once more from a random start, then reported as unconverged.
+  PetscErrorCode ierr = PETSC_SUCCESS;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    if (attempt == 0 && !warm->empty()) {
+      std::vector<Vec> v(*warm);
+      PetscCall(EPSSetInitialSpace(eps, static_cast<PetscInt>(v.size()), v.data()));
+    } else if (attempt == 1) {
+      PetscCall(EPSSetInitialSpace(eps, 0, nullptr));
+    }
+    PetscCall(PetscPushErrorHandler(getenv("TS_DBG") ? PetscTraceBackErrorHandler : PetscReturnErrorHandler, nullptr));
+    ierr = EPSSolve(eps);
+    PetscCall(PetscPopErrorHandler());
+    if (ierr == PETSC_SUCCESS || warm->empty()) break;
   }
-  *mu = m;
-  PetscCall(VecDestroy(&y));
-  PetscCall(VecDestroy(&z));
+  PetscInt nconv = 0, its = 0;
+  if (ierr == PETSC_SUCCESS) PetscCall(EPSGetConverged(eps, &nconv));
+  if (ierr == PETSC_SUCCESS) PetscCall(EPSGetIterationNumber(eps, &its));
+  out->iterations = static_cast<int>(its);
+  out->converged = nconv >= nev;
+  for (Vec &v : *warm)
+    PetscCall(VecDestroy(&v));
+  warm->clear();
+  for (PetscInt i = 0; i < std::min(nconv, nev); ++i) {
+    PetscScalar kr;
+    Vec x;
+    PetscCall(VecDuplicate(free_mask, &x));
+    PetscCall(EPSGetEigenpair(eps, i, &kr, nullptr, x, nullptr));
+    out->values.push_back(PetscRealPart(kr));
+    warm->push_back(x);
+  }
+  std::sort(out->values.begin(), out->values.end());
+  PetscCall(EPSDestroy(&eps));
+  PetscCall(MatDestroy(&S));
+  PetscCall(VecDestroy(&op.fixed));
+  PetscCall(VecDestroy(&op.work));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -67,6 +67,35 @@ foreach(model hinge midedge)
              COMMAND ${CHECK_STAB} roof ${STAB_RUN}/roof_arclength_${model} ${tol})
 endforeach()
 
+# Without a factorization (-solver iterative: MINRES through the limit points, the stability
+# from Jacobi-Davidson): the path against Sze's (3 %, h = 16), and the same steps, negative eigenvalue
+# counts and eigenvalue nearest zero (1e-4 of its scale) as the direct path's inertia and inverse
+# iteration on the same mesh.
+stab_run(roof_arclength_iterative NP 2 ARGS ${EX}/hinged_roof.yaml -mesh_size 16 -solver iterative)
+stab_run(roof_arclength_bddc NP 2 ARGS ${EX}/hinged_roof.yaml -mesh_size 16 -solver bddc)
+stab_run(roof_arclength_direct_h16 NP 2 ARGS ${EX}/hinged_roof.yaml -mesh_size 16)
+stab_check(roof_arclength_iterative_sze FIXTURES roof_arclength_iterative
+           COMMAND ${CHECK_STAB} roof ${STAB_RUN}/roof_arclength_iterative 0.03)
+stab_check(roof_arclength_iterative_stability
+           FIXTURES "roof_arclength_iterative;roof_arclength_direct_h16"
+           COMMAND ${CHECK_STAB} same_stability ${STAB_RUN}/roof_arclength_iterative
+                   ${STAB_RUN}/roof_arclength_direct_h16 1e-4)
+# ... and with -solver bddc (GMRES through the limit points: PCBDDC of an indefinite tangent is
+# indefinite).
+stab_check(roof_arclength_bddc_stability FIXTURES "roof_arclength_bddc;roof_arclength_direct_h16"
+           COMMAND ${CHECK_STAB} same_stability ${STAB_RUN}/roof_arclength_bddc
+                   ${STAB_RUN}/roof_arclength_direct_h16 1e-4)
+
+# ... and under load control when asked (-stability_iterative true; auto leaves it to arc-length):
+# the clamped plate in two load steps, the lowest eigenvalue as the direct path's.
+stab_run(plate_stability_iterative NP 2 ARGS ${EX}/plate_clamped.yaml -mesh_size 0.05
+         -load_steps 2 -solver iterative -stability_iterative true)
+stab_run(plate_stability_direct NP 2 ARGS ${EX}/plate_clamped.yaml -mesh_size 0.05 -load_steps 2)
+stab_check(plate_stability_iterative_same FIXTURES
+           "plate_stability_iterative;plate_stability_direct"
+           COMMAND ${CHECK_STAB} same_stability ${STAB_RUN}/plate_stability_iterative
+                   ${STAB_RUN}/plate_stability_direct 1e-4)
+
 # Linear buckling: the Euler strip, P_cr = pi^2 E t^3 b / (12 L^2) = 9.8696 (1 %), on 1 and 2
 # ranks, and the simply supported square in uniaxial compression, N_cr = 4 pi^2 D / b^2 (1 %).
 foreach(np 1 2)

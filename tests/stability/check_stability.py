@@ -6,6 +6,10 @@
     check_stability.py residuals DIR TOL   every saved step is an equilibrium: |F| <= TOL
     check_stability.py buckling DIR VALUE TOL   first buckling load factor within TOL of VALUE
     check_stability.py elastica DIR        imperfect Euler strip against the pinned elastica
+    check_stability.py same_stability DIR REF TOL   the same path as REF's run (load factors to
+                                           1e-6), the same negative eigenvalue count at every
+                                           step, the eigenvalue nearest zero within TOL
+                                           (relative to REF's largest in magnitude)
 
 Each check prints what it compares and exits non-zero on the first failure.
 """
@@ -145,6 +149,32 @@ def elastica(folder, length=10.0, ei=100.0, p1=9.8696044, probe="mid", min_w=0.0
     print(f"{checked} steps with w/L >= {min_w}: load within {100 * worst:.3f} % of the elastica")
 
 
+def same_stability(folder, ref_folder, tol):
+    a, b = load(folder)["steps"], load(ref_folder)["steps"]
+    if len(a) != len(b):
+        fail(f"{len(a)} steps against the reference's {len(b)}")
+    scale = max(abs(st["lowest_eigenvalue"]) for st in b)
+    worst = 0.0
+    for i, (x, y) in enumerate(zip(a, b)):
+        if abs(x["load_factor"] - y["load_factor"]) > 1e-6 * max(1.0, abs(y["load_factor"])):
+            fail(f"step {i}: load factor {x['load_factor']:.10g}, the reference's "
+                 f"{y['load_factor']:.10g}")
+        if x["negative_eigenvalues"] is None:
+            fail(f"step {i}: negative_eigenvalues not reported")
+        if x["negative_eigenvalues"] != y["negative_eigenvalues"]:
+            fail(f"step {i}: {x['negative_eigenvalues']} negative eigenvalue(s), the reference "
+                 f"{y['negative_eigenvalues']}")
+        if x.get("lowest_eigenvalue") is None:
+            fail(f"step {i}: lowest_eigenvalue not reported")
+        d = abs(x["lowest_eigenvalue"] - y["lowest_eigenvalue"]) / scale
+        worst = max(worst, d)
+        if d > tol:
+            fail(f"step {i}: eigenvalue nearest zero {x['lowest_eigenvalue']:.8g}, the "
+                 f"reference's {y['lowest_eigenvalue']:.8g}")
+    print(f"{len(a)} steps: the same load factors and negative eigenvalue counts as the "
+          f"reference, eigenvalue nearest zero within {worst:.2e} of its scale {scale:.4g}")
+
+
 def main():
     if len(sys.argv) < 3:
         sys.exit(__doc__)
@@ -157,6 +187,8 @@ def main():
         buckling(folder, float(sys.argv[3]), float(sys.argv[4]))
     elif what == "elastica":
         elastica(folder)
+    elif what == "same_stability":
+        same_stability(folder, sys.argv[3], float(sys.argv[4]))
     else:
         sys.exit(__doc__)
 

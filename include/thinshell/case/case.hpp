@@ -91,6 +91,10 @@ struct BucklingSettings {
 /// Stability along the path.
 struct StabilitySettings {
   bool lowest_eigenvalue = true; ///< -stability_eigenvalue: the eigenvalue nearest 0 per step
+  /// -stability_iterative: without a factorization (iterative, bddc), the lowest eigenvalues of
+  /// the tangent by Jacobi-Davidson at every step; auto: with arc-length only.
+  enum class Iterative { Auto, On, Off } iterative = Iterative::Auto;
+  int modes = 3; ///< -stability_modes: how many lowest eigenvalues (negatives counted up to it)
 };
 
 struct Probe {
@@ -173,8 +177,11 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
 
 /// Error on any option left unused whose name starts with one of thinshell's prefixes (a typo);
 /// when `all` is set, on any unused option at all, except those starting with `defer` (options
-/// that PETSc reads only later, e.g. "mat_" for the factorization's). Collective.
-PetscErrorCode check_unused_options(MPI_Comm comm, bool all, const char *defer = nullptr);
+/// that PETSc reads only later, e.g. "mat_" for the factorization's). The SLEPc options of the
+/// stability check (-stability_eps_*, _st_, _bv_, _ds_) are left alone unless `all` is set and
+/// `stability_later` is not (the check reads them at the first step). Collective.
+PetscErrorCode check_unused_options(MPI_Comm comm, bool all, const char *defer = nullptr,
+                                    bool stability_later = false);
 
 const char *to_string(BendingModel m);
 const char *to_string(HingeEnergyKind m);

@@ -12,7 +12,10 @@
 // Newton's (Eisenstat-Walker); with -solver_pc_reuse (default on) the hierarchy of the first
 // Newton iteration of a load step is kept while the solves reduce the residual at least 2/3 as
 // fast per iteration as the solve right after a setup (and converge), set up afresh when not.
-// The bddc path reuses its setup the same way.
+// The bddc path reuses its setup the same way. With arc-length (past a limit point the tangent
+// is indefinite, where CG stops) the iterative path solves with MINRES and bddc with GMRES.
+// Without inertia the stability comes from the tangent's lowest eigenvalues by Jacobi-Davidson
+// with the path's preconditioner (lowest_eigenvalues).
 // Bddc: CG (GMRES when unsymmetric) with balancing domain decomposition by constraints (PCBDDC,
 // one subdomain per rank, on the subdomain matrix the assembler builds from each rank's own
 // elements; the subdomain problems factored by MUMPS), Krylov tolerances as the iterative path.
@@ -30,6 +33,7 @@
 #include <petscksp.h>
 
 #include <string>
+#include <vector>
 
 namespace thinshell {
 
@@ -62,6 +66,14 @@ public:
 
   /// True when the factorization gives the inertia (MUMPS Cholesky).
   bool inertia_available() const { return inertia_; }
+  /// True when, without inertia (the iterative and bddc paths), the stability along the path
+  /// comes from the lowest eigenvalues of the tangent (lowest_eigenvalues): a symmetric tangent,
+  /// a nonlinear model, and -stability_iterative (default on).
+  bool eigen_stability() const { return eigen_stability_; }
+  /// A Krylov solve stopped on an indefinite matrix or preconditioner (CG past a limit point).
+  bool indefinite_seen() const { return indefinite_seen_; }
+  /// How many of the lowest eigenvalues those are (-stability_modes).
+  int stability_modes() const { return stability_modes_; }
   /// Why the inertia is not available ("" when it is).
   const std::string &inertia_note() const { return inertia_note_; }
   /// Human-readable choice ("direct: MUMPS Cholesky (LDL^T)", ...).
@@ -77,11 +89,25 @@ public:
   /// rows: positive). Collective; only when inertia_available().
   PetscErrorCode negative_eigenvalues(KSP ksp, PetscInt *negative) const;
   /// The eigenvalue of A nearest zero on the dofs where `free_mask` is 1 (an invariant subspace:
-  /// the constrained rows and columns of A are those of the identity), by inverse iteration with
-  /// ksp's factorization of A (a few solves). `warm` (created on first use) carries the
-  /// eigenvector estimate from one call to the next. Collective.
+  /// the constrained rows and columns of A are those of the identity), by Lanczos on A^-1 with
+  /// ksp's factorization of A (a few solves; NaN if it does not converge). `warm` (created on
+  /// first use) carries the eigenvector from one call to the next. Collective.
   PetscErrorCode eigenvalue_nearest_zero(KSP ksp, Mat A, Vec free_mask, Vec *warm,
                                          double *mu) const;
+
+  /// Result of lowest_eigenvalues.
+  struct LowestEigenvalues {
+    std::vector<double> values; ///< ascending; those the eigensolver converged
+    int iterations = 0;
+    bool converged = false; ///< all stability_modes() converged
+  };
+  /// The stability_modes() lowest eigenvalues of A on the dofs where `free_mask` is 1 (A's
+  /// constrained rows and columns are those of the identity: they are shifted above the
+  /// spectrum) by Jacobi-Davidson (SLEPc), preconditioned by ksp's preconditioner (set up for A or for a
+  /// nearby tangent). `warm` (created on first use) carries the eigenvectors from one call to
+  /// the next. Collective.
+  PetscErrorCode lowest_eigenvalues(KSP ksp, Mat A, Vec free_mask, std::vector<Vec> *warm,
+                                    LowestEigenvalues *out) const;
 
 private:
   static PetscErrorCode pre_solve(KSP ksp, Vec b, Vec x, void *ctx);
@@ -94,6 +120,11 @@ private:
   // rate_reuse_, what the solver the options made can do).
   bool direct_ = false, bddc_ = false, symmetric_ = true, reuse_ = false, reuse_next_ = false;
   bool factor_reuse_ = false; // a factorization reused under a Krylov method (direct path)
+  bool eigen_stability_ = false, stability_iterative_ = true, linear_ = false;
+  int stability_modes_ = 3;
+  bool indefinite_seen_ = false;
+  mutable bool eigen_options_checked_ = false; // the SLEPc options checked at the first use
+  bool minres_ = false;       // MINRES instead of CG (arc-length: indefinite tangents)
   int reuse_max_its_ = 5;
   // Preconditioner reuse on the iterative and bddc paths: judged by the convergence rate
   // (decades of residual reduction per Krylov iteration) against that of the last solve right
