@@ -54,7 +54,8 @@ std::vector<std::pair<std::string, std::string>> Analysis::summary_sections() co
   else if (ls.eigen_stability())
     note = "negative eigenvalues of the tangent stiffness on the free dofs among its " +
            std::to_string(ls.stability_modes()) +
-           " lowest (Jacobi-Davidson, SLEPc, with the linear solver's preconditioner; when all are "
+           " lowest (LOBPCG or Jacobi-Davidson, SLEPc, with the linear solver's preconditioner; when "
+           "all are "
            "negative, at "
            "least that many): " + ls.inertia_note();
   else
@@ -62,7 +63,7 @@ std::vector<std::pair<std::string, std::string>> Analysis::summary_sections() co
   s.emplace_back("stability",
                  json::object({{"inertia", json::boolean(ls.inertia_available())},
                                {"method", json::string(ls.inertia_available() ? "inertia"
-                                                       : ls.eigen_stability() ? "jacobi-davidson"
+                                                       : ls.eigen_stability() ? "eigensolver"
                                                                               : "none")},
                                {"note", json::string(note)},
                                {"eigensolves", json::integer(eigen_solves_)},
@@ -126,7 +127,8 @@ PetscErrorCode Analysis::stability(Vec u, double lambda, bool refactor, StepReco
   const LinearSolver &ls = newton_.linear_solver();
   PetscFunctionBeginUser;
   if (!ls.inertia_available() && ls.eigen_stability()) {
-    // No factorization: the lowest eigenvalues by Jacobi-Davidson with the path's preconditioner. The
+    // No factorization: the lowest eigenvalues by LOBPCG or Jacobi-Davidson with the path's
+    // preconditioner. The
     // negative ones are counted up to -stability_modes (all of them negative: at least that
     // many); the eigenvalue nearest zero among them.
     if (refactor) PetscCall(factor_tangent(u, lambda));
@@ -135,14 +137,16 @@ PetscErrorCode Analysis::stability(Vec u, double lambda, bool refactor, StepReco
     eigen_iterations_ += le.iterations;
     ++eigen_solves_;
     if (!le.converged) {
+      // The eigensolvers converge the lowest first: those they have are the lowest.
       ++eigen_failures_;
       PetscCall(PetscPrintf(model_->mesh().comm,
                             "warning: the stability check did not converge at load factor %g "
-                            "(Jacobi-Davidson: %d of %d eigenvalue(s) in %d iterations): no count of "
-                            "negative eigenvalues for this step\n",
+                            "(%d of %d eigenvalue(s) in %d iterations): %s\n",
                             lambda, static_cast<int>(le.values.size()), ls.stability_modes(),
-                            le.iterations));
-      PetscFunctionReturn(PETSC_SUCCESS);
+                            le.iterations,
+                            le.values.empty() ? "no count of negative eigenvalues for this step"
+                                              : "the count is from those it converged"));
+      if (le.values.empty()) PetscFunctionReturn(PETSC_SUCCESS);
     }
     int neg = 0;
     double nearest = le.values.front();

@@ -153,10 +153,6 @@ PetscErrorCode LoadControlAnalysis::run(ResultWriter *writer, SolveOutcome &out,
                  "another line search (-snes_linesearch_type l2 or cp) or more iterations "
                  "(-snes_max_it); if the load has reached a limit point (the structure snaps "
                  "through), follow the path past it with -load_control arclength";
-          if (newton_.linear_solver().indefinite_seen())
-            msg << "; the Krylov solver met an indefinite tangent stiffness (CG stops there): "
-                   "the state is unstable or past a limit point; arc-length (MINRES) and "
-                   "-solver direct solve with it";
         }
         out.message = msg.str();
         StepRecord failed;

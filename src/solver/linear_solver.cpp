@@ -198,8 +198,6 @@ PetscErrorCode LinearSolver::post_solve(KSP ksp, Vec, Vec, void *ctx) {
   PetscCall(KSPGetConvergedReason(ksp, &r));
   ++s->solves_;
   s->krylov_its_ += its;
-  if (r == KSP_DIVERGED_INDEFINITE_MAT || r == KSP_DIVERGED_INDEFINITE_PC)
-    s->indefinite_seen_ = true;
   if (!s->rate_reuse_) {
     s->reuse_next_ = s->reuse_ && r > 0 && its <= s->reuse_max_its_;
     PetscFunctionReturn(PETSC_SUCCESS);
@@ -292,7 +290,8 @@ PetscErrorCode LinearSolver::finish(KSP ksp, Assembler &assembler) {
                       "without ScaLAPACK on the root front)";
     }
   }
-  // Without inertia: the lowest eigenvalues by Jacobi-Davidson with the path's preconditioner.
+  // Without inertia: the lowest eigenvalues by LOBPCG or Jacobi-Davidson with the path's
+  // preconditioner.
   eigen_stability_ = !inertia_ && !factored && symmetric_ && !linear_ && stability_iterative_;
   if (inertia_) {
     inertia_note_.clear();
@@ -308,7 +307,7 @@ PetscErrorCode LinearSolver::finish(KSP ksp, Assembler &assembler) {
                                    (eigen_stability_ || !symmetric_ || linear_
                                         ? std::string()
                                         : std::string(", or -stability_iterative true (the "
-                                                      "lowest eigenvalues by Jacobi-Davidson)"));
+                                                      "lowest eigenvalues by an eigensolver)"));
   }
   description_ = factored ? std::string("direct: ") + (solver ? solver : "petsc") + " " +
                                 (cholesky ? "Cholesky (LDL^T)" : "LU") +
@@ -408,6 +407,20 @@ PetscErrorCode inverse_mult(Mat T, Vec x, Vec y) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+// A symmetric eigenproblem on the operator T: `nev` eigenvalues of the kind `which` by `type`.
+PetscErrorCode create_hep(MPI_Comm comm, Mat T, EPSType type, EPSWhich which, PetscInt nev,
+                          double tol, PetscInt max_it, EPS *eps) {
+  PetscFunctionBeginUser;
+  PetscCall(EPSCreate(comm, eps));
+  PetscCall(EPSSetOperators(*eps, T, nullptr));
+  PetscCall(EPSSetProblemType(*eps, EPS_HEP));
+  PetscCall(EPSSetType(*eps, type));
+  PetscCall(EPSSetWhichEigenpairs(*eps, which));
+  PetscCall(EPSSetDimensions(*eps, nev, PETSC_DEFAULT, PETSC_DEFAULT));
+  PetscCall(EPSSetTolerances(*eps, tol, max_it));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 } // namespace
 
 // Lanczos (SLEPc's Krylov-Schur) on the inverse: the largest eigenvalue in magnitude of A^-1
@@ -431,13 +444,7 @@ PetscErrorCode LinearSolver::eigenvalue_nearest_zero(KSP ksp, Mat A, Vec free_ma
   PetscCall(MatShellSetOperation(T, MATOP_MULT, reinterpret_cast<void (*)(void)>(inverse_mult)));
   PetscCall(MatSetOption(T, MAT_SYMMETRIC, PETSC_TRUE));
   EPS eps;
-  PetscCall(EPSCreate(comm, &eps));
-  PetscCall(EPSSetOperators(eps, T, nullptr));
-  PetscCall(EPSSetProblemType(eps, EPS_HEP));
-  PetscCall(EPSSetType(eps, EPSKRYLOVSCHUR));
-  PetscCall(EPSSetWhichEigenpairs(eps, EPS_LARGEST_MAGNITUDE));
-  PetscCall(EPSSetDimensions(eps, 1, PETSC_DEFAULT, PETSC_DEFAULT));
-  PetscCall(EPSSetTolerances(eps, 1e-8, 200));
+  PetscCall(create_hep(comm, T, EPSKRYLOVSCHUR, EPS_LARGEST_MAGNITUDE, 1, 1e-8, 200, &eps));
   if (*warm) PetscCall(EPSSetInitialSpace(eps, 1, warm));
   PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, nullptr));
   PetscErrorCode ierr = EPSSolve(eps);
@@ -466,15 +473,15 @@ PetscErrorCode LinearSolver::eigenvalue_nearest_zero(KSP ksp, Mat A, Vec free_ma
 }
 
 
-// Jacobi-Davidson (SLEPc's EPSJD) grows a search space from corrections solved approximately
-// with the Newton solves' preconditioner (a few MINRES iterations: the tangent may be
-// indefinite) and takes the Ritz values in it. Measured against the alternatives (docs/SCALING.md,
-// "Stability without a factorization"): LOBPCG with one V-cycle as its preconditioner did not
-// converge in 500 iterations on the hinged roof, with 30 MINRES iterations it broke down on the
-// clamped plate (LAPACK sygvd: a Gram matrix not positive definite); Generalized Davidson with
-// one V-cycle took 97 iterations on the plate. The shift of the constrained dofs: twice the
-// largest diagonal entry of A on the free dofs, above every eigenvalue of interest (the lowest
-// few of a stiffness matrix are orders of magnitude below its diagonal).
+// LOBPCG (Knyazev) minimizes the Rayleigh quotient over a block, Jacobi-Davidson (SLEPc's
+// EPSJD) grows a search space from corrections; both are preconditioned here by a few MINRES
+// iterations with the path's own preconditioner. Measured (docs/SCALING.md, "Stability without
+// a factorization"): LOBPCG is the cheaper on shells but broke down on the clamped plate (LAPACK
+// sygvd: a Gram matrix not positive definite), Jacobi-Davidson converged everywhere it was
+// tried: LOBPCG first, Jacobi-Davidson after a breakdown or an unconverged LOBPCG. The shift of
+// the constrained dofs: twice the largest diagonal entry of A on the free dofs, above every
+// eigenvalue of interest (the lowest few of a stiffness matrix are orders of magnitude below its
+// diagonal).
 PetscErrorCode LinearSolver::lowest_eigenvalues(KSP ksp, Mat A, Vec free_mask,
                                                 std::vector<Vec> *warm,
                                                 LowestEigenvalues *out) const {
@@ -490,69 +497,78 @@ PetscErrorCode LinearSolver::lowest_eigenvalues(KSP ksp, Mat A, Vec free_mask,
   PetscCall(MatCreateShell(comm, m, m, M, M, &op, &S));
   PetscCall(MatShellSetOperation(S, MATOP_MULT, reinterpret_cast<void (*)(void)>(shifted_mult)));
   PetscCall(MatSetOption(S, MAT_SYMMETRIC, PETSC_TRUE));
-  EPS eps;
-  ST st;
-  KSP sk;
-  PC spc;
-  PetscCall(EPSCreate(comm, &eps));
-  PetscCall(EPSSetOperators(eps, S, nullptr));
-  PetscCall(EPSSetProblemType(eps, EPS_HEP));
-  PetscCall(EPSSetType(eps, EPSJD));
-  PetscCall(EPSSetWhichEigenpairs(eps, EPS_SMALLEST_REAL));
   const PetscInt nev = std::min<PetscInt>(stability_modes_, M);
-  PetscCall(EPSSetDimensions(eps, nev, PETSC_DEFAULT, PETSC_DEFAULT));
-  // Relative to |lambda|: the sign of each eigenvalue is certain (|error| <= |residual|), its
-  // value accurate to about the square of the tolerance.
-  PetscCall(EPSSetTolerances(eps, 1e-3, 500));
-  PetscCall(EPSGetST(eps, &st));
-  PetscCall(STSetType(st, STPRECOND));
-  // The correction equation: up to 30 MINRES iterations (any sign of the tangent) with the
-  // path's preconditioner, to 1e-2.
-  PetscCall(STGetKSP(st, &sk));
-  PetscCall(KSPSetType(sk, KSPMINRES));
-  PetscCall(KSPSetTolerances(sk, 1e-2, 1e-50, PETSC_DEFAULT, 30));
-  PetscCall(KSPGetPC(sk, &spc));
-  PetscCall(PCSetType(spc, PCSHELL));
-  PetscCall(PCShellSetContext(spc, &op));
-  PetscCall(PCShellSetApply(spc, shifted_pc_apply));
-  PetscCall(EPSSetOptionsPrefix(eps, "stability_"));
-  PetscCall(EPSSetFromOptions(eps));
-  if (!eigen_options_checked_) PetscCall(check_unused_options(comm, true));
-  eigen_options_checked_ = true;
-  // A breakdown inside SLEPc (BVOrthogonalize: linearly dependent columns, seen with the bddc
-  // preconditioner next to a limit point) is a failed check, not a failed run: caught, then
-  // tried once more from a random start, then reported as unconverged.
-  PetscErrorCode ierr = PETSC_SUCCESS;
-  for (int attempt = 0; attempt < 2; ++attempt) {
-    if (attempt == 0 && !warm->empty()) {
-      std::vector<Vec> v(*warm);
+  // LOBPCG first (the cheaper on shells: the hinged roof at h = 8 in 295 s against more than 8
+  // minutes for 12 of its 39 steps with Jacobi-Davidson), Jacobi-Davidson when it breaks down
+  // or does not converge (LAPACK sygvd on the clamped plate: a Gram matrix not positive
+  // definite). A breakdown inside SLEPc is a failed attempt, not a failed run: caught.
+  const EPSType methods[] = {EPSLOBPCG, EPSJD};
+  const std::vector<Vec> start(*warm);
+  std::vector<Vec> best;
+  out->iterations = 0;
+  for (EPSType method : methods) {
+    EPS eps;
+    ST st;
+    KSP sk;
+    PC spc;
+    // Relative to |lambda|: the sign of each eigenvalue is certain (|error| <= |residual|), its
+    // value accurate to about the square of the tolerance.
+    PetscCall(create_hep(comm, S, method, EPS_SMALLEST_REAL, nev, 1e-3, 500, &eps));
+    PetscCall(EPSGetST(eps, &st));
+    PetscCall(STSetType(st, STPRECOND));
+    // The preconditioner (LOBPCG) or the correction equation (Jacobi-Davidson): up to 30 MINRES
+    // iterations (any sign of the tangent) with the path's preconditioner, to 1e-2; one V-cycle
+    // alone is too weak where the Newton solves need hundreds of iterations (LOBPCG on the roof:
+    // unconverged after 500 iterations).
+    PetscCall(STGetKSP(st, &sk));
+    PetscCall(KSPSetType(sk, KSPMINRES));
+    PetscCall(KSPSetTolerances(sk, 1e-2, 1e-50, PETSC_DEFAULT, 30));
+    PetscCall(KSPGetPC(sk, &spc));
+    PetscCall(PCSetType(spc, PCSHELL));
+    PetscCall(PCShellSetContext(spc, &op));
+    PetscCall(PCShellSetApply(spc, shifted_pc_apply));
+    if (!start.empty()) {
+      std::vector<Vec> v(start);
       PetscCall(EPSSetInitialSpace(eps, static_cast<PetscInt>(v.size()), v.data()));
-    } else if (attempt == 1) {
-      PetscCall(EPSSetInitialSpace(eps, 0, nullptr));
     }
-    PetscCall(PetscPushErrorHandler(getenv("TS_DBG") ? PetscTraceBackErrorHandler : PetscReturnErrorHandler, nullptr));
-    ierr = EPSSolve(eps);
+    PetscCall(EPSSetOptionsPrefix(eps, "stability_"));
+    PetscCall(EPSSetFromOptions(eps));
+    if (!eigen_options_checked_) PetscCall(check_unused_options(comm, true));
+    eigen_options_checked_ = true;
+    PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, nullptr));
+    const PetscErrorCode ierr = EPSSolve(eps);
     PetscCall(PetscPopErrorHandler());
-    if (ierr == PETSC_SUCCESS || warm->empty()) break;
+    PetscInt nconv = 0, its = 0;
+    if (ierr == PETSC_SUCCESS) {
+      PetscCall(EPSGetConverged(eps, &nconv));
+      PetscCall(EPSGetIterationNumber(eps, &its));
+    }
+    out->iterations += static_cast<int>(its);
+    nconv = std::min(nconv, nev);
+    if (nconv > static_cast<PetscInt>(best.size()) || best.empty()) {
+      for (Vec &v : best)
+        PetscCall(VecDestroy(&v));
+      best.clear();
+      out->values.clear();
+      for (PetscInt i = 0; i < nconv; ++i) {
+        PetscScalar kr;
+        Vec x;
+        PetscCall(VecDuplicate(free_mask, &x));
+        PetscCall(EPSGetEigenpair(eps, i, &kr, nullptr, x, nullptr));
+        out->values.push_back(PetscRealPart(kr));
+        best.push_back(x);
+      }
+    }
+    PetscCall(EPSDestroy(&eps));
+    if (nconv >= nev) break;
   }
-  PetscInt nconv = 0, its = 0;
-  if (ierr == PETSC_SUCCESS) PetscCall(EPSGetConverged(eps, &nconv));
-  if (ierr == PETSC_SUCCESS) PetscCall(EPSGetIterationNumber(eps, &its));
-  out->iterations = static_cast<int>(its);
-  out->converged = nconv >= nev;
-  for (Vec &v : *warm)
-    PetscCall(VecDestroy(&v));
-  warm->clear();
-  for (PetscInt i = 0; i < std::min(nconv, nev); ++i) {
-    PetscScalar kr;
-    Vec x;
-    PetscCall(VecDuplicate(free_mask, &x));
-    PetscCall(EPSGetEigenpair(eps, i, &kr, nullptr, x, nullptr));
-    out->values.push_back(PetscRealPart(kr));
-    warm->push_back(x);
+  out->converged = static_cast<PetscInt>(out->values.size()) >= nev;
+  if (!best.empty()) {
+    for (Vec &v : *warm)
+      PetscCall(VecDestroy(&v));
+    *warm = best;
   }
   std::sort(out->values.begin(), out->values.end());
-  PetscCall(EPSDestroy(&eps));
   PetscCall(MatDestroy(&S));
   PetscCall(VecDestroy(&op.fixed));
   PetscCall(VecDestroy(&op.work));

@@ -75,6 +75,13 @@ thinshell_bad(memory_limit CASE good EXIT_CODE 2 ARGS -memory_limit 0.001
 thinshell_bad(linear_solve_fails CASE good EXIT_CODE 1 ALLOW_OUTPUT
   ARGS -model_linear true -solver iterative -ksp_max_it 3
   MATCH "the linear solver \\(iterative: cg \\+ hypre\\) did not converge \\(DIVERGED_ITS after 3 iteration.s.\\) at load factor 1. the model is linear, so a smaller load would not help.*-solver direct")
+# A misspelled SLEPc option of the stability check (read at the first step's check, not before):
+# the same one line as any misspelled option.
+thinshell_bad(stability_option_misspelled CASE good EXIT_CODE 2 ALLOW_OUTPUT
+  ARGS -solver iterative -stability_iterative true -stability_eps_tyep jd
+  MATCH "unknown or unused option\\(s\\): -stability_eps_tyep")
+thinshell_bad(stability_modes_zero CASE good EXIT_CODE 2 ARGS -stability_modes 0
+  MATCH "option -stability_modes")
 thinshell_bad(solver_value CASE good EXIT_CODE 2 ARGS -solver mumps
   MATCH "option -solver: unknown value 'mumps'. known: auto, direct, iterative")
 # A case file that is not YAML, or YAML that is not a mapping of options: one line naming the

@@ -68,7 +68,7 @@ foreach(model hinge midedge)
 endforeach()
 
 # Without a factorization (-solver iterative: MINRES through the limit points, the stability
-# from Jacobi-Davidson): the path against Sze's (3 %, h = 16), and the same steps, negative eigenvalue
+# from LOBPCG or Jacobi-Davidson): the path against Sze's (3 %, h = 16), and the same steps, negative eigenvalue
 # counts and eigenvalue nearest zero (1e-4 of its scale) as the direct path's inertia and inverse
 # iteration on the same mesh.
 stab_run(roof_arclength_iterative NP 2 ARGS ${EX}/hinged_roof.yaml -mesh_size 16 -solver iterative)

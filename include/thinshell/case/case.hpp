@@ -92,7 +92,7 @@ struct BucklingSettings {
 struct StabilitySettings {
   bool lowest_eigenvalue = true; ///< -stability_eigenvalue: the eigenvalue nearest 0 per step
   /// -stability_iterative: without a factorization (iterative, bddc), the lowest eigenvalues of
-  /// the tangent by Jacobi-Davidson at every step; auto: with arc-length only.
+  /// the tangent by LOBPCG or Jacobi-Davidson at every step; auto: with arc-length only.
   enum class Iterative { Auto, On, Off } iterative = Iterative::Auto;
   int modes = 3; ///< -stability_modes: how many lowest eigenvalues (negatives counted up to it)
 };

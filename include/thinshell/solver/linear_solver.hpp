@@ -14,8 +14,8 @@
 // fast per iteration as the solve right after a setup (and converge), set up afresh when not.
 // The bddc path reuses its setup the same way. With arc-length (past a limit point the tangent
 // is indefinite, where CG stops) the iterative path solves with MINRES and bddc with GMRES.
-// Without inertia the stability comes from the tangent's lowest eigenvalues by Jacobi-Davidson
-// with the path's preconditioner (lowest_eigenvalues).
+// Without inertia the stability comes from the tangent's lowest eigenvalues by LOBPCG or
+// Jacobi-Davidson with the path's preconditioner (lowest_eigenvalues).
 // Bddc: CG (GMRES when unsymmetric) with balancing domain decomposition by constraints (PCBDDC,
 // one subdomain per rank, on the subdomain matrix the assembler builds from each rank's own
 // elements; the subdomain problems factored by MUMPS), Krylov tolerances as the iterative path.
@@ -70,8 +70,6 @@ public:
   /// comes from the lowest eigenvalues of the tangent (lowest_eigenvalues): a symmetric tangent,
   /// a nonlinear model, and -stability_iterative (default on).
   bool eigen_stability() const { return eigen_stability_; }
-  /// A Krylov solve stopped on an indefinite matrix or preconditioner (CG past a limit point).
-  bool indefinite_seen() const { return indefinite_seen_; }
   /// How many of the lowest eigenvalues those are (-stability_modes).
   int stability_modes() const { return stability_modes_; }
   /// Why the inertia is not available ("" when it is).
@@ -103,7 +101,7 @@ public:
   };
   /// The stability_modes() lowest eigenvalues of A on the dofs where `free_mask` is 1 (A's
   /// constrained rows and columns are those of the identity: they are shifted above the
-  /// spectrum) by Jacobi-Davidson (SLEPc), preconditioned by ksp's preconditioner (set up for A or for a
+  /// spectrum) by LOBPCG or Jacobi-Davidson (SLEPc), preconditioned by ksp's preconditioner (set up for A or for a
   /// nearby tangent). `warm` (created on first use) carries the eigenvectors from one call to
   /// the next. Collective.
   PetscErrorCode lowest_eigenvalues(KSP ksp, Mat A, Vec free_mask, std::vector<Vec> *warm,
@@ -122,7 +120,6 @@ private:
   bool factor_reuse_ = false; // a factorization reused under a Krylov method (direct path)
   bool eigen_stability_ = false, stability_iterative_ = true, linear_ = false;
   int stability_modes_ = 3;
-  bool indefinite_seen_ = false;
   mutable bool eigen_options_checked_ = false; // the SLEPc options checked at the first use
   bool minres_ = false;       // MINRES instead of CG (arc-length: indefinite tangents)
   int reuse_max_its_ = 5;
