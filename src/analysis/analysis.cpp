@@ -54,10 +54,9 @@ std::vector<std::pair<std::string, std::string>> Analysis::summary_sections() co
   else if (ls.eigen_stability())
     note = "negative eigenvalues of the tangent stiffness on the free dofs among its " +
            std::to_string(ls.stability_modes()) +
-           " lowest (LOBPCG or Jacobi-Davidson, SLEPc, with the linear solver's preconditioner; when "
-           "all are "
-           "negative, at "
-           "least that many): " + ls.inertia_note();
+           " lowest (LOBPCG or Jacobi-Davidson, SLEPc, with the linear solver's preconditioner; "
+           "when all are negative, at least that many): " +
+           ls.inertia_note();
   else
     note = "not available: " + ls.inertia_note();
   s.emplace_back("stability",
@@ -128,9 +127,8 @@ PetscErrorCode Analysis::stability(Vec u, double lambda, bool refactor, StepReco
   PetscFunctionBeginUser;
   if (!ls.inertia_available() && ls.eigen_stability()) {
     // No factorization: the lowest eigenvalues by LOBPCG or Jacobi-Davidson with the path's
-    // preconditioner. The
-    // negative ones are counted up to -stability_modes (all of them negative: at least that
-    // many); the eigenvalue nearest zero among them.
+    // preconditioner. The negative ones are counted up to -stability_modes (all of them
+    // negative: at least that many); the eigenvalue nearest zero among them.
     if (refactor) PetscCall(factor_tangent(u, lambda));
     LinearSolver::LowestEigenvalues le;
     PetscCall(ls.lowest_eigenvalues(ksp(), assembler_->matrix(), mask_, &eig_block_, &le));

@@ -564,9 +564,9 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
       "without a factorization (the iterative and bddc paths: no inertia), the stability at "
       "every step from the tangent's lowest eigenvalues by LOBPCG or Jacobi-Davidson (SLEPc) "
       "with the path's preconditioner (0.2-2.5 times the cost of the step's linear solves: "
-      "docs/SCALING.md); auto: with -load_control arclength only; true: under load control too (which "
-      "can follow an unstable path, past a symmetric bifurcation, without knowing); false: no "
-      "stability report there",
+      "docs/SCALING.md); auto: with -load_control arclength only; true: under load control "
+      "too (which can follow an unstable path, past a symmetric bifurcation, without knowing); "
+      "false: no stability report there",
       {{"auto", StabIt::Auto}, {"true", StabIt::On}, {"false", StabIt::Off}},
       c.stability.iterative));
   PetscCall(opt_int(PetscOptionsObject, comm, "-stability_modes",

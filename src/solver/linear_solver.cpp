@@ -64,10 +64,9 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
   PetscFunctionBeginUser;
   symmetric_ = symmetric;
   linear_ = c.model.linear;
-  stability_iterative_ =
-      c.stability.iterative == StabilitySettings::Iterative::On ||
-      (c.stability.iterative == StabilitySettings::Iterative::Auto &&
-       c.steps.control == LoadControl::ArcLength);
+  stability_iterative_ = c.stability.iterative == StabilitySettings::Iterative::On ||
+                         (c.stability.iterative == StabilitySettings::Iterative::Auto &&
+                          c.steps.control == LoadControl::ArcLength);
   stability_modes_ = c.stability.modes;
   reuse_max_its_ = c.solver.reuse_max_its;
   PetscCallMPI(MPI_Comm_size(assembler.model().mesh().comm, &size));
@@ -471,7 +470,6 @@ PetscErrorCode LinearSolver::eigenvalue_nearest_zero(KSP ksp, Mat A, Vec free_ma
   PetscCall(VecDestroy(&op.work));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
-
 
 // LOBPCG (Knyazev) minimizes the Rayleigh quotient over a block, Jacobi-Davidson (SLEPc's
 // EPSJD) grows a search space from corrections; both are preconditioned here by a few MINRES

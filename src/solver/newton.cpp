@@ -280,8 +280,7 @@ PetscErrorCode Newton::solve(Vec u, double lambda, double f_ref, NewtonResult &r
   seconds_ += MPI_Wtime() - t0;
   // A misspelled PETSc option is an error, found once every option has been read (PETSc reads
   // some, e.g. -mat_mumps_*, only inside the first solve).
-  if (first_solve_)
-    PetscCall(check_unused_options(comm, true, nullptr, linear_.eigen_stability()));
+  if (first_solve_) PetscCall(check_unused_options(comm, true, nullptr, linear_.eigen_stability()));
   first_solve_ = false;
   PetscInt its;
   PetscReal fnorm;

@@ -91,9 +91,9 @@ protected:
   Assembler *assembler_ = nullptr;
   Newton newton_;
   Vec u_ = nullptr;
-  Vec mask_ = nullptr;            ///< 1 on free dofs
-  Vec eig_warm_ = nullptr;        ///< eigenvector estimate for the eigenvalue nearest zero
-  std::vector<Vec> eig_block_;    ///< the eigensolver's last eigenvectors (no inertia: iterative paths)
+  Vec mask_ = nullptr;         ///< 1 on free dofs
+  Vec eig_warm_ = nullptr;     ///< eigenvector estimate for the eigenvalue nearest zero
+  std::vector<Vec> eig_block_; ///< the eigensolver's last eigenvectors (no inertia)
   long eigen_solves_ = 0, eigen_iterations_ = 0, eigen_failures_ = 0;
   std::vector<double> load_rate_; ///< dlambda/ds at each saved step (NaN: unknown)
   Reactions reactions_;           ///< of the last recorded step

@@ -101,9 +101,9 @@ public:
   };
   /// The stability_modes() lowest eigenvalues of A on the dofs where `free_mask` is 1 (A's
   /// constrained rows and columns are those of the identity: they are shifted above the
-  /// spectrum) by LOBPCG or Jacobi-Davidson (SLEPc), preconditioned by ksp's preconditioner (set up for A or for a
-  /// nearby tangent). `warm` (created on first use) carries the eigenvectors from one call to
-  /// the next. Collective.
+  /// spectrum) by LOBPCG or Jacobi-Davidson (SLEPc), preconditioned by ksp's preconditioner (set up
+  /// for A or for a nearby tangent). `warm` (created on first use) carries the eigenvectors from
+  /// one call to the next. Collective.
   PetscErrorCode lowest_eigenvalues(KSP ksp, Mat A, Vec free_mask, std::vector<Vec> *warm,
                                     LowestEigenvalues *out) const;
 
@@ -121,7 +121,7 @@ private:
   bool eigen_stability_ = false, stability_iterative_ = true, linear_ = false;
   int stability_modes_ = 3;
   mutable bool eigen_options_checked_ = false; // the SLEPc options checked at the first use
-  bool minres_ = false;       // MINRES instead of CG (arc-length: indefinite tangents)
+  bool minres_ = false; // MINRES instead of CG (arc-length: indefinite tangents)
   int reuse_max_its_ = 5;
   // Preconditioner reuse on the iterative and bddc paths: judged by the convergence rate
   // (decades of residual reduction per Krylov iteration) against that of the last solve right
