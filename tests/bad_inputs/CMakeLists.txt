@@ -75,6 +75,11 @@ thinshell_bad(memory_limit CASE good EXIT_CODE 2 ARGS -memory_limit 0.001
 thinshell_bad(linear_solve_fails CASE good EXIT_CODE 1 ALLOW_OUTPUT
   ARGS -model_linear true -solver iterative -ksp_max_it 3
   MATCH "the linear solver \\(iterative: cg \\+ hypre\\) did not converge \\(DIVERGED_ITS after 3 iteration.s.\\) at load factor 1. the model is linear, so a smaller load would not help.*-solver direct")
+# Arc-length whose tangent solve fails (3 Krylov iterations allowed): one clear error naming the
+# solve, the reason and the solver, exit 1 (it was a PETSc traceback).
+thinshell_bad(arclength_tangent_fails CASE good EXIT_CODE 1 ALLOW_OUTPUT
+  ARGS -load_control arclength -solver iterative -ksp_max_it 3
+  MATCH "arc-length: the solve for the path's tangent at load factor 0 did not converge \\(DIVERGED_ITS after 3 iteration.s., iterative: minres \\+ hypre[^)]*\\). 0 converged step.s. are saved[^\n]*-solver direct")
 # A misspelled SLEPc option of the stability check (read at the first step's check, not before):
 # the same one line as any misspelled option.
 thinshell_bad(stability_option_misspelled CASE good EXIT_CODE 2 ALLOW_OUTPUT
