@@ -125,11 +125,12 @@ PetscErrorCode Analysis::factor_tangent(Vec u, double lambda) {
 PetscErrorCode Analysis::stability(Vec u, double lambda, bool refactor, StepRecord &rec) {
   const LinearSolver &ls = newton_.linear_solver();
   PetscFunctionBeginUser;
-  if (!ls.inertia_available() && ls.eigen_stability()) {
+  if (!ls.inertia_available() && !ls.eigen_stability()) PetscFunctionReturn(PETSC_SUCCESS);
+  if (refactor) PetscCall(factor_tangent(u, lambda));
+  if (!ls.inertia_available()) {
     // No factorization: the lowest eigenvalues by LOBPCG or Jacobi-Davidson with the path's
     // preconditioner. The negative ones are counted up to -stability_modes (all of them
     // negative: at least that many); the eigenvalue nearest zero among them.
-    if (refactor) PetscCall(factor_tangent(u, lambda));
     LinearSolver::LowestEigenvalues le;
     PetscCall(ls.lowest_eigenvalues(ksp(), assembler_->matrix(), mask_, &eig_block_, &le));
     eigen_iterations_ += le.iterations;
@@ -156,8 +157,6 @@ PetscErrorCode Analysis::stability(Vec u, double lambda, bool refactor, StepReco
     if (case_->stability.lowest_eigenvalue) rec.lowest_eigenvalue = nearest;
     PetscFunctionReturn(PETSC_SUCCESS);
   }
-  if (!ls.inertia_available()) PetscFunctionReturn(PETSC_SUCCESS);
-  if (refactor) PetscCall(factor_tangent(u, lambda));
   PetscInt neg;
   PetscCall(ls.negative_eigenvalues(ksp(), &neg));
   rec.negative_eigenvalues = static_cast<int>(neg);

@@ -130,9 +130,9 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
     // (DIVERGED_INDEFINITE_MAT at its first iteration past the roof's limit point): GMRES there.
     const bool arclength = c.steps.control == LoadControl::ArcLength;
     const bool bddc_path = c.solver.path == SolverPath::Bddc;
-    minres_ = symmetric && arclength && !bddc_path;
+    const bool minres = symmetric && arclength && !bddc_path;
     const bool gmres = !symmetric || (arclength && bddc_path);
-    PetscCall(KSPSetType(ksp, gmres ? KSPGMRES : minres_ ? KSPMINRES : KSPCG));
+    PetscCall(KSPSetType(ksp, gmres ? KSPGMRES : minres ? KSPMINRES : KSPCG));
     if (gmres && symmetric) PetscCall(KSPGMRESSetRestart(ksp, 100));
     // BoomerAMG as thinshell sets it up (Chebyshev smoothing, below) needs up to 5000
     // iterations on shells; 1000 otherwise.
@@ -146,7 +146,7 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
       // the preconditioned norm converged while the residual had not (a failed Newton step).
       // MINRES (PETSc 3.18) has the preconditioned norm only; arc-length's corrector tests the
       // residual itself.
-      if (!user_ksp && !minres_) {
+      if (!user_ksp && !minres) {
         PetscCall(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED));
         if (gmres) PetscCall(KSPSetPCSide(ksp, PC_RIGHT));
       }
@@ -349,9 +349,11 @@ struct ShiftedOperator {
   Vec fixed; // 1 - m
   Vec work;
   double shift;
-  PC pc; // the path's preconditioner (of A)
+  PC pc;     // the path's preconditioner (of A), or its factorization
+  Mat shell; // the matrix-free operator on this context
 };
 
+// y = A x + (shift - 1) (1 - m) x.
 PetscErrorCode shifted_mult(Mat S, Vec x, Vec y) {
   ShiftedOperator *op;
   PetscFunctionBeginUser;
@@ -362,22 +364,41 @@ PetscErrorCode shifted_mult(Mat S, Vec x, Vec y) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-// The preconditioner of the shifted operator: the path's on the free dofs, 1/shift on the
-// constrained ones (where A is the identity, and the path's preconditioner nearly so).
+// The path's preconditioner (or factorization) of the shifted operator: ksp's PC on the free
+// dofs, 1/shift on the constrained ones (where A is the identity, and its PC nearly so).
+PetscErrorCode apply_shifted_pc(const ShiftedOperator &op, Vec x, Vec y) {
+  PetscFunctionBeginUser;
+  PetscCall(PCApply(op.pc, x, y));
+  PetscCall(VecPointwiseMult(op.work, op.fixed, y));
+  PetscCall(VecAXPY(y, -1.0, op.work));
+  PetscCall(VecPointwiseMult(op.work, op.fixed, x));
+  PetscCall(VecAXPY(y, 1.0 / op.shift, op.work));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// As the preconditioner of lowest_eigenvalues' eigensolver (a PCSHELL) ...
 PetscErrorCode shifted_pc_apply(PC pc, Vec x, Vec y) {
   ShiftedOperator *op;
   PetscFunctionBeginUser;
   PetscCall(PCShellGetContext(pc, &op));
-  PetscCall(PCApply(op->pc, x, y));
-  PetscCall(VecPointwiseMult(op->work, op->fixed, y));
-  PetscCall(VecAXPY(y, -1.0, op->work));
-  PetscCall(VecPointwiseMult(op->work, op->fixed, x));
-  PetscCall(VecAXPY(y, 1.0 / op->shift, op->work));
+  PetscCall(apply_shifted_pc(*op, x, y));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-// The shifted operator's pieces for A, ksp's preconditioner and the free mask.
-PetscErrorCode make_shifted(Mat A, KSP ksp, Vec free_mask, ShiftedOperator *op) {
+// ... and as the operator of eigenvalue_nearest_zero (a MATSHELL: the factored inverse).
+PetscErrorCode inverse_mult(Mat T, Vec x, Vec y) {
+  ShiftedOperator *op;
+  PetscFunctionBeginUser;
+  PetscCall(MatShellGetContext(T, &op));
+  PetscCall(apply_shifted_pc(*op, x, y));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// The shifted operator's pieces for A, ksp's preconditioner and the free mask, and op->shell, a
+// symmetric matrix-free operator whose product is `mult`. Free with destroy_shifted.
+PetscErrorCode make_shifted(Mat A, KSP ksp, Vec free_mask, PetscErrorCode (*mult)(Mat, Vec, Vec),
+                            ShiftedOperator *op) {
+  PetscInt m, M;
   PetscFunctionBeginUser;
   op->A = A;
   PetscCall(KSPGetPC(ksp, &op->pc));
@@ -390,19 +411,20 @@ PetscErrorCode make_shifted(Mat A, KSP ksp, Vec free_mask, ShiftedOperator *op) 
   op->shift = dmax > 0 ? 2.0 * dmax : 1.0;
   PetscCall(VecSet(op->fixed, 1.0));
   PetscCall(VecAXPY(op->fixed, -1.0, free_mask));
+  PetscCall(VecGetLocalSize(free_mask, &m));
+  PetscCall(VecGetSize(free_mask, &M));
+  PetscCall(MatCreateShell(PetscObjectComm(reinterpret_cast<PetscObject>(ksp)), m, m, M, M, op,
+                           &op->shell));
+  PetscCall(MatShellSetOperation(op->shell, MATOP_MULT, reinterpret_cast<void (*)(void)>(mult)));
+  PetscCall(MatSetOption(op->shell, MAT_SYMMETRIC, PETSC_TRUE));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-// The inverse of the shifted operator by the factorization: a matrix-free operator.
-PetscErrorCode inverse_mult(Mat T, Vec x, Vec y) {
-  ShiftedOperator *op;
+PetscErrorCode destroy_shifted(ShiftedOperator *op) {
   PetscFunctionBeginUser;
-  PetscCall(MatShellGetContext(T, &op));
-  PetscCall(PCApply(op->pc, x, y));
-  PetscCall(VecPointwiseMult(op->work, op->fixed, y));
-  PetscCall(VecAXPY(y, -1.0, op->work));
-  PetscCall(VecPointwiseMult(op->work, op->fixed, x));
-  PetscCall(VecAXPY(y, 1.0 / op->shift, op->work));
+  PetscCall(MatDestroy(&op->shell));
+  PetscCall(VecDestroy(&op->fixed));
+  PetscCall(VecDestroy(&op->work));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -433,17 +455,10 @@ PetscErrorCode LinearSolver::eigenvalue_nearest_zero(KSP ksp, Mat A, Vec free_ma
                                                      double *mu) const {
   MPI_Comm comm = PetscObjectComm(reinterpret_cast<PetscObject>(ksp));
   ShiftedOperator op;
-  PetscInt m, M;
   PetscFunctionBeginUser;
-  PetscCall(make_shifted(A, ksp, free_mask, &op));
-  PetscCall(VecGetLocalSize(free_mask, &m));
-  PetscCall(VecGetSize(free_mask, &M));
-  Mat T;
-  PetscCall(MatCreateShell(comm, m, m, M, M, &op, &T));
-  PetscCall(MatShellSetOperation(T, MATOP_MULT, reinterpret_cast<void (*)(void)>(inverse_mult)));
-  PetscCall(MatSetOption(T, MAT_SYMMETRIC, PETSC_TRUE));
+  PetscCall(make_shifted(A, ksp, free_mask, inverse_mult, &op));
   EPS eps;
-  PetscCall(create_hep(comm, T, EPSKRYLOVSCHUR, EPS_LARGEST_MAGNITUDE, 1, 1e-8, 200, &eps));
+  PetscCall(create_hep(comm, op.shell, EPSKRYLOVSCHUR, EPS_LARGEST_MAGNITUDE, 1, 1e-8, 200, &eps));
   if (*warm) PetscCall(EPSSetInitialSpace(eps, 1, warm));
   PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, nullptr));
   PetscErrorCode ierr = EPSSolve(eps);
@@ -465,9 +480,7 @@ PetscErrorCode LinearSolver::eigenvalue_nearest_zero(KSP ksp, Mat A, Vec free_ma
     if (PetscRealPart(xx) > 0) *mu = PetscRealPart(xax) / PetscRealPart(xx);
   }
   PetscCall(EPSDestroy(&eps));
-  PetscCall(MatDestroy(&T));
-  PetscCall(VecDestroy(&op.fixed));
-  PetscCall(VecDestroy(&op.work));
+  PetscCall(destroy_shifted(&op));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -485,18 +498,13 @@ PetscErrorCode LinearSolver::lowest_eigenvalues(KSP ksp, Mat A, Vec free_mask,
                                                 LowestEigenvalues *out) const {
   MPI_Comm comm = PetscObjectComm(reinterpret_cast<PetscObject>(ksp));
   ShiftedOperator op;
-  PetscInt m, M;
+  PetscInt M;
   PetscFunctionBeginUser;
   *out = LowestEigenvalues();
-  PetscCall(make_shifted(A, ksp, free_mask, &op));
-  PetscCall(VecGetLocalSize(free_mask, &m));
+  PetscCall(make_shifted(A, ksp, free_mask, shifted_mult, &op));
   PetscCall(VecGetSize(free_mask, &M));
-  Mat S;
-  PetscCall(MatCreateShell(comm, m, m, M, M, &op, &S));
-  PetscCall(MatShellSetOperation(S, MATOP_MULT, reinterpret_cast<void (*)(void)>(shifted_mult)));
-  PetscCall(MatSetOption(S, MAT_SYMMETRIC, PETSC_TRUE));
   const PetscInt nev = std::min<PetscInt>(stability_modes_, M);
-  // LOBPCG first (the cheaper on shells: the hinged roof at h = 8 in 295 s against more than 8
+  // LOBPCG first (the cheaper on shells: the hinged roof at h = 8 in 232 s against more than 8
   // minutes for 12 of its 39 steps with Jacobi-Davidson), Jacobi-Davidson when it breaks down
   // or does not converge (LAPACK sygvd on the clamped plate: a Gram matrix not positive
   // definite). A breakdown inside SLEPc is a failed attempt, not a failed run: caught.
@@ -511,7 +519,7 @@ PetscErrorCode LinearSolver::lowest_eigenvalues(KSP ksp, Mat A, Vec free_mask,
     PC spc;
     // Relative to |lambda|: the sign of each eigenvalue is certain (|error| <= |residual|), its
     // value accurate to about the square of the tolerance.
-    PetscCall(create_hep(comm, S, method, EPS_SMALLEST_REAL, nev, 1e-3, 500, &eps));
+    PetscCall(create_hep(comm, op.shell, method, EPS_SMALLEST_REAL, nev, 1e-3, 500, &eps));
     PetscCall(EPSGetST(eps, &st));
     PetscCall(STSetType(st, STPRECOND));
     // The preconditioner (LOBPCG) or the correction equation (Jacobi-Davidson): up to 30 MINRES
@@ -543,7 +551,7 @@ PetscErrorCode LinearSolver::lowest_eigenvalues(KSP ksp, Mat A, Vec free_mask,
     }
     out->iterations += static_cast<int>(its);
     nconv = std::min(nconv, nev);
-    if (nconv > static_cast<PetscInt>(best.size()) || best.empty()) {
+    if (nconv > static_cast<PetscInt>(best.size())) { // the better attempt's eigenpairs
       for (Vec &v : best)
         PetscCall(VecDestroy(&v));
       best.clear();
@@ -567,9 +575,7 @@ PetscErrorCode LinearSolver::lowest_eigenvalues(KSP ksp, Mat A, Vec free_mask,
     *warm = best;
   }
   std::sort(out->values.begin(), out->values.end());
-  PetscCall(MatDestroy(&S));
-  PetscCall(VecDestroy(&op.fixed));
-  PetscCall(VecDestroy(&op.work));
+  PetscCall(destroy_shifted(&op));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -121,7 +121,6 @@ private:
   bool eigen_stability_ = false, stability_iterative_ = true, linear_ = false;
   int stability_modes_ = 3;
   mutable bool eigen_options_checked_ = false; // the SLEPc options checked at the first use
-  bool minres_ = false; // MINRES instead of CG (arc-length: indefinite tangents)
   int reuse_max_its_ = 5;
   // Preconditioner reuse on the iterative and bddc paths: judged by the convergence rate
   // (decades of residual reduction per Krylov iteration) against that of the last solve right
