@@ -1,8 +1,15 @@
-// The Jacobian as a MATIS for domain decomposition (PCBDDC): each rank's local matrix is the sum
-// of the Hessians of its own elements (the Neumann matrix of its subdomain), on the dofs those
-// elements touch; the global matrix, the sum of the local ones, is the Jacobian on the free dofs.
-// Every element is evaluated by exactly one rank (the rows of ghost nodes are what the
-// MPIAIJ assembly sends to their owners), so the subdomains do not overlap in elements.
+// The preconditioning matrix of domain decomposition (PCBDDC), a MATIS: each rank's local matrix
+// is the sum of the Hessians of its own elements (the Neumann matrix of its subdomain), on the
+// dofs those elements touch, plus the membrane Hessians of the other ranks' triangles its
+// stencils reach across the partition (the neighbour triangle of a hinge or a mid-edge flap:
+// Model::guest_membrane_hessians). Every element is evaluated by exactly one rank, so without the
+// guests the sum of the local matrices would be the Jacobian on the free dofs; the guests make it
+// the Jacobian plus at most a few times the membrane stiffness of the triangles along the
+// partition (P between J and a small multiple of J: a preconditioner, the Krylov operator is the
+// MPIAIJ Jacobian). Without them a far vertex had bending stiffness only in its in-plane
+// directions in the subdomain that borrows it, about (t/h)^2 times too soft: on Scordelis-Lo
+// (1.3e5 unknowns, 2 ranks) the CG iterations grew from 58 to 186 from t/R = 1e-2 to 1e-4 and
+// CG diverged at 1e-5; with them 27, 27, 27 and 36 (docs/SCALING.md).
 // Constrained dofs: no element entries in their rows or columns, and 1 on the diagonal of every
 // local matrix that holds them (the global diagonal is the number of subdomains that share the
 // dof: the preconditioning matrix's business only, J itself has 1 there).
@@ -116,10 +123,11 @@ PetscErrorCode Assembler::subdomain_dirichlet(IS *is) const {
 }
 
 // A vertex that one rank's elements touch but none of its triangles holds (the far vertex of a
-// hinge or mid-edge stencil across the partition) has no membrane stiffness in that rank's
-// Neumann matrix: its in-plane motion is (nearly) free there. Such vertices, on every rank that
-// holds them, are made primal (coarse) unknowns, so that no subdomain problem is singular beyond
-// what the coarse space constrains.
+// hinge or mid-edge stencil across the partition): on every rank that holds it, a primal (coarse)
+// unknown. Without membrane terms (no guests) its in-plane motion is (nearly) free in the
+// borrowing rank's Neumann matrix, which would be singular beyond what the coarse space
+// constrains; with the guest membranes, the subdomain problems are still indefinite without
+// these primal vertices (Scordelis-Lo, 2 ranks: CG stopped with DIVERGED_INDEFINITE_PC).
 PetscErrorCode Assembler::subdomain_primal(IS *is) {
   const NodeMap &N = nodes_;
   Vec loc;
@@ -184,6 +192,7 @@ PetscErrorCode Assembler::assemble_subdomains(double lambda) {
   PetscCall(MatZeroEntries(A));
   SubdomainSink sink(A, nodes_, sub_dof_, constrained_);
   model_->evaluate(ulocal_.data(), lambda, nullptr, &sink);
+  model_->guest_membrane_hessians(ulocal_.data(), &sink);
   PetscCall(sink.error());
   for (PetscInt d : sub_fixed_)
     PetscCall(MatSetValue(A, d, d, 1.0, ADD_VALUES));

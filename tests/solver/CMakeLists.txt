@@ -418,6 +418,50 @@ foreach(scene plate shell)
   endforeach()
 endforeach()
 
+# bddc against the shell's thickness: Scordelis-Lo (linear) at t/R = 1e-2, 1e-4 and 1e-5 on 2
+# ranks, hinge (h = 0.35) and morley (h = 0.5). Each answer is the direct path's to 1e-8 (1e-6 at
+# t/R = 1e-5, where the conditioning of the problem is the limit: MUMPS LU on 1 and on 2 ranks
+# differ by 3e-8 in the hinge model's probe), and the CG iterations a solve at t/R = 1e-4 are at
+# most twice those at 1e-2 (the scale issue's target).
+# Before the subdomain matrices held the neighbour triangles' membranes (src/assembly/
+# subdomains.cpp) the iterations grew 4.1x (hinge, 34 -> 141) and 4.5x (morley, 51 -> 227).
+set(CHECK_GROWTH ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_iteration_growth.py)
+foreach(model hinge morley)
+  if(model STREQUAL "hinge")
+    set(h 0.35)
+  else()
+    set(h 0.5)
+  endif()
+  foreach(thick 2.5e-1 2.5e-3 2.5e-4)
+    foreach(path direct bddc)
+      set(name roof_thickness_${model}_t${thick}_${path}_np2)
+      add_test(NAME ${name}
+               COMMAND ${THINSHELL_MPIEXEC} -n 2 $<TARGET_FILE:thinshell_exe>
+                       ${EX}/scordelis_lo.yaml -mesh_size ${h} -model_bending ${model}
+                       -material_thickness ${thick} -solver ${path} -output ${RUN}/${name})
+      set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2
+                           FIXTURES_SETUP ${name})
+    endforeach()
+    set(ref roof_thickness_${model}_t${thick}_direct_np2)
+    set(name roof_thickness_${model}_t${thick}_bddc_np2)
+    if(thick STREQUAL "2.5e-4")
+      set(tol 1e-6)
+    else()
+      set(tol 1e-8)
+    endif()
+    add_test(NAME ${name}_same_as_direct
+             COMMAND ${CHECK_OUT} ${RUN}/${ref} --compare ${RUN}/${name} --rtol ${tol})
+    set_tests_properties(${name}_same_as_direct PROPERTIES TIMEOUT 120 LABELS "solver;solvers"
+                         FIXTURES_REQUIRED "${ref};${name}")
+  endforeach()
+  set(thin roof_thickness_${model}_t2.5e-3_bddc_np2)
+  set(thick roof_thickness_${model}_t2.5e-1_bddc_np2)
+  add_test(NAME roof_thickness_${model}_bddc_iterations
+           COMMAND ${CHECK_GROWTH} ${RUN}/${thick} ${RUN}/${thin} --max-ratio 2)
+  set_tests_properties(roof_thickness_${model}_bddc_iterations PROPERTIES TIMEOUT 60
+                       LABELS "solver;solvers" FIXTURES_REQUIRED "${thick};${thin}")
+endforeach()
+
 # PETSc's options take over from the policy: a Krylov method the user names keeps PETSc's norm
 # and side (-ksp_type cg was an error against the factor reuse's right-preconditioned GMRES).
 foreach(user cg_hypre cg_bddc)

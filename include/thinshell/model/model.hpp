@@ -50,6 +50,13 @@ public:
   EnergyParts evaluate(const double *u, double lambda, double *grad, ElementSink *hess,
                        bool with_loads = true) const;
 
+  /// The membrane Hessians at the state u (local) of the triangles this rank does not own whose
+  /// three vertices one of its stencils holds (the neighbour triangle across a hinge or a
+  /// mid-edge flap on the partition boundary), each once, into hess. Not part of the energy: the
+  /// subdomain matrices of domain decomposition add them (src/assembly/subdomains.cpp), so that
+  /// no vertex of a subdomain lacks membrane stiffness. None without a membrane model.
+  void guest_membrane_hessians(const double *u, ElementSink *hess) const;
+
   /// Write the prescribed values (scaled by lambda) into the constrained dofs of u (local).
   void apply_constraints(double *u, double lambda) const;
 
@@ -181,6 +188,8 @@ private:
   ModelSettings settings_;
   kernels::HingeEnergy hinge_energy_ = kernels::HingeEnergy::Shells;
   std::vector<MembraneTerm> membrane_;
+  std::vector<MembraneTerm> guest_membrane_; ///< see guest_membrane_hessians
+  void setup_guest_membrane();
   std::vector<HingeTerm> hinges_;
   std::vector<WingTerm> wings_;
   std::vector<MidedgeTerm> midedge_;
