@@ -19,7 +19,8 @@ Studies (names for --study):
   plate_thickness t/a from 1e-2 to 1e-5 at 1e5 unknowns, iterative path, hinge and morley
   shells          Scordelis-Lo (quarter) and the pinched hemisphere, hinge and morley, direct and
                   iterative, 1e4 .. 3e5 unknowns
-  roof_thickness  Scordelis-Lo at t/R = 1e-2 .. 1e-5 (1e5 unknowns), bddc and iterative paths
+  roof_thickness  Scordelis-Lo at t/R = 1e-2 .. 1e-5 (1.3e5 unknowns), bddc and direct paths
+  hemisphere_thickness  the pinched hemisphere at t/R = 1e-2 .. 1e-5 (4e4 unknowns), the same
 Sizes above --max-unknowns are skipped; LU and Cholesky are skipped where their predicted
 memory exceeds the machine's (the run would stop with a clear message anyway).
 """
@@ -146,7 +147,7 @@ def study_plate_thickness(args, outdir):
             D = E * ta ** 3 / (12 * (1 - nu ** 2))
             q = 1e-3 * ta * D / 1.26532e-3
             w = 1.26532e-3 * q / D
-            for solver in ("iterative", "direct"):
+            for solver in args.solvers or ("iterative", "bddc", "direct"):
                 name = f"plate_ta_{model}_{solver}_{ta:g}"
                 print(f"{name} ...", flush=True)
                 s, wall = run(args, name, case, [
@@ -173,7 +174,7 @@ def study_shells(args, outdir):
                 if n > args.max_unknowns:
                     continue
                 hh = h * (1.41 if model == "morley" else 1.0)
-                for solver in ("direct", "iterative"):
+                for solver in args.solvers or ("direct", "iterative", "bddc"):
                     name = f"{label}_{model}_{solver}_{int(n)}"
                     print(f"{name} ...", flush=True)
                     s, wall = run(args, name, case, ["-mesh_size", f"{hh:.4g}", "-model_bending",
@@ -183,21 +184,22 @@ def study_shells(args, outdir):
     return rows
 
 
-def study_roof_thickness(args, outdir):
+def study_shell_thickness(args, outdir, study, label, yaml, radius, h_hinge, h_morley):
     rows = []
-    case = os.path.join(ROOT, "examples", "scordelis_lo.yaml")
+    case = os.path.join(ROOT, "examples", yaml)
     for model in ("hinge", "morley"):
         for tr in (1e-2, 1e-3, 1e-4, 1e-5):
-            t = 25.0 * tr
-            for solver in args.roof_solvers.split(","):
-                name = f"roof_tr_{model}_{solver}_{tr:g}"
+            t = radius * tr
+            for solver in args.solvers or ("bddc", "direct"):
+                name = f"{study}_{model}_{solver}_{tr:g}"
                 print(f"{name} ...", flush=True)
                 s, wall = run(args, name, case, [
-                    "-mesh_size", "0.11" if model == "hinge" else "0.155", "-model_bending",
-                    model, "-material_thickness", f"{t:g}"] + SOLVERS[solver], outdir)
+                    "-mesh_size", f"{h_hinge if model == 'hinge' else h_morley:g}",
+                    "-model_bending", model, "-material_thickness", f"{t:g}"] + SOLVERS[solver],
+                    outdir)
                 if s:
-                    rows.append(record("roof_thickness", f"Scordelis-Lo, {model}", solver, s,
-                                       wall, t_over_R=tr))
+                    rows.append(record(study, f"{label}, {model}", solver, s, wall,
+                                       t_over_R=tr))
     return rows
 
 
@@ -277,14 +279,17 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "scaling"))
     ap.add_argument("--study", nargs="*", default=["plate_hinge", "plate_morley",
                                                     "plate_thickness", "shells",
-                                                    "roof_thickness"])
+                                                    "roof_thickness", "hemisphere_thickness"])
     ap.add_argument("--max-unknowns", type=float, default=4.1e6)
     ap.add_argument("--max-direct", type=float, default=1.1e6)
     ap.add_argument("--np", type=int, default=2)
     ap.add_argument("--thinshell", default=os.path.join(ROOT, "build", "thinshell"))
     ap.add_argument("--gmsh", default="gmsh")
-    ap.add_argument("--roof-solvers", default="bddc,iterative",
-                    help="roof_thickness: the solver paths, comma-separated (default bddc,iterative)")
+    ap.add_argument("--solvers", type=lambda v: v.split(","), default=None,
+                    help="plate_thickness, shells, roof_thickness, hemisphere_thickness: the "
+                         "solver paths, comma-separated (defaults: iterative,bddc,direct; "
+                         "direct,iterative,bddc; bddc,direct (iterative, AMG, takes more than 13 "
+                         "minutes on the roof at t/R = 1e-4))")
     ap.add_argument("--mpiexec", default="mpiexec --allow-run-as-root --oversubscribe "
                                          "--bind-to none")
     a = ap.parse_args()
@@ -300,13 +305,17 @@ def main():
         elif study == "shells":
             rows = study_shells(a, a.out)
         elif study == "roof_thickness":
-            rows = study_roof_thickness(a, a.out)
+            rows = study_shell_thickness(a, a.out, study, "Scordelis-Lo", "scordelis_lo.yaml",
+                                         25.0, 0.11, 0.155)
+        elif study == "hemisphere_thickness":
+            rows = study_shell_thickness(a, a.out, study, "pinched hemisphere",
+                                         "pinched_hemisphere.yaml", 10.0, 0.115, 0.163)
         else:
             sys.exit(f"scaling.py: unknown study '{study}'")
         write_csv(rows, os.path.join(a.out, f"{study}.csv"))
         with open(os.path.join(a.out, f"{study}.md"), "w", encoding="utf-8") as f:
             extra = [("t/a", "t_over_a", "{:g}")] if study == "plate_thickness" else \
-                [("t/R", "t_over_R", "{:g}")] if study == "roof_thickness" else []
+                [("t/R", "t_over_R", "{:g}")] if study.endswith("_thickness") else []
             f.write(table(rows, COLS[:2] + extra + COLS[2:]))
         if study in ("plate_hinge", "plate_morley", "shells") and rows:
             plot(rows, os.path.join(a.out, f"{study}.png"), study)
