@@ -130,9 +130,24 @@ PetscErrorCode LoadControlAnalysis::run(ResultWriter *writer, SolveOutcome &out,
                             k, nsteps, lam, nr.reason_text.c_str(), nr.iterations,
                             nr.residual_norm));
       // A linear model's failed linear solve fails the same at any load: no cutback.
-      if (cutbacks >= case_->steps.max_cutbacks || nr.linear_solve_failed) {
+      if (cutbacks >= case_->steps.max_cutbacks || nr.linear_solve_failed ||
+          nr.linear_residual_floor) {
         std::ostringstream msg;
-        if (nr.linear_solve_failed) {
+        if (nr.linear_residual_floor) {
+          msg << "the linear solver (" << newton_.linear_solver().description() << ") met its "
+              << "own test (" << nr.linear_reason << " after " << nr.linear_iterations
+              << " iteration(s)) at load factor " << lam << ", but the residual recomputed from "
+              << "its solution, |F0 + J du| = " << nr.residual_norm << ", is above the stopping "
+              << "test, sqrt(-snes_rtol) |F0| = " << std::sqrt(newton_.rtol()) * nr.reference
+              << ": round-off in a stiffness too ill-conditioned for double precision (a very "
+                 "thin shell: its membrane stiffness is (h/t)^2 times its bending stiffness); "
+                 "the model is linear, so a smaller load would not help; "
+              << out.steps.size() << " converged step(s) are saved" << saved_in
+              << "; try a thicker shell, or accept this equilibrium to |F|/|F0| = "
+              << nr.residual_norm / nr.reference << " with -snes_rtol "
+              << 1.01 * std::pow(nr.residual_norm / nr.reference, 2) << " (now " << newton_.rtol()
+              << ")";
+        } else if (nr.linear_solve_failed) {
           msg << "the linear solver (" << newton_.linear_solver().description()
               << ") did not converge (" << nr.reason_text << " after " << nr.linear_iterations
               << " iteration(s)) at load factor " << lam << "; the model is linear, so a smaller "

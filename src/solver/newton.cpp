@@ -303,6 +303,8 @@ PetscErrorCode Newton::solve(Vec u, double lambda, double f_ref, NewtonResult &r
     const bool small = fnorm <= atol_ || fnorm <= std::sqrt(rtol_) * f0norm;
     r.converged = kr > 0 && small && std::isfinite(static_cast<double>(fnorm)) && !abandoned_;
     r.linear_solve_failed = kr <= 0 && !abandoned_;
+    r.linear_residual_floor = kr > 0 && !r.converged && !abandoned_;
+    r.linear_reason = KSPConvergedReasons[kr];
     PetscInt kits;
     PetscCall(KSPGetIterationNumber(ksp(), &kits));
     r.linear_iterations = static_cast<int>(kits);

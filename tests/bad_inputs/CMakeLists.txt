@@ -80,6 +80,12 @@ thinshell_bad(linear_solve_fails CASE good EXIT_CODE 1 ALLOW_OUTPUT
 thinshell_bad(arclength_tangent_fails CASE good EXIT_CODE 1 ALLOW_OUTPUT
   ARGS -load_control arclength -solver iterative -ksp_max_it 3
   MATCH "arc-length: the solve for the path's tangent at load factor 0 did not converge \\(DIVERGED_ITS after 3 iteration.s., iterative: minres \\+ hypre[^)]*\\). 0 converged step.s. are saved[^\n]*-solver direct")
+# A linear shell too thin for double precision (the solution's recomputed residual stays above
+# the stopping test, whatever the refinement): one error that says so and what would accept it,
+# exit 1, at once (it was 8 cutbacks of the load, which cannot help a linear model, and advice
+# about load steps).
+thinshell_bad(hemisphere_too_thin EXIT_CODE 1 ALLOW_OUTPUT ARGS -solver direct
+  MATCH "met its own test \\(CONVERGED_ITS after 1 iteration.s.\\) at load factor 1, but the residual recomputed from its solution[^\n]*round-off[^\n]*a smaller load would not help. 0 converged step.s. are saved[^\n]*-snes_rtol")
 # A misspelled SLEPc option of the stability check (read at the first step's check, not before):
 # the same one line as any misspelled option.
 thinshell_bad(stability_option_misspelled CASE good EXIT_CODE 2 ALLOW_OUTPUT

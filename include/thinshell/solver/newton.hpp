@@ -27,6 +27,12 @@ struct NewtonResult {
   /// help (the solve does not depend on the load's size). linear_iterations: that solve's.
   bool linear_solve_failed = false;
   int linear_iterations = 0;
+  /// Linear model: the linear solve met its own test, but the residual recomputed from the
+  /// solution, |F0 + J du|, did not meet the stopping test (sqrt(-snes_rtol) |F0|): round-off in
+  /// an ill-conditioned stiffness (very thin shells), which a smaller load would not help either.
+  /// linear_reason: the linear solver's reason.
+  bool linear_residual_floor = false;
+  std::string linear_reason;
 };
 
 class Newton {
