@@ -540,6 +540,62 @@ std::vector<Finding> advise_solution(const Case &c, const SolutionMeasures &s) {
   return out;
 }
 
+// Along an equilibrium path under dead loads the total potential energy E(lambda) has dE/dlambda
+// = -f.u (f the load at lambda = 1), so each step's mean load work is q = -(E_k - E_{k-1}) /
+// (lambda_k - lambda_{k-1}), and its growth per unit load, dq/dlambda, is the structure's
+// compliance along the load. On a smooth path it changes by a few per cent to tens of per cent
+// from one step to the next (the hinged roof approaching its limit point: at most 1.25 times);
+// where load control jumps from a limit point to a far branch (a snap-through, which a quasi-static
+// solve steps over) it grows by orders of magnitude (the same roof on the iterative path: 100
+// times). kSnapRatio = 10 sits between.
+std::vector<Finding> advise_path(const Case &c, const std::vector<StepRecord> &steps) {
+  using namespace advice;
+  std::vector<Finding> out;
+  if (c.model.linear || c.analysis != AnalysisKind::Static || c.steps.control != LoadControl::Load)
+    return out;
+  std::vector<double> lam, energy;
+  for (const auto &st : steps) {
+    if (!st.converged) continue;
+    if (lam.empty() &&
+        std::abs(st.load_factor - st.increment) <= 1e-12 * std::abs(st.load_factor)) {
+      lam.push_back(0.0); // the first step started from rest: E(0) = 0
+      energy.push_back(0.0);
+    }
+    lam.push_back(st.load_factor);
+    energy.push_back(st.energy);
+  }
+  const std::size_t n = lam.size();
+  if (n < 4) return out;
+  std::vector<double> q(n - 1), mid(n - 1);
+  for (std::size_t k = 1; k < n; ++k) {
+    const double dl = lam[k] - lam[k - 1];
+    if (!(std::abs(dl) > 0) || !std::isfinite(energy[k]) || !std::isfinite(energy[k - 1]))
+      return out;
+    q[k - 1] = -(energy[k] - energy[k - 1]) / dl;
+    mid[k - 1] = 0.5 * (lam[k] + lam[k - 1]);
+  }
+  double prev = std::nan("");
+  for (std::size_t k = 1; k < q.size(); ++k) {
+    const double d = (q[k] - q[k - 1]) / (mid[k] - mid[k - 1]);
+    if (prev > 0 && d > kSnapRatio * prev) {
+      out.push_back(
+          {"snap_through",
+           format("under load control, between load factors %.6g and %.6g, the load's work f.u "
+                  "(from the steps' energies) grew %.3g times faster per unit load than over the "
+                  "step before: the structure likely snapped through a limit point to another "
+                  "equilibrium branch (a dynamic jump that a quasi-static analysis steps over), so "
+                  "the path between those load factors is not the one the structure follows and "
+                  "the limit load is not reported",
+                  lam[k], lam[k + 1], d / prev),
+           "-load_control arclength follows the path through the limit point and reports it (the "
+           "stability of each step with it)"});
+      break;
+    }
+    prev = d;
+  }
+  return out;
+}
+
 PetscErrorCode Advice::report(MPI_Comm comm, const std::vector<Finding> &found) {
   PetscFunctionBeginUser;
   for (const auto &f : found) {
@@ -571,6 +627,7 @@ PetscErrorCode Advice::after_solve(const Case &c, Assembler &assembler, Vec u,
   SolutionMeasures s;
   PetscCall(measure_solution(assembler, u, last->load_factor, s));
   PetscCall(report(assembler.model().mesh().comm, advise_solution(c, s)));
+  PetscCall(report(assembler.model().mesh().comm, advise_path(c, steps)));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -38,6 +38,17 @@ endfunction()
 stab_run(roof_load_control NP 1 EXIT_CODE 1 ARGS ${STAB_CASES}/roof_load_control.yaml)
 stab_check(roof_load_control_residuals FIXTURES roof_load_control
            COMMAND ${CHECK_STAB} residuals ${STAB_RUN}/roof_load_control 1e-3)
+thinshell_expect_warnings(roof_load_control ${STAB_RUN}/roof_load_control)
+# The same roof on the iterative path (h = 16): the inexact Newton iterates jump past the upper
+# limit point to the stiffening branch and all 20 steps converge (equilibria), but load control
+# has stepped over the snap-through: the model advice says so (snap_through, between load
+# factors 0.7 and 0.75), where the direct path above stops with no such warning.
+stab_run(roof_load_control_iterative NP 2 ARGS ${STAB_CASES}/roof_load_control.yaml -mesh_size 16
+         -solver iterative)
+thinshell_expect_warnings(roof_load_control_iterative ${STAB_RUN}/roof_load_control_iterative
+                          snap_through)
+stab_check(roof_load_control_iterative_residuals FIXTURES roof_load_control_iterative
+           COMMAND ${CHECK_STAB} residuals ${STAB_RUN}/roof_load_control_iterative 1e-3)
 
 # Arc-length through both limit points against Sze's table 9a (2 %), the stability along the
 # path (negative eigenvalues only between the limit points), on 1 and 2 ranks agreeing to 1e-8.

@@ -218,5 +218,62 @@ TEST(Advice, LinearModelPastSmallDeflections) {
   EXPECT_THAT(codes(advise_solution(c, {10 * t, 1})), IsEmpty());
 }
 
+// A load-control path of n equal steps to load factor top whose load work is q(lambda) (E(lambda)
+// = -integral of q), from rest.
+std::vector<StepRecord> path(int n, double top, double (*q_of)(double)) {
+  std::vector<StepRecord> steps;
+  double E = 0, lam = 0;
+  const double dl = top / n;
+  for (int k = 1; k <= n; ++k) {
+    // Simpson's rule for the step's work.
+    E -= dl / 6 * (q_of(lam) + 4 * q_of(lam + dl / 2) + q_of(lam + dl));
+    lam += dl;
+    StepRecord r;
+    r.load_factor = lam;
+    r.increment = dl;
+    r.converged = true;
+    r.energy = E;
+    steps.push_back(r);
+  }
+  return steps;
+}
+
+TEST(Advice, SnapThroughUnderLoadControl) {
+  Case c;
+  ASSERT_FALSE(c.model.linear);
+  // Linear (q = lambda), stiffening (q = lambda^(1/3)) and softening towards a limit point at
+  // lambda = 1 (q = 1 - sqrt(1 - lambda), whose compliance grows like (1 - lambda)^(-1/2),
+  // sampled up to 0.95 in steps of 0.05: consecutive steps differ by at most 1.24 times): nothing.
+  EXPECT_THAT(codes(advise_path(c, path(20, 1.0, [](double l) { return l; }))), IsEmpty());
+  EXPECT_THAT(codes(advise_path(c, path(20, 1.0, [](double l) { return std::cbrt(l); }))),
+              IsEmpty());
+  EXPECT_THAT(codes(advise_path(c, path(19, 0.95, [](double l) { return 1 - std::sqrt(1 - l); }))),
+              IsEmpty());
+  // A jump of the load work by 20 times at lambda = 0.72 (the hinged roof's was 15 times): found,
+  // naming the step.
+  auto snap = path(20, 1.0, [](double l) { return l < 0.72 ? l : 20 * l; });
+  const auto f = advise_path(c, snap);
+  ASSERT_THAT(codes(f), ElementsAre("snap_through"));
+  EXPECT_NE(f[0].message.find("between load factors 0.7 and 0.75"), std::string::npos)
+      << f[0].message;
+  // Not under arc-length (the path is followed), not for linear models, not without energies.
+  Case arc = c;
+  arc.steps.control = LoadControl::ArcLength;
+  EXPECT_THAT(codes(advise_path(arc, snap)), IsEmpty());
+  Case lin = c;
+  lin.model.linear = true;
+  EXPECT_THAT(codes(advise_path(lin, snap)), IsEmpty());
+  auto no_energy = snap;
+  no_energy[10].energy = std::nan("");
+  EXPECT_THAT(codes(advise_path(c, no_energy)), IsEmpty());
+  // Failed steps are skipped (a cutback: the next converged step has half the increment).
+  auto cut = path(20, 1.0, [](double l) { return l; });
+  StepRecord failed;
+  failed.load_factor = 0.5;
+  failed.converged = false;
+  cut.insert(cut.begin() + 9, failed);
+  EXPECT_THAT(codes(advise_path(c, cut)), IsEmpty());
+}
+
 } // namespace
 } // namespace thinshell

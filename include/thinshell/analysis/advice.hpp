@@ -61,6 +61,9 @@ constexpr double kCornerAngle = 0.5;
 /// rotation at most kMaxRotation radians.
 constexpr double kDeflectionRatio = 0.1;
 constexpr double kMaxRotation = 0.05;
+/// Snap-through under load control: the load's work f.u (from the steps' energies) growing this
+/// many times faster per unit load over one step than over the step before.
+constexpr double kSnapRatio = 10.0;
 } // namespace advice
 
 /// What the pre-solve checks need to know of the rest surface and the supports (the same on
@@ -107,6 +110,11 @@ PetscErrorCode measure_solution(Assembler &assembler, Vec u, double lambda, Solu
 
 /// The post-solve findings of a case on a solution (pure).
 std::vector<Finding> advise_solution(const Case &c, const SolutionMeasures &s);
+
+/// The findings of a load-control path from its converged steps (pure): a snap-through that
+/// load control stepped over. Nothing under arc-length, for linear models, or without energies
+/// (a follower load without a potential).
+std::vector<Finding> advise_path(const Case &c, const std::vector<StepRecord> &steps);
 
 /// The findings of one run: pre-solve, then post-solve; each printed once, as it is found.
 class Advice {
