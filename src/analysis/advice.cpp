@@ -540,58 +540,48 @@ std::vector<Finding> advise_solution(const Case &c, const SolutionMeasures &s) {
   return out;
 }
 
-// Along an equilibrium path under dead loads the total potential energy E(lambda) has dE/dlambda
-// = -f.u (f the load at lambda = 1), so each step's mean load work is q = -(E_k - E_{k-1}) /
-// (lambda_k - lambda_{k-1}), and its growth per unit load, dq/dlambda, is the structure's
-// compliance along the load. On a smooth path it changes by a few per cent to tens of per cent
-// from one step to the next (the hinged roof approaching its limit point: at most 1.25 times);
-// where load control jumps from a limit point to a far branch (a snap-through, which a quasi-static
-// solve steps over) it grows by orders of magnitude (the same roof on the iterative path: 100
-// times). kSnapRatio = 10 sits between.
+// Along an equilibrium path the total potential energy E(lambda) has dE/dlambda = -q, q = f.u the
+// loads' work per unit load factor (the load's potential is linear in lambda; f the load at
+// lambda = 1). Along a stable path q does not decrease (dq/dlambda = f.K^-1 f > 0), so between two
+// states a load step apart the energy can fall by at most dlambda q at the step's end. A larger
+// fall means that no stable path joins them: load control jumped from a limit point to a far
+// branch (a snap-through, a dynamic event a quasi-static solve steps over) and the energy the
+// snap releases is in the difference (the hinged roof on the iterative path: 4.3 times the
+// bound; the imperfect Euler strip's steep but stable rise past its buckling load stays below
+// it, where a criterion on the growth of q alone raised a false alarm).
 std::vector<Finding> advise_path(const Case &c, const std::vector<StepRecord> &steps) {
   using namespace advice;
   std::vector<Finding> out;
   if (c.model.linear || c.analysis != AnalysisKind::Static || c.steps.control != LoadControl::Load)
     return out;
-  std::vector<double> lam, energy;
+  double lam = 0, energy = 0;
+  bool have = false;
   for (const auto &st : steps) {
     if (!st.converged) continue;
-    if (lam.empty() &&
-        std::abs(st.load_factor - st.increment) <= 1e-12 * std::abs(st.load_factor)) {
-      lam.push_back(0.0); // the first step started from rest: E(0) = 0
-      energy.push_back(0.0);
+    if (!std::isfinite(st.energy) || !std::isfinite(st.load_work)) return out;
+    if (!have && std::abs(st.load_factor - st.increment) <= 1e-12 * std::abs(st.load_factor))
+      have = true; // the first step started from rest: E(0) = 0
+    if (have) {
+      const double dl = st.load_factor - lam, fall = energy - st.energy;
+      const double bound = dl * st.load_work;
+      if (dl > 0 && bound > 0 && fall > kSnapExcess * bound) {
+        out.push_back(
+            {"snap_through",
+             format("under load control, between load factors %.6g and %.6g, the energy fell by "
+                    "%.4g, %.3g times the most the loads can work along a stable path between the "
+                    "two states (dlambda f.u = %.4g): the structure snapped through a limit point "
+                    "to another equilibrium branch (a dynamic jump that a quasi-static analysis "
+                    "steps over), so the path between those load factors is not followed and the "
+                    "limit load is not reported",
+                    lam, st.load_factor, fall, fall / bound, bound),
+             "-load_control arclength follows the path through the limit point and reports it "
+             "(with the stability of each step)"});
+        break;
+      }
     }
-    lam.push_back(st.load_factor);
-    energy.push_back(st.energy);
-  }
-  const std::size_t n = lam.size();
-  if (n < 4) return out;
-  std::vector<double> q(n - 1), mid(n - 1);
-  for (std::size_t k = 1; k < n; ++k) {
-    const double dl = lam[k] - lam[k - 1];
-    if (!(std::abs(dl) > 0) || !std::isfinite(energy[k]) || !std::isfinite(energy[k - 1]))
-      return out;
-    q[k - 1] = -(energy[k] - energy[k - 1]) / dl;
-    mid[k - 1] = 0.5 * (lam[k] + lam[k - 1]);
-  }
-  double prev = std::nan("");
-  for (std::size_t k = 1; k < q.size(); ++k) {
-    const double d = (q[k] - q[k - 1]) / (mid[k] - mid[k - 1]);
-    if (prev > 0 && d > kSnapRatio * prev) {
-      out.push_back(
-          {"snap_through",
-           format("under load control, between load factors %.6g and %.6g, the load's work f.u "
-                  "(from the steps' energies) grew %.3g times faster per unit load than over the "
-                  "step before: the structure likely snapped through a limit point to another "
-                  "equilibrium branch (a dynamic jump that a quasi-static analysis steps over), so "
-                  "the path between those load factors is not the one the structure follows and "
-                  "the limit load is not reported",
-                  lam[k], lam[k + 1], d / prev),
-           "-load_control arclength follows the path through the limit point and reports it (the "
-           "stability of each step with it)"});
-      break;
-    }
-    prev = d;
+    lam = st.load_factor;
+    energy = st.energy;
+    have = true;
   }
   return out;
 }

@@ -1,5 +1,7 @@
 #include "thinshell/analysis/analysis.hpp"
 
+#include <algorithm>
+
 #include "thinshell/io/json.hpp"
 #include "thinshell/solver/interrupt.hpp"
 
@@ -84,6 +86,13 @@ PetscErrorCode Analysis::record_step(Vec u, double lambda, const NewtonResult &n
   double e;
   PetscCall(newton_.energy(u, lambda, &e));
   rec.energy = model_->conservative() ? e : std::nan("");
+  if (model_->conservative() && !case_->model.linear && lambda != 0.0 &&
+      std::all_of(model_->constrained_values().begin(), model_->constrained_values().end(),
+                  [](double v) { return v == 0.0; })) {
+    EnergyParts parts;
+    PetscCall(assembler_->energy(u, lambda, &e, &parts));
+    rec.load_work = -parts.loads / lambda;
+  }
   if (!model_->conservative()) rec.json.emplace_back("energy_note", json::string(kNoPotentialNote));
   PetscCall(assembler_->reactions(u, lambda, reactions_,
                                   linear_about ? linear_about : newton_.linear_start()));

@@ -42,7 +42,8 @@ thinshell_expect_warnings(roof_load_control ${STAB_RUN}/roof_load_control)
 # The same roof on the iterative path (h = 16): the inexact Newton iterates jump past the upper
 # limit point to the stiffening branch and all 20 steps converge (equilibria), but load control
 # has stepped over the snap-through: the model advice says so (snap_through, between load
-# factors 0.7 and 0.75), where the direct path above stops with no such warning.
+# factors 0.7 and 0.75: the energy falls by 4.25 times the bound of a stable path), where the
+# direct path above stops with no such warning.
 stab_run(roof_load_control_iterative NP 2 ARGS ${STAB_CASES}/roof_load_control.yaml -mesh_size 16
          -solver iterative)
 thinshell_expect_warnings(roof_load_control_iterative ${STAB_RUN}/roof_load_control_iterative
@@ -125,6 +126,14 @@ stab_check(plate_buckling_ncr FIXTURES plate_buckling
 
 # The imperfect strip (its first mode, amplitude L / 10^4) past the buckling load by arc-length:
 # the load along the path within 1 % of the pinned elastica's from w/L = 0.05 to 0.3.
+# The same imperfect strip (amplitude L / 10^5) under load control to 1.2 P_cr in 24 steps: its
+# steep but stable rise past the buckling load is no snap-through (no warning; a first criterion
+# on the growth of the load's work alone warned here).
+stab_run(strip_load_control NP 1 ARGS ${STAB_CASES}/strip_postbuckling.yaml
+         -imperfection ${STAB_RUN}/euler_strip_np1 -imperfection_amplitude 0.0001
+         -load_control load -load_steps 24 -load_force_right -11.8435,0,0)
+set_tests_properties(strip_load_control PROPERTIES FIXTURES_REQUIRED euler_strip_np1)
+thinshell_expect_warnings(strip_load_control ${STAB_RUN}/strip_load_control)
 stab_run(strip_postbuckling NP 2 ARGS ${STAB_CASES}/strip_postbuckling.yaml
          -imperfection ${STAB_RUN}/euler_strip_np1 -imperfection_amplitude 0.001)
 set_tests_properties(strip_postbuckling PROPERTIES FIXTURES_REQUIRED euler_strip_np1)

@@ -218,21 +218,24 @@ TEST(Advice, LinearModelPastSmallDeflections) {
   EXPECT_THAT(codes(advise_solution(c, {10 * t, 1})), IsEmpty());
 }
 
-// A load-control path of n equal steps to load factor top whose load work is q(lambda) (E(lambda)
-// = -integral of q), from rest.
-std::vector<StepRecord> path(int n, double top, double (*q_of)(double)) {
+// A load-control path of n equal steps to load factor top, from rest, on a path whose load work
+// f.u is q(lambda): E(lambda) = -integral of q, less `released` at the step that crosses
+// lambda_snap (the energy a snap-through releases; q then is the far branch's).
+std::vector<StepRecord> path(int n, double top, double (*q_of)(double), double lambda_snap = 2,
+                             double released = 0) {
   std::vector<StepRecord> steps;
   double E = 0, lam = 0;
   const double dl = top / n;
   for (int k = 1; k <= n; ++k) {
-    // Simpson's rule for the step's work.
-    E -= dl / 6 * (q_of(lam) + 4 * q_of(lam + dl / 2) + q_of(lam + dl));
+    E -= dl / 6 * (q_of(lam) + 4 * q_of(lam + dl / 2) + q_of(lam + dl)); // Simpson
+    if (lam < lambda_snap && lam + dl >= lambda_snap) E -= released;
     lam += dl;
     StepRecord r;
     r.load_factor = lam;
     r.increment = dl;
     r.converged = true;
     r.energy = E;
+    r.load_work = q_of(lam);
     steps.push_back(r);
   }
   return steps;
@@ -241,21 +244,27 @@ std::vector<StepRecord> path(int n, double top, double (*q_of)(double)) {
 TEST(Advice, SnapThroughUnderLoadControl) {
   Case c;
   ASSERT_FALSE(c.model.linear);
-  // Linear (q = lambda), stiffening (q = lambda^(1/3)) and softening towards a limit point at
-  // lambda = 1 (q = 1 - sqrt(1 - lambda), whose compliance grows like (1 - lambda)^(-1/2),
-  // sampled up to 0.95 in steps of 0.05: consecutive steps differ by at most 1.24 times): nothing.
+  // Stable paths: linear (q = lambda), stiffening (q = lambda^(1/3)), softening towards a limit
+  // point at lambda = 1 (q = 1 - sqrt(1 - lambda), sampled to 0.95), and a steep but continuous
+  // rise within one step (q = lambda + 1000 max(0, lambda - 0.71)^2, as an imperfect strip past
+  // its buckling load): nothing.
   EXPECT_THAT(codes(advise_path(c, path(20, 1.0, [](double l) { return l; }))), IsEmpty());
   EXPECT_THAT(codes(advise_path(c, path(20, 1.0, [](double l) { return std::cbrt(l); }))),
               IsEmpty());
   EXPECT_THAT(codes(advise_path(c, path(19, 0.95, [](double l) { return 1 - std::sqrt(1 - l); }))),
               IsEmpty());
-  // A jump of the load work by 20 times at lambda = 0.72 (the hinged roof's was 15 times): found,
-  // naming the step.
-  auto snap = path(20, 1.0, [](double l) { return l < 0.72 ? l : 20 * l; });
+  auto steep = [](double l) { return l + 1000 * std::pow(std::max(0.0, l - 0.71), 2); };
+  EXPECT_THAT(codes(advise_path(c, path(20, 1.0, steep))), IsEmpty());
+  // A snap at lambda = 0.72 onto a branch of 5 times the work, releasing 0.1 (the step's load
+  // work is about 0.05 x 3.6): found, naming the step.
+  auto far = [](double l) { return l < 0.72 ? l : 5 * l; };
+  auto snap = path(20, 1.0, far, 0.72, 0.1);
   const auto f = advise_path(c, snap);
   ASSERT_THAT(codes(f), ElementsAre("snap_through"));
   EXPECT_NE(f[0].message.find("between load factors 0.7 and 0.75"), std::string::npos)
       << f[0].message;
+  // The same jump with no energy released: a steep stable rise (within the bound): nothing.
+  EXPECT_THAT(codes(advise_path(c, path(20, 1.0, far, 0.72, 0.0))), IsEmpty());
   // Not under arc-length (the path is followed), not for linear models, not without energies.
   Case arc = c;
   arc.steps.control = LoadControl::ArcLength;
@@ -266,7 +275,10 @@ TEST(Advice, SnapThroughUnderLoadControl) {
   auto no_energy = snap;
   no_energy[10].energy = std::nan("");
   EXPECT_THAT(codes(advise_path(c, no_energy)), IsEmpty());
-  // Failed steps are skipped (a cutback: the next converged step has half the increment).
+  auto no_work = snap;
+  no_work[3].load_work = std::nan("");
+  EXPECT_THAT(codes(advise_path(c, no_work)), IsEmpty());
+  // Failed steps are skipped (a cutback between converged steps).
   auto cut = path(20, 1.0, [](double l) { return l; });
   StepRecord failed;
   failed.load_factor = 0.5;

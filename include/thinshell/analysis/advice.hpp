@@ -61,9 +61,9 @@ constexpr double kCornerAngle = 0.5;
 /// rotation at most kMaxRotation radians.
 constexpr double kDeflectionRatio = 0.1;
 constexpr double kMaxRotation = 0.05;
-/// Snap-through under load control: the load's work f.u (from the steps' energies) growing this
-/// many times faster per unit load over one step than over the step before.
-constexpr double kSnapRatio = 10.0;
+/// Snap-through under load control: the energy falling over one step by more than this factor
+/// times the most the loads can work along a stable path between its two states.
+constexpr double kSnapExcess = 1.1;
 } // namespace advice
 
 /// What the pre-solve checks need to know of the rest surface and the supports (the same on

@@ -36,6 +36,10 @@ struct StepRecord {
   bool converged = false;
   int newton_iterations = 0;
   double energy = 0; ///< total potential energy (NaN when not defined)
+  /// f.u: the loads' work per unit load factor at this state, minus the energy's derivative in
+  /// the load factor at fixed u (loads whose potential is linear in it); NaN without a potential,
+  /// for linear models, and where prescribed displacements scale with the load.
+  double load_work = std::numeric_limits<double>::quiet_NaN();
   double increment = std::numeric_limits<double>::quiet_NaN();     ///< load factor step that led
                                                                    ///< here (after cutbacks)
   double residual_norm = std::numeric_limits<double>::quiet_NaN(); ///< |F| of the saved state
