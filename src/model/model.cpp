@@ -121,12 +121,14 @@ PetscErrorCode Model::setup(const Case &c, const LocalMesh &mesh) {
   else if (c.model.bending == BendingModel::Hinge)
     PetscCall(add_midedge(c, curvature_));
   PetscCall(add_loads(c));
-  setup_guest_membrane();
+  guest_membrane_.clear();
+  guests_built_ = false;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-void Model::setup_guest_membrane() {
+void Model::build_guest_membrane() const {
   guest_membrane_.clear();
+  guests_built_ = true;
   if (membrane_.empty()) return;
   using Key = std::array<int, 3>;
   auto key = [](Key t) {
@@ -165,6 +167,7 @@ void Model::setup_guest_membrane() {
 }
 
 void Model::guest_membrane_hessians(const double *u, ElementSink *hess) const {
+  if (!guests_built_) build_guest_membrane();
   const double E = material_.E, nu = material_.nu, t = material_.thickness;
   const bool linear_membrane = settings_.membrane == MembraneModel::Linear;
   Vec9 uu;

@@ -188,8 +188,10 @@ private:
   ModelSettings settings_;
   kernels::HingeEnergy hinge_energy_ = kernels::HingeEnergy::Shells;
   std::vector<MembraneTerm> membrane_;
-  std::vector<MembraneTerm> guest_membrane_; ///< see guest_membrane_hessians
-  void setup_guest_membrane();
+  /// See guest_membrane_hessians: built at its first call (only the bddc path needs them).
+  mutable std::vector<MembraneTerm> guest_membrane_;
+  mutable bool guests_built_ = false;
+  void build_guest_membrane() const;
   std::vector<HingeTerm> hinges_;
   std::vector<WingTerm> wings_;
   std::vector<MidedgeTerm> midedge_;
