@@ -134,29 +134,44 @@ PetscErrorCode LoadControlAnalysis::run(ResultWriter *writer, SolveOutcome &out,
           nr.linear_residual_floor) {
         std::ostringstream msg;
         if (nr.linear_residual_floor) {
+          // A singular stiffness (a mechanism) leaves a residual of the order of the load's part
+          // along the free motion; round-off in an ill-conditioned one a small fraction of it
+          // (the pinched hemisphere at t/R = 1e-5: 2e-4).
+          const double rel = nr.residual_norm / nr.reference;
+          const bool singular = rel >= 1e-2;
           msg << "the linear solver (" << newton_.linear_solver().description() << ") met its "
               << "own test (" << nr.linear_reason << " after " << nr.linear_iterations
               << " iteration(s)) at load factor " << lam << ", but the residual recomputed from "
-              << "its solution, |F0 + J du| = " << nr.residual_norm << ", is above the stopping "
-              << "test, sqrt(-snes_rtol) |F0| = " << std::sqrt(newton_.rtol()) * nr.reference
-              << ": round-off in a stiffness too ill-conditioned for double precision (a very "
-                 "thin shell: its membrane stiffness is (h/t)^2 times its bending stiffness); "
-                 "the model is linear, so a smaller load would not help; "
-              << out.steps.size() << " converged step(s) are saved" << saved_in
-              << "; try a thicker shell, or accept this equilibrium to |F|/|F0| = "
-              << nr.residual_norm / nr.reference << " with -snes_rtol "
-              << 1.01 * std::pow(nr.residual_norm / nr.reference, 2) << " (now " << newton_.rtol()
-              << ")";
+              << "its solution, |F0 + J du| = " << nr.residual_norm << " (" << rel
+              << " |F0|), is above the stopping test, sqrt(-snes_rtol) |F0| = "
+              << std::sqrt(newton_.rtol()) * nr.reference << ": ";
+          if (singular)
+            msg << "the stiffness is singular: a mechanism, a rigid-body motion that no support "
+                   "holds (check the supports, -bc_*); ";
+          else
+            msg << "round-off in a stiffness too ill-conditioned for double precision (a very "
+                   "thin shell: its membrane stiffness is (h/t)^2 times its bending stiffness), "
+                   "or a nearly free motion (check the supports, -bc_*); ";
+          msg << "the model is linear, so a smaller load would not help; " << out.steps.size()
+              << " converged step(s) are saved" << saved_in;
+          if (!singular)
+            msg << "; try a thicker shell, or accept this equilibrium to |F|/|F0| = " << rel
+                << " with -snes_rtol " << 1.01 * rel * rel << " (now " << newton_.rtol() << ")";
         } else if (nr.linear_solve_failed) {
           msg << "the linear solver (" << newton_.linear_solver().description()
               << ") did not converge (" << nr.reason_text << " after " << nr.linear_iterations
               << " iteration(s)) at load factor " << lam << "; the model is linear, so a smaller "
               << "load would not help; " << out.steps.size() << " converged step(s) are saved"
               << saved_in;
-          if (newton_.linear_solver().path() == "direct")
+          if (newton_.linear_solver().factorization() &&
+              nr.reason_text.find("PC_FAILED") != std::string::npos)
             msg << "; a factorization that fails on a linear model has met a singular "
                    "stiffness: a mechanism, the shell not held against some rigid-body motion "
                    "(check the supports, -bc_*)";
+          else if (newton_.linear_solver().factorization())
+            msg << "; the iterations on the factorization did not converge: the stiffness is "
+                   "singular (a mechanism: check the supports, -bc_*) or too ill-conditioned for "
+                   "double precision (a very thin shell)";
           else
             msg << "; try -solver direct (MUMPS, while it fits in memory), -solver bddc on more "
                    "ranks, or more Krylov iterations (-ksp_max_it)";

@@ -235,6 +235,7 @@ PetscErrorCode LinearSolver::finish(KSP ksp, Assembler &assembler) {
   if (lu || cholesky) PetscCall(PCFactorGetMatSolverType(pc, &solver));
   const bool mumps = solver && std::strcmp(solver, MATSOLVERMUMPS) == 0;
   const bool factored = lu || cholesky;
+  factorization_ = factored;
   path_ = user_chose_solver() ? "user" : direct_ ? "direct" : bddc_ ? "bddc" : "iterative";
   if (path_ == "user") reason_ = "PETSc options (-ksp_type, -pc_type) chose the solver";
   // Factor reuse needs a Krylov method around the factorization ...

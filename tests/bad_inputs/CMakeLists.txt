@@ -86,6 +86,9 @@ thinshell_bad(arclength_tangent_fails CASE good EXIT_CODE 1 ALLOW_OUTPUT
 # about load steps).
 thinshell_bad(hemisphere_too_thin EXIT_CODE 1 ALLOW_OUTPUT ARGS -solver direct
   MATCH "met its own test \\(CONVERGED_ITS after 1 iteration.s.\\) at load factor 1, but the residual recomputed from its solution[^\n]*round-off[^\n]*a smaller load would not help. 0 converged step.s. are saved[^\n]*-snes_rtol")
+# A linear plate that no support holds: the same check, with the mechanism named.
+thinshell_bad(free_plate EXIT_CODE 1 ALLOW_OUTPUT ARGS -solver direct
+  MATCH "at load factor 1, but the residual recomputed from its solution[^\n]*the stiffness is singular: a mechanism[^\n]*-bc_")
 # A misspelled SLEPc option of the stability check (read at the first step's check, not before):
 # the same one line as any misspelled option.
 thinshell_bad(stability_option_misspelled CASE good EXIT_CODE 2 ALLOW_OUTPUT

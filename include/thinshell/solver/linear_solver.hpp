@@ -79,6 +79,8 @@ public:
   /// The path ("direct", "iterative", "bddc", or "user" when PETSc options chose the solver) and
   /// why.
   const std::string &path() const { return path_; }
+  /// The preconditioner is a factorization (LU or Cholesky), whichever path chose it.
+  bool factorization() const { return factorization_; }
   const std::string &reason() const { return reason_; }
   /// summary.json's "solver" section.
   std::string summary_json() const;
@@ -117,7 +119,8 @@ private:
   // reuse_: some reuse is on (set_defaults: the one the path asks for; finish: factor_reuse_ ||
   // rate_reuse_, what the solver the options made can do).
   bool direct_ = false, bddc_ = false, symmetric_ = true, reuse_ = false, reuse_next_ = false;
-  bool factor_reuse_ = false; // a factorization reused under a Krylov method (direct path)
+  bool factor_reuse_ = false;  // a factorization reused under a Krylov method (direct path)
+  bool factorization_ = false; // the PC is LU or Cholesky
   bool eigen_stability_ = false, stability_iterative_ = true, linear_ = false;
   int stability_modes_ = 3;
   mutable bool eigen_options_checked_ = false; // the SLEPc options checked at the first use
