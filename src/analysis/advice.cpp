@@ -554,14 +554,14 @@ std::vector<Finding> advise_path(const Case &c, const std::vector<StepRecord> &s
   std::vector<Finding> out;
   if (c.model.linear || c.analysis != AnalysisKind::Static || c.steps.control != LoadControl::Load)
     return out;
-  double lam = 0, energy = 0;
-  bool have = false;
+  double lam = 0, energy = 0; // the previous converged state (first: the rest state)
+  bool prev = false;          // lam and energy hold it
   for (const auto &st : steps) {
     if (!st.converged) continue;
     if (!std::isfinite(st.energy) || !std::isfinite(st.load_work)) return out;
-    if (!have && std::abs(st.load_factor - st.increment) <= 1e-12 * std::abs(st.load_factor))
-      have = true; // the first step started from rest: E(0) = 0
-    if (have) {
+    if (!prev && std::abs(st.load_factor - st.increment) <= 1e-12 * std::abs(st.load_factor))
+      prev = true; // the first step started from rest: E(0) = 0
+    if (prev) {
       const double dl = st.load_factor - lam, fall = energy - st.energy;
       const double bound = dl * st.load_work;
       if (dl > 0 && bound > 0 && fall > kSnapExcess * bound) {
@@ -581,7 +581,7 @@ std::vector<Finding> advise_path(const Case &c, const std::vector<StepRecord> &s
     }
     lam = st.load_factor;
     energy = st.energy;
-    have = true;
+    prev = true;
   }
   return out;
 }

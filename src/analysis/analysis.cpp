@@ -84,15 +84,19 @@ PetscErrorCode Analysis::record_step(Vec u, double lambda, const NewtonResult &n
   rec.converged = nr.converged;
   rec.residual_norm = nr.residual_norm;
   double e;
-  PetscCall(newton_.energy(u, lambda, &e));
-  rec.energy = model_->conservative() ? e : std::nan("");
-  if (model_->conservative() && !case_->model.linear && lambda != 0.0 &&
-      std::all_of(model_->constrained_values().begin(), model_->constrained_values().end(),
-                  [](double v) { return v == 0.0; })) {
+  if (case_->model.linear) {
+    PetscCall(newton_.energy(u, lambda, &e)); // the linear model's quadratic energy
+  } else {
+    // The nonlinear energy and its load part, f.u = -loads / lambda (the loads' potential is
+    // linear in lambda; not where prescribed displacements scale with it).
     EnergyParts parts;
     PetscCall(assembler_->energy(u, lambda, &e, &parts));
-    rec.load_work = -parts.loads / lambda;
+    const auto &fixed = model_->constrained_values();
+    if (model_->conservative() && lambda != 0.0 &&
+        std::all_of(fixed.begin(), fixed.end(), [](double v) { return v == 0.0; }))
+      rec.load_work = -parts.loads / lambda;
   }
+  rec.energy = model_->conservative() ? e : std::nan("");
   if (!model_->conservative()) rec.json.emplace_back("energy_note", json::string(kNoPotentialNote));
   PetscCall(assembler_->reactions(u, lambda, reactions_,
                                   linear_about ? linear_about : newton_.linear_start()));

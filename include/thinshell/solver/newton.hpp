@@ -28,9 +28,9 @@ struct NewtonResult {
   bool linear_solve_failed = false;
   int linear_iterations = 0;
   /// Linear model: the linear solve met its own test, but the residual recomputed from the
-  /// solution, |F0 + J du|, did not meet the stopping test (sqrt(-snes_rtol) |F0|): round-off in
-  /// an ill-conditioned stiffness (very thin shells), which a smaller load would not help either.
-  /// linear_reason: the linear solver's reason.
+  /// solution, |F0 + J du|, did not meet the stopping test (sqrt(-snes_rtol) |F0|): a singular
+  /// stiffness (a mechanism) or round-off in an ill-conditioned one (very thin shells), which a
+  /// smaller load would not help either. linear_reason: the linear solver's reason.
   bool linear_residual_floor = false;
   std::string linear_reason;
 };
