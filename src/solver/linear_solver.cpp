@@ -11,6 +11,12 @@
 #include <sstream>
 #include <vector>
 
+// PETSc's Eisenstat-Walker tolerance: the pre- and post-solve SNESGetKSP installs on its KSP
+// (src/snes/interface/snes.c; exported, declared only in PETSc's private snesimpl.h, which
+// Debian does not ship). thinshell's own hooks take their place and call them.
+extern "C" PetscErrorCode KSPPreSolve_SNESEW(KSP, Vec, Vec, SNES);
+extern "C" PetscErrorCode KSPPostSolve_SNESEW(KSP, Vec, Vec, SNES);
+
 namespace thinshell {
 
 namespace {
@@ -160,6 +166,16 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
       // 1.1-1.2x). Shells need many: the morley hemisphere at 4e4 unknowns 1001 (655 with
       // Gauss-Seidel), so up to 5000 iterations.
       if (own_amg) PetscCall(default_option("-pc_hypre_boomeramg_relax_type_all", "Chebyshev"));
+      // Newton's solves end at Eisenstat-Walker's tolerance, relative to Newton's residual: the
+      // true residual, not CG's preconditioned one. On the clamped plate (hinge, 1e5 unknowns)
+      // a preconditioned reduction to 1e-8 took 41 iterations for the same Newton step as 26
+      // to a true 1e-2 (the membrane part of the residual weighs little in the preconditioned
+      // norm); with EW's default tolerances on the preconditioned norm the first step left a
+      // residual 255 times |F0| and Newton took 12 iterations.
+      if (!c.model.linear && !user_ksp && !minres) {
+        PetscCall(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED));
+        if (gmres) PetscCall(KSPSetPCSide(ksp, PC_RIGHT));
+      }
     }
   }
   if (bddc_) { // -solver bddc or -pc_type bddc: the subdomain problems factored by MUMPS
@@ -169,9 +185,22 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode LinearSolver::pre_solve(KSP ksp, Vec, Vec, void *ctx) {
+PetscErrorCode LinearSolver::pre_solve(KSP ksp, Vec b, Vec x, void *ctx) {
   auto *s = static_cast<LinearSolver *>(ctx);
   PetscFunctionBeginUser;
+  if (s->newton_) {
+    PetscBool ew = PETSC_FALSE;
+    PetscCall(SNESKSPGetUseEW(s->newton_, &ew));
+    if (ew) {
+      PetscCall(KSPPreSolve_SNESEW(ksp, b, x, s->newton_));
+      PetscReal rtol;
+      PetscCall(KSPGetTolerances(ksp, &rtol, nullptr, nullptr, nullptr));
+      if (s->tight_next_ && rtol > floor_test_rtol)
+        PetscCall(KSPSetTolerances(ksp, floor_test_rtol, PETSC_DEFAULT, PETSC_DEFAULT,
+                                   PETSC_DEFAULT));
+    }
+    s->tight_next_ = false;
+  }
   if (s->user_lag_ && !s->reuse_next_) { // -snes_lag_preconditioner: SNES decides
     PetscBool r;
     PetscCall(KSPGetReusePreconditioner(ksp, &r));
@@ -188,11 +217,19 @@ PetscErrorCode LinearSolver::pre_solve(KSP ksp, Vec, Vec, void *ctx) {
 // the next solve factors afresh. On the iterative and bddc paths: a failed solve, or one with a
 // reused setup that reduced the residual less than 2/3 as fast per iteration as the last solve
 // right after a setup.
-PetscErrorCode LinearSolver::post_solve(KSP ksp, Vec, Vec, void *ctx) {
+PetscErrorCode LinearSolver::post_solve(KSP ksp, Vec b, Vec x, void *ctx) {
   auto *s = static_cast<LinearSolver *>(ctx);
   PetscInt its;
   KSPConvergedReason r;
   PetscFunctionBeginUser;
+  if (s->newton_) {
+    PetscBool ew = PETSC_FALSE;
+    PetscCall(SNESKSPGetUseEW(s->newton_, &ew));
+    PetscCall(KSPPostSolve_SNESEW(ksp, b, x, s->newton_));
+    PetscReal rtol;
+    PetscCall(KSPGetTolerances(ksp, &rtol, nullptr, nullptr, nullptr));
+    s->last_tight_ = !ew || rtol <= floor_test_rtol;
+  }
   PetscCall(KSPGetIterationNumber(ksp, &its));
   PetscCall(KSPGetConvergedReason(ksp, &r));
   ++s->solves_;

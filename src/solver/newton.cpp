@@ -77,11 +77,17 @@ PetscErrorCode Newton::converged_test(SNES snes, PetscInt it, PetscReal xnorm, P
     *reason = SNES_CONVERGED_FNORM_ABS;
   } else if (fnorm <= s->rtol_ * ref) {
     *reason = SNES_CONVERGED_FNORM_RELATIVE;
-  } else if (it >= 2 && fnorm <= std::sqrt(s->rtol_) * ref && fnorm > 0.5 * s->fnorm_prev_) {
-    // Far below the step's first residual and no longer falling quadratically: the residual's
-    // round-off floor (set by the membrane forces on thin shells) is reached.
+  } else if (it >= 2 && fnorm <= std::sqrt(s->rtol_) * ref && fnorm > 0.5 * s->fnorm_prev_ &&
+             s->linear_.last_solve_tight()) {
+    // Far below the step's first residual and no longer falling quadratically after an accurate
+    // linear solve: the residual's round-off floor (set by the membrane forces on thin shells)
+    // is reached.
     s->roundoff_ = true;
     *reason = SNES_CONVERGED_SNORM_RELATIVE;
+  } else if (it >= 2 && fnorm <= std::sqrt(s->rtol_) * ref && fnorm > 0.5 * s->fnorm_prev_) {
+    // The same after a loose (Eisenstat-Walker) solve, which converges only linearly: the next
+    // solve is accurate enough (LinearSolver::floor_test_rtol) to decide.
+    s->linear_.tight_next();
   } else if (it > 0 && snorm <= s->stol_ * xnorm) {
     // A negligible update: converged if the residual has dropped well below the step's first
     // residual (its round-off floor), a failure otherwise (the iterate is not an equilibrium).
@@ -199,8 +205,16 @@ PetscErrorCode Newton::setup(const Case &c, Model &model, Assembler &assembler) 
     PCType pctype;
     PetscCall(KSPGetPC(ksp(), &pc));
     PetscCall(PCGetType(pc, &pctype));
-    if (pctype && (std::strcmp(pctype, PCHYPRE) == 0 || std::strcmp(pctype, PCBDDC) == 0))
+    // PETSc's tolerances (the first solve to 0.3, none tighter than 0.9 required) take large
+    // rotations 4 times as many Newton iterations and cut steps back (the roll-up: 50 Newton
+    // iterations without convergence in its first step); capped at 1e-2 they converge like
+    // exact Newton, in 1-1.3 times its iterations and 0.7-0.85 times its time (the roll-up,
+    // the cantilever, iterative and bddc). -snes_ksp_ew_* options override.
+    if (pctype && (std::strcmp(pctype, PCHYPRE) == 0 || std::strcmp(pctype, PCBDDC) == 0)) {
       PetscCall(SNESKSPSetUseEW(snes_, PETSC_TRUE));
+      PetscCall(SNESKSPSetParametersEW(snes_, PETSC_DEFAULT, 1e-2, 1e-2, PETSC_DEFAULT,
+                                       PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT));
+    }
   }
   PetscCall(SNESSetMaxLinearSolveFailures(snes_, 1000));
   PetscCall(SNESSetFromOptions(snes_));
@@ -275,9 +289,18 @@ PetscErrorCode Newton::solve(Vec u, double lambda, double f_ref, NewtonResult &r
     PetscCall(assembler_->energy(u0_, lambda, &e0_));
   }
   linear_.refactor_next(); // a fresh factorization at the first iteration of every solve
+  // Eisenstat-Walker (when on) sets the Krylov tolerance of each Newton solve: the KSP's own
+  // comes back afterwards, for the solves outside Newton.
+  PetscReal ksp_rtol, ksp_abstol, ksp_dtol;
+  PetscInt ksp_maxit;
+  PetscCall(KSPGetTolerances(ksp(), &ksp_rtol, &ksp_abstol, &ksp_dtol, &ksp_maxit));
+  linear_.set_newton(snes_);
   const double t0 = MPI_Wtime();
-  PetscCall(SNESSolve(snes_, nullptr, u));
+  const PetscErrorCode solve_error = SNESSolve(snes_, nullptr, u);
+  linear_.set_newton(nullptr);
+  PetscCall(solve_error);
   seconds_ += MPI_Wtime() - t0;
+  PetscCall(KSPSetTolerances(ksp(), ksp_rtol, ksp_abstol, ksp_dtol, ksp_maxit));
   // A misspelled PETSc option is an error, found once every option has been read (PETSc reads
   // some, e.g. -mat_mumps_*, only inside the first solve).
   if (first_solve_) PetscCall(check_unused_options(comm, true, nullptr, linear_.eigen_stability()));

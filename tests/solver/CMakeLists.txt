@@ -509,6 +509,22 @@ foreach(reuse on off)
   set_tests_properties(${name}_setups PROPERTIES TIMEOUT 60 LABELS "solver;solvers"
                        FIXTURES_REQUIRED ${name})
 endforeach()
+# Inexact Newton on the iterative and bddc paths: every Newton solve's Krylov tolerance is
+# Eisenstat-Walker's (PETSc computes it in the KSP's pre-solve, which thinshell's reuse hooks
+# replace and must call: until 2026-12-19 they did not, and every solve ran to 1e-8). -info
+# prints the tolerance of each Newton iteration; past the first it comes from the residuals.
+foreach(path iterative bddc)
+  set(name solver_plate_eisenstat_walker_${path}_np2)
+  set(cmd ${THINSHELL_MPIEXEC} -n 2 $<TARGET_FILE:thinshell_exe> ${EX}/plate_clamped.yaml
+          -mesh_size 0.05 -load_pressure 300 -load_steps 1 -model_bending hinge -solver ${path}
+          -info :snes -output ${RUN}/${name})
+  string(REPLACE ";" "|" cmd "${cmd}")
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_COMMAND} -DCMD=${cmd} -DEXIT_CODE=0 -DWORKDIR=${CMAKE_BINARY_DIR}
+                   "-DMATCH=iter 2, Eisenstat-Walker \\(version 2\\) KSP rtol=.*converged"
+                   -P ${PROJECT_SOURCE_DIR}/tests/e2e/expect.cmake)
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2)
+endforeach()
 # The user's -snes_lag_preconditioner replaces thinshell's reuse (PETSc options override the
 # policy): lag 1 is a setup per solve.
 add_test(NAME solver_plate_user_lag_np2

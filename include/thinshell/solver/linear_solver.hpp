@@ -30,7 +30,7 @@
 #include "thinshell/assembly/assembler.hpp"
 #include "thinshell/case/case.hpp"
 
-#include <petscksp.h>
+#include <petscsnes.h>
 
 #include <string>
 #include <vector>
@@ -56,6 +56,23 @@ public:
   bool needs_subdomain_matrix() const { return bddc_; }
   /// The next solve factors afresh (when the path has a factorization to reuse).
   void refactor_next() { reuse_next_ = false; }
+  /// The solves that follow are Newton's, inside SNESSolve of `snes` (null: no longer): their
+  /// Krylov tolerance is then Eisenstat-Walker's, when snes uses it. The reuse hooks replace
+  /// the KSP's pre- and post-solve, which is where SNES computes that tolerance, so they call
+  /// it; outside Newton (arc-length's solves, the eigensolvers) the KSP keeps its own tolerance.
+  void set_newton(SNES snes) {
+    newton_ = snes;
+    tight_next_ = false;
+    last_tight_ = true;
+  }
+  /// The Krylov tolerance below which a Newton solve is accurate enough to tell the round-off
+  /// floor: after it, a residual that has not fallen by half is at its floor; after a looser
+  /// (Eisenstat-Walker) solve it may only be converging linearly.
+  static constexpr double floor_test_rtol = 1e-3;
+  /// The next Newton solve ends at most at floor_test_rtol.
+  void tight_next() { tight_next_ = true; }
+  /// The last Newton solve ended at most at floor_test_rtol (always so without Eisenstat-Walker).
+  bool last_solve_tight() const { return last_tight_; }
   /// ksp's factorization is of its current matrix (factored outside a solve): the next solves
   /// may use it.
   void factored() {
@@ -130,6 +147,8 @@ private:
   // after a setup (fresh_rate_; unknown when the setup happened outside a solve).
   bool rate_reuse_ = false, reused_ = false, fresh_rate_known_ = false;
   bool user_lag_ = false; // -snes_lag_preconditioner given: SNES's lagging replaces the reuse
+  SNES newton_ = nullptr; // inside Newton's SNESSolve (set_newton)
+  bool tight_next_ = false, last_tight_ = true;
   double fresh_rate_ = 0;
   long factorizations_ = 0, solves_ = 0, krylov_its_ = 0;
 };
