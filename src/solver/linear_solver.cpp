@@ -496,7 +496,13 @@ PetscErrorCode LinearSolver::eigenvalue_nearest_zero(KSP ksp, Mat A, Vec free_ma
   PetscFunctionBeginUser;
   PetscCall(make_shifted(A, ksp, free_mask, inverse_mult, &op));
   EPS eps;
-  PetscCall(create_hep(comm, op.shell, EPSKRYLOVSCHUR, EPS_LARGEST_MAGNITUDE, 1, 1e-8, 200, &eps));
+  // A basis of 6 and 1e-6 on the eigenvector (the Rayleigh quotient with A below is accurate to
+  // about its square): 6 solves with the factorization where SLEPc's defaults (a basis of 16,
+  // 1e-8) took 16, the same eigenvalues to 1.3e-9 and the same limit points (the hinged roof's
+  // 39 steps: 896 against 1286 solves in all; the plate, Scordelis-Lo, the pinched hemisphere:
+  // 6-7 against 16-17). At 1e6 unknowns a solve costs about 0.8 s.
+  PetscCall(create_hep(comm, op.shell, EPSKRYLOVSCHUR, EPS_LARGEST_MAGNITUDE, 1, 1e-6, 200, &eps));
+  PetscCall(EPSSetDimensions(eps, 1, 6, PETSC_DEFAULT));
   if (*warm) PetscCall(EPSSetInitialSpace(eps, 1, warm));
   PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, nullptr));
   PetscErrorCode ierr = EPSSolve(eps);
