@@ -196,8 +196,8 @@ PetscErrorCode LinearSolver::pre_solve(KSP ksp, Vec b, Vec x, void *ctx) {
       PetscReal rtol;
       PetscCall(KSPGetTolerances(ksp, &rtol, nullptr, nullptr, nullptr));
       if (s->tight_next_ && rtol > floor_test_rtol)
-        PetscCall(KSPSetTolerances(ksp, floor_test_rtol, PETSC_DEFAULT, PETSC_DEFAULT,
-                                   PETSC_DEFAULT));
+        PetscCall(
+            KSPSetTolerances(ksp, floor_test_rtol, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT));
     }
     s->tight_next_ = false;
   }

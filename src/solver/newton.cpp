@@ -77,17 +77,17 @@ PetscErrorCode Newton::converged_test(SNES snes, PetscInt it, PetscReal xnorm, P
     *reason = SNES_CONVERGED_FNORM_ABS;
   } else if (fnorm <= s->rtol_ * ref) {
     *reason = SNES_CONVERGED_FNORM_RELATIVE;
-  } else if (it >= 2 && fnorm <= std::sqrt(s->rtol_) * ref && fnorm > 0.5 * s->fnorm_prev_ &&
-             s->linear_.last_solve_tight()) {
-    // Far below the step's first residual and no longer falling quadratically after an accurate
-    // linear solve: the residual's round-off floor (set by the membrane forces on thin shells)
-    // is reached.
-    s->roundoff_ = true;
-    *reason = SNES_CONVERGED_SNORM_RELATIVE;
   } else if (it >= 2 && fnorm <= std::sqrt(s->rtol_) * ref && fnorm > 0.5 * s->fnorm_prev_) {
-    // The same after a loose (Eisenstat-Walker) solve, which converges only linearly: the next
+    // Far below the step's first residual and no longer falling quadratically: after an accurate
+    // linear solve, the residual's round-off floor (set by the membrane forces on thin shells) is
+    // reached; after a loose (Eisenstat-Walker) solve, which converges only linearly, the next
     // solve is accurate enough (LinearSolver::floor_test_rtol) to decide.
-    s->linear_.tight_next();
+    if (s->linear_.last_solve_tight()) {
+      s->roundoff_ = true;
+      *reason = SNES_CONVERGED_SNORM_RELATIVE;
+    } else {
+      s->linear_.tight_next();
+    }
   } else if (it > 0 && snorm <= s->stol_ * xnorm) {
     // A negligible update: converged if the residual has dropped well below the step's first
     // residual (its round-off floor), a failure otherwise (the iterate is not an equilibrium).
@@ -208,7 +208,7 @@ PetscErrorCode Newton::setup(const Case &c, Model &model, Assembler &assembler) 
     // PETSc's tolerances (the first solve to 0.3, none tighter than 0.9 required) take large
     // rotations 4 times as many Newton iterations and cut steps back (the roll-up: 50 Newton
     // iterations without convergence in its first step); capped at 1e-2 they converge like
-    // exact Newton, in 1-1.3 times its iterations and 0.7-0.85 times its time (the roll-up,
+    // exact Newton, in 1-1.3 times its iterations and 0.6-0.85 times its solve time (the roll-up,
     // the cantilever, iterative and bddc). -snes_ksp_ew_* options override.
     if (pctype && (std::strcmp(pctype, PCHYPRE) == 0 || std::strcmp(pctype, PCBDDC) == 0)) {
       PetscCall(SNESKSPSetUseEW(snes_, PETSC_TRUE));
@@ -298,9 +298,9 @@ PetscErrorCode Newton::solve(Vec u, double lambda, double f_ref, NewtonResult &r
   const double t0 = MPI_Wtime();
   const PetscErrorCode solve_error = SNESSolve(snes_, nullptr, u);
   linear_.set_newton(nullptr);
+  PetscCall(KSPSetTolerances(ksp(), ksp_rtol, ksp_abstol, ksp_dtol, ksp_maxit));
   PetscCall(solve_error);
   seconds_ += MPI_Wtime() - t0;
-  PetscCall(KSPSetTolerances(ksp(), ksp_rtol, ksp_abstol, ksp_dtol, ksp_maxit));
   // A misspelled PETSc option is an error, found once every option has been read (PETSc reads
   // some, e.g. -mat_mumps_*, only inside the first solve).
   if (first_solve_) PetscCall(check_unused_options(comm, true, nullptr, linear_.eigen_stability()));
