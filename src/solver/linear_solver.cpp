@@ -198,6 +198,18 @@ PetscErrorCode LinearSolver::pre_solve(KSP ksp, Vec b, Vec x, void *ctx) {
       if (s->tight_next_ && rtol > floor_test_rtol)
         PetscCall(
             KSPSetTolerances(ksp, floor_test_rtol, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT));
+      // Kelley's safeguard (Iterative Methods for Linear and Nonlinear Equations, 1995, 6.2):
+      // a linear residual below half of Newton's target cannot change whether Newton converges.
+      // On the true residual only, the norm Newton's target is in.
+      KSPNormType norm;
+      PetscCall(KSPGetNormType(ksp, &norm));
+      if (norm == KSP_NORM_UNPRECONDITIONED && s->newton_target_ > 0) {
+        PetscReal abstol;
+        PetscCall(KSPGetTolerances(ksp, &rtol, &abstol, nullptr, nullptr));
+        if (abstol < kelley_fraction * s->newton_target_)
+          PetscCall(KSPSetTolerances(ksp, rtol, kelley_fraction * s->newton_target_, PETSC_DEFAULT,
+                                     PETSC_DEFAULT));
+      }
     }
     s->tight_next_ = false;
   }
@@ -226,9 +238,13 @@ PetscErrorCode LinearSolver::post_solve(KSP ksp, Vec b, Vec x, void *ctx) {
     PetscBool ew = PETSC_FALSE;
     PetscCall(SNESKSPGetUseEW(s->newton_, &ew));
     PetscCall(KSPPostSolve_SNESEW(ksp, b, x, s->newton_));
-    PetscReal rtol;
+    PetscReal rtol, rnorm;
+    KSPNormType norm;
     PetscCall(KSPGetTolerances(ksp, &rtol, nullptr, nullptr, nullptr));
-    s->last_tight_ = !ew || rtol <= floor_test_rtol;
+    PetscCall(KSPGetNormType(ksp, &norm));
+    PetscCall(KSPGetResidualNorm(ksp, &rnorm));
+    s->last_rtol_ = ew ? rtol : 0;
+    s->last_residual_ = ew && norm == KSP_NORM_UNPRECONDITIONED ? rnorm : -1;
   }
   PetscCall(KSPGetIterationNumber(ksp, &its));
   PetscCall(KSPGetConvergedReason(ksp, &r));

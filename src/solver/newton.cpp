@@ -2,6 +2,7 @@
 
 #include "thinshell/solver/interrupt.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <new>
@@ -68,6 +69,18 @@ PetscErrorCode Newton::converged_test(SNES snes, PetscInt it, PetscReal xnorm, P
   *reason = SNES_CONVERGED_ITERATING;
   if (it == 0 && s->f_ref_ <= 0) s->f_ref_ = fnorm;
   const double ref = s->f_ref_;
+  // The linear residual of the solve that gave this iterate (-1: not known), and whether its
+  // update was taken in full.
+  const double rlin = it > 0 ? s->linear_.last_residual() : -1;
+  bool full_step = false;
+  if (it > 0) {
+    SNESLineSearch ls;
+    PetscReal step;
+    PetscCall(SNESGetLineSearch(snes, &ls));
+    PetscCall(SNESLineSearchGetLambda(ls, &step));
+    full_step = step == 1.0;
+  }
+  s->linear_.set_newton_target(std::max(s->atol_, s->rtol_ * ref));
   PetscInt nfuncs, max_funcs;
   PetscCall(SNESGetNumberFunctionEvals(snes, &nfuncs));
   PetscCall(SNESGetTolerances(snes, nullptr, nullptr, nullptr, nullptr, &max_funcs));
@@ -77,12 +90,25 @@ PetscErrorCode Newton::converged_test(SNES snes, PetscInt it, PetscReal xnorm, P
     *reason = SNES_CONVERGED_FNORM_ABS;
   } else if (fnorm <= s->rtol_ * ref) {
     *reason = SNES_CONVERGED_FNORM_RELATIVE;
+  } else if (it >= 2 && fnorm <= std::sqrt(s->rtol_) * ref && rlin >= 0 && s->rlin_prev_ >= 0 &&
+             full_step && snorm < s->snorm_prev_ &&
+             fnorm > 10 * (rlin + (s->fnorm_prev_ + s->rlin_prev_) *
+                                      (snorm / s->snorm_prev_) * (snorm / s->snorm_prev_))) {
+    // A full Newton update leaves F(u + s) = r + N + e: r the linear solve's residual, N the
+    // nonlinear remainder (quadratic in s: at most the previous update's, |F| + r at the
+    // previous iterate, times the square of the updates' ratio), e the round-off of F. A
+    // residual ten times what r and N can be is e: the round-off floor, reached now rather than
+    // found by two more iterations that no longer halve it (the Eisenstat-Walker paths, whose
+    // linear residual is known).
+    s->roundoff_ = true;
+    *reason = SNES_CONVERGED_SNORM_RELATIVE;
   } else if (it >= 2 && fnorm <= std::sqrt(s->rtol_) * ref && fnorm > 0.5 * s->fnorm_prev_) {
-    // Far below the step's first residual and no longer falling quadratically: after an accurate
-    // linear solve, the residual's round-off floor (set by the membrane forces on thin shells) is
-    // reached; after a loose (Eisenstat-Walker) solve, which converges only linearly, the next
-    // solve is accurate enough (LinearSolver::floor_test_rtol) to decide.
-    if (s->linear_.last_solve_tight()) {
+    // Far below the step's first residual and no longer falling quadratically: after a linear
+    // solve that leaves far less than this residual, the residual's round-off floor (set by the
+    // membrane forces on thin shells) is reached; after a loose (Eisenstat-Walker) solve, which
+    // converges only linearly, the next solve is accurate enough (LinearSolver::floor_test_rtol)
+    // to decide.
+    if (s->linear_.last_solve_accurate(fnorm)) {
       s->roundoff_ = true;
       *reason = SNES_CONVERGED_SNORM_RELATIVE;
     } else {
@@ -103,6 +129,8 @@ PetscErrorCode Newton::converged_test(SNES snes, PetscInt it, PetscReal xnorm, P
     *reason = SNES_DIVERGED_FUNCTION_COUNT;
   }
   s->fnorm_prev_ = fnorm;
+  s->snorm_prev_ = snorm;
+  s->rlin_prev_ = rlin;
   PetscCall(interrupt_requested(PetscObjectComm(reinterpret_cast<PetscObject>(snes)), &sig));
   if (sig && *reason <= 0) {
     s->abandoned_ = true;
@@ -278,6 +306,8 @@ PetscErrorCode Newton::solve(Vec u, double lambda, double f_ref, NewtonResult &r
   f_ref_ = f_ref;
   abandoned_ = stagnated_ = roundoff_ = false;
   fnorm_prev_ = PETSC_MAX_REAL;
+  snorm_prev_ = 0;
+  rlin_prev_ = -1;
   const bool linear = case_->model.linear;
   if (linear) {
     // The linear model about the start state: keep it, its residual and energy, so that the

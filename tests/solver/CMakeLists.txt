@@ -525,6 +525,21 @@ foreach(path iterative bddc)
                    -P ${PROJECT_SOURCE_DIR}/tests/e2e/expect.cmake)
   set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2)
 endforeach()
+# Kelley's safeguard and the round-off floor: asked for a residual below its round-off floor
+# (-snes_rtol 1e-15), the last Newton solve ends at half of Newton's target (CONVERGED_ATOL,
+# not the far smaller Eisenstat-Walker tolerance), and Newton accepts the floor at the first
+# iterate whose residual the linear residual and the quadratic remainder cannot explain
+# (CONVERGED_ROUNDOFF; before, one more iteration ended on the negligible update).
+set(name solver_plate_kelley_roundoff_iterative_np2)
+set(cmd ${THINSHELL_MPIEXEC} -n 2 $<TARGET_FILE:thinshell_exe> ${EX}/plate_clamped.yaml
+        -mesh_size 0.05 -model_bending hinge -solver iterative -snes_rtol 1e-15
+        -ksp_converged_reason -output ${RUN}/${name})
+string(REPLACE ";" "|" cmd "${cmd}")
+add_test(NAME ${name}
+         COMMAND ${CMAKE_COMMAND} -DCMD=${cmd} -DEXIT_CODE=0 -DWORKDIR=${CMAKE_BINARY_DIR}
+                 "-DMATCH=CONVERGED_ATOL.*converged \\(CONVERGED_ROUNDOFF\\)"
+                 -P ${PROJECT_SOURCE_DIR}/tests/e2e/expect.cmake)
+set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2)
 # The user's -snes_lag_preconditioner replaces thinshell's reuse (PETSc options override the
 # policy): lag 1 is a setup per solve.
 add_test(NAME solver_plate_user_lag_np2

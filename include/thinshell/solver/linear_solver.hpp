@@ -63,16 +63,37 @@ public:
   void set_newton(SNES snes) {
     newton_ = snes;
     tight_next_ = false;
-    last_tight_ = true;
+    last_residual_ = -1;
+    last_rtol_ = 0;
+    newton_target_ = 0;
   }
-  /// The Krylov tolerance below which a Newton solve is accurate enough to tell the round-off
-  /// floor: after it, a residual that has not fallen by half is at its floor; after a looser
-  /// (Eisenstat-Walker) solve it may only be converging linearly.
+  /// The residual norm Newton's test asks for (its absolute target): with Eisenstat-Walker on the
+  /// true residual, no Newton solve is asked for a linear residual below half of it (Kelley's
+  /// safeguard against oversolving: the solve after which Newton converges ends where it no
+  /// longer changes the outcome, instead of at the quadratic forcing term's far smaller one).
+  void set_newton_target(double target) { newton_target_ = target; }
+  /// That half (Kelley's; a tenth took the 1e6 plate's last solve 46 instead of 39 CG
+  /// iterations, and saved the 1e5 plate one Newton iteration where the residual's round-off
+  /// was 0.7 of the target).
+  static constexpr double kelley_fraction = 0.5;
+  /// The Krylov tolerance that makes a Newton solve accurate enough to tell the round-off floor
+  /// when its linear residual is not known (a preconditioned norm): after it, a residual that has
+  /// not fallen by half is at its floor; after a looser (Eisenstat-Walker) solve it may only be
+  /// converging linearly.
   static constexpr double floor_test_rtol = 1e-3;
   /// The next Newton solve ends at most at floor_test_rtol.
   void tight_next() { tight_next_ = true; }
-  /// The last Newton solve ended at most at floor_test_rtol (always so without Eisenstat-Walker).
-  bool last_solve_tight() const { return last_tight_; }
+  /// The last Newton solve cannot explain a residual `fnorm` after it that has stopped falling:
+  /// always so without Eisenstat-Walker; with it, when that solve's linear residual (true norm)
+  /// was at most a tenth of fnorm (the stall is then round-off, or the nonlinearity), or, with
+  /// the norm unknown, its tolerance at most floor_test_rtol.
+  /// The last Newton solve's linear residual in the true norm; -1 when not known (a
+  /// preconditioned norm, or no Eisenstat-Walker).
+  double last_residual() const { return last_residual_; }
+  bool last_solve_accurate(double fnorm) const {
+    if (last_residual_ >= 0) return last_residual_ <= 0.1 * fnorm;
+    return last_rtol_ <= floor_test_rtol;
+  }
   /// ksp's factorization is of its current matrix (factored outside a solve): the next solves
   /// may use it.
   void factored() {
@@ -148,7 +169,10 @@ private:
   bool rate_reuse_ = false, reused_ = false, fresh_rate_known_ = false;
   bool user_lag_ = false; // -snes_lag_preconditioner given: SNES's lagging replaces the reuse
   SNES newton_ = nullptr; // inside Newton's SNESSolve (set_newton)
-  bool tight_next_ = false, last_tight_ = true;
+  bool tight_next_ = false;
+  // The last Newton solve: its linear residual in the true norm (-1: not known or exact) and
+  // its Krylov tolerance (0 without Eisenstat-Walker); Newton's absolute target.
+  double last_residual_ = -1, last_rtol_ = 0, newton_target_ = 0;
   double fresh_rate_ = 0;
   long factorizations_ = 0, solves_ = 0, krylov_its_ = 0;
 };

@@ -94,6 +94,9 @@ private:
   int max_it_ = 50;
   bool abandoned_ = false, stagnated_ = false, roundoff_ = false, first_solve_ = true;
   double fnorm_prev_ = 0; ///< |F| of the previous iteration
+  /// The update that led to the previous iterate, and the linear residual of its solve (-1: not
+  /// known): what the round-off test needs to bound the nonlinear remainder of the last update.
+  double snorm_prev_ = 0, rlin_prev_ = -1;
   double seconds_ = 0;
 };
 
