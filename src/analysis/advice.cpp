@@ -325,6 +325,22 @@ PetscErrorCode measure_scene(const Case &c, const Model &model, SceneGeometry &g
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+std::string in_plane_loads(const Case &c, const SceneGeometry &g) {
+  const V3 n(g.normal[0], g.normal[1], g.normal[2]);
+  std::string what;
+  auto in_plane = [&](const Vec3 &f, const std::string &name) {
+    const V3 v(f[0], f[1], f[2]);
+    if ((v - v.dot(n) * n).norm() > advice::kInPlaneFraction * v.norm())
+      what += (what.empty() ? "" : ", ") + name;
+  };
+  in_plane(c.load.traction, "-load_traction");
+  for (const auto &f : c.load.force)
+    in_plane(f.second, "-load_force_" + f.first);
+  for (const auto &d : c.bc.displace)
+    in_plane(d.second, "-bc_displace_" + d.first);
+  return what;
+}
+
 std::vector<Finding> advise_scene(const Case &c, const SceneGeometry &g) {
   using namespace advice;
   std::vector<Finding> out;
@@ -376,18 +392,7 @@ std::vector<Finding> advise_scene(const Case &c, const SceneGeometry &g) {
     // A flat plate loaded in its plane: its buckling and stress-stiffened bending involve the
     // twist term of the bending energy, which carries nu.
     if (g.flat) {
-      const V3 n(g.normal[0], g.normal[1], g.normal[2]);
-      std::string what;
-      auto in_plane = [&](const Vec3 &f, const std::string &name) {
-        const V3 v(f[0], f[1], f[2]);
-        if ((v - v.dot(n) * n).norm() > kInPlaneFraction * v.norm())
-          what += (what.empty() ? "" : ", ") + name;
-      };
-      in_plane(c.load.traction, "-load_traction");
-      for (const auto &f : c.load.force)
-        in_plane(f.second, "-load_force_" + f.first);
-      for (const auto &d : c.bc.displace)
-        in_plane(d.second, "-bc_displace_" + d.first);
+      const std::string what = in_plane_loads(c, g);
       if (!what.empty())
         out.push_back({"hinge_nu_inplane",
                        format("the plate is loaded in its plane (%s), so its buckling and "

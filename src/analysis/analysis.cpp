@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "thinshell/analysis/advice.hpp"
 #include "thinshell/io/json.hpp"
 #include "thinshell/solver/interrupt.hpp"
 
@@ -38,7 +39,16 @@ PetscErrorCode Analysis::setup(const Case &c, Model &model, Assembler &assembler
   PetscCall(assembler.create_vector(&u_));
   PetscCall(assembler.create_vector(&mask_));
   PetscCall(assembler.free_mask(mask_));
-  PetscCall(newton_.setup(c, model, assembler));
+  // What the linear-solver policy needs of the scene: a flat plate, and its loads transverse.
+  SceneGeometry g;
+  PetscCall(measure_scene(c, model, g));
+  SolverScene scene;
+  scene.plate = g.flat;
+  scene.transverse = g.flat && in_plane_loads(c, g).empty();
+  PetscCall(newton_.setup(c, model, assembler, scene));
+  const LinearSolver &ls = newton_.linear_solver();
+  PetscCall(PetscPrintf(model.mesh().comm, "linear solver: %s (%s)\n", ls.description().c_str(),
+                        ls.reason().c_str()));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -645,10 +645,22 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
                      "iteration, set it up afresh when not (-snes_lag_preconditioner replaces "
                      "it)",
                      c.solver.pc_reuse));
-  PetscCall(opt_real(PetscOptionsObject, comm, "-solver_direct_max_unknowns",
-                     "auto: the largest problem solved directly (0: no bound but the "
-                     "memory)",
-                     c.solver.direct_max_unknowns));
+  {
+    // Not given: auto's own bound (2e5 on a transversely loaded plate with the hinge model,
+    // none elsewhere), which -help shows as -1.
+    PetscCall(opt_real(PetscOptionsObject, comm, "-solver_direct_max_unknowns",
+                       "auto: the largest problem solved directly (0: no bound but the memory; "
+                       "not given: 2e5 on a flat plate with vertex unknowns (hinge) under "
+                       "transverse loads and load control, no bound elsewhere)",
+                       c.solver.direct_max_unknowns));
+    PetscBool given = PETSC_FALSE;
+    PetscCall(PetscOptionsHasName(nullptr, nullptr, "-solver_direct_max_unknowns", &given));
+    PetscCheck(!given || c.solver.direct_max_unknowns >= 0, comm, PETSC_ERR_USER_INPUT,
+               "option -solver_direct_max_unknowns: %s is negative (expected a number of "
+               "unknowns >= 0, 0 for no bound but the memory)",
+               fmt(c.solver.direct_max_unknowns).c_str());
+    if (!given) c.solver.direct_max_unknowns = -1;
+  }
   PetscOptionsEnd();
 
   PetscBool accuracy_set = PETSC_FALSE;

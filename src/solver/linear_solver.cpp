@@ -64,7 +64,7 @@ PetscErrorCode default_mumps_workspace(const char *prefix) {
 }
 
 PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assembler &assembler,
-                                          bool symmetric) {
+                                          bool symmetric, const SolverScene &scene) {
   PC pc;
   PetscMPIInt size;
   PetscFunctionBeginUser;
@@ -77,6 +77,14 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
   reuse_max_its_ = c.solver.reuse_max_its;
   PetscCallMPI(MPI_Comm_size(assembler.model().mesh().comm, &size));
   const double n = static_cast<double>(assembler.global_dofs());
+  // A flat plate whose unknowns are the vertices' displacements (the hinge model): its bending
+  // is a discrete biharmonic, on which BoomerAMG's W-cycle converges in iterations independent
+  // of the mesh. Under transverse loads and load control it cannot lose stability without the
+  // energy showing it (advice: snap-through), so it needs no inertia.
+  const bool vertex_plate = scene.plate && !bending_model_info(c.model.bending).edges;
+  const bool transverse_plate = vertex_plate && scene.transverse &&
+                                c.analysis == AnalysisKind::Static &&
+                                c.steps.control == LoadControl::Load;
   // The path.
   bddc_ = c.solver.path == SolverPath::Bddc || option_is("-pc_type", PCBDDC);
   if (c.solver.path == SolverPath::Direct) {
@@ -92,13 +100,18 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
     MemoryEstimate est;
     PetscCall(
         estimate_memory(c, assembler, symmetric ? FactorKind::Cholesky : FactorKind::LU, &est));
-    // The direct path costs about what the iterative one does on the plate (docs/SCALING.md:
-    // clamped plate, 1e4 to 1e6 unknowns on 2 ranks; AMG needs more iterations the finer the
-    // mesh on the plate's fourth-order bending), 2-12 times less on shells, whatever the
-    // thickness, and gives the inertia (the stability report): auto bounds it by memory only,
-    // unless -solver_direct_max_unknowns says otherwise.
-    const bool bounded = c.solver.direct_max_unknowns > 0;
-    const bool within = !bounded || n <= c.solver.direct_max_unknowns;
+    // The direct path costs 1-11 times less than the iterative one on shells and with edge
+    // unknowns, whatever the thickness, and gives the inertia (the stability report): auto
+    // bounds it by memory only, unless -solver_direct_max_unknowns says otherwise; on a
+    // transversely loaded hinge plate the iterative path (W-cycles) is faster from about 1e5
+    // unknowns (docs/SCALING.md: 0.75x at 3e5, 0.7x at 1e6, on 2 ranks), so the bound is 2e5
+    // there unless given.
+    const bool user_bound = c.solver.direct_max_unknowns >= 0;
+    const double bound = user_bound          ? c.solver.direct_max_unknowns
+                         : transverse_plate ? plate_direct_max_unknowns
+                                             : 0;
+    const bool bounded = bound > 0;
+    const bool within = !bounded || n <= bound;
     const bool fits = est.limit <= 0 || est.needed <= 0.8 * est.limit;
     direct_ = fits && within;
     std::ostringstream why;
@@ -106,9 +119,13 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
         << " rank(s); a direct factor would need "
         << "about " << fmt_g(est.needed / 1e9) << " GB of the " << fmt_g(est.limit / 1e9)
         << " GB available (" << (fits ? "within" : "more than") << " 80 %)";
-    if (bounded)
+    if (bounded && user_bound)
       why << ", " << (within ? "within" : "above") << " -solver_direct_max_unknowns "
-          << fmt_g(c.solver.direct_max_unknowns);
+          << fmt_g(bound);
+    else if (bounded)
+      why << ", " << (within ? "within" : "above") << " the " << fmt_g(bound)
+          << " of a flat plate with vertex unknowns under transverse loads (the iterative path "
+             "faster beyond; -solver_direct_max_unknowns)";
     why << ": " << (direct_ ? "direct" : "iterative");
     reason_ = why.str();
   }
@@ -166,6 +183,11 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
       // 1.1-1.2x). Shells need many: the morley hemisphere at 4e4 unknowns 1001 (655 with
       // Gauss-Seidel), so up to 5000 iterations.
       if (own_amg) PetscCall(default_option("-pc_hypre_boomeramg_relax_type_all", "Chebyshev"));
+      // W-cycles on the flat plate's biharmonic: 12 CG iterations a Newton step from 1e5 to 1e6
+      // unknowns (V-cycles: 23 to 41), 0.75-0.8x the solve time. Not on shells, where they cost
+      // 1.4-4 times the V-cycle's time (docs/SCALING.md, BoomerAMG's smoother).
+      if (own_amg && vertex_plate)
+        PetscCall(default_option("-pc_hypre_boomeramg_cycle_type", "W"));
       // Newton's solves end at Eisenstat-Walker's tolerance, relative to Newton's residual: the
       // true residual, not CG's preconditioned one. On the clamped plate (hinge, 1e5 unknowns)
       // a preconditioned reduction to 1e-8 took 41 iterations for the same Newton step as 26

@@ -201,7 +201,8 @@ PetscErrorCode Newton::energy_line_search(SNESLineSearch ls, void *ctx) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode Newton::setup(const Case &c, Model &model, Assembler &assembler) {
+PetscErrorCode Newton::setup(const Case &c, Model &model, Assembler &assembler,
+                             const SolverScene &scene) {
   SNESLineSearch ls;
   PetscFunctionBeginUser;
   case_ = &c;
@@ -219,7 +220,7 @@ PetscErrorCode Newton::setup(const Case &c, Model &model, Assembler &assembler) 
   // (about eps E t |grad u|); rtol 1e-9 sits above it down to t/a = 1e-5, and stol ends the
   // iteration once Newton's update is negligible against the displacement.
   PetscCall(SNESSetTolerances(snes_, 1e-50, 1e-9, 1e-10, 50, 10000));
-  PetscCall(linear_.set_defaults(ksp(), c, assembler, model.conservative()));
+  PetscCall(linear_.set_defaults(ksp(), c, assembler, model.conservative(), scene));
   if (linear_.needs_subdomain_matrix()) {
     PetscCall(assembler.setup_subdomain_matrix());
     PetscCall(SNESSetJacobian(snes_, assembler.matrix(), assembler.subdomain_matrix(),

@@ -98,6 +98,10 @@ thinshell_bad(stability_modes_zero CASE good EXIT_CODE 2 ARGS -stability_modes 0
   MATCH "option -stability_modes")
 thinshell_bad(solver_value CASE good EXIT_CODE 2 ARGS -solver mumps
   MATCH "option -solver: unknown value 'mumps'. known: auto, direct, iterative")
+# auto's bound on the direct path: a negative number of unknowns.
+thinshell_bad(negative_direct_max_unknowns CASE good EXIT_CODE 2
+  ARGS -solver_direct_max_unknowns -5
+  MATCH "option -solver_direct_max_unknowns: -5 is negative \\(expected a number of unknowns >= 0, 0 for no bound but the memory\\)")
 # A case file that is not YAML, or YAML that is not a mapping of options: one line naming the
 # file and the YAML problem with its line (PETSc alone says only "YAML parser loading error").
 # (No unbalanced square bracket in MATCH: CMake would then not split the arguments after it.)

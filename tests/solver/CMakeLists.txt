@@ -540,6 +540,44 @@ add_test(NAME ${name}
                  "-DMATCH=CONVERGED_ATOL.*converged \\(CONVERGED_ROUNDOFF\\)"
                  -P ${PROJECT_SOURCE_DIR}/tests/e2e/expect.cmake)
 set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2)
+# auto on a transversely loaded flat plate with vertex unknowns (hinge) above 2e5 unknowns: the
+# iterative path, with W-cycles, and the choice printed with its reason (2.2e5 unknowns).
+set(name solver_auto_plate_iterative_np2)
+set(cmd ${THINSHELL_MPIEXEC} -n 2 $<TARGET_FILE:thinshell_exe> ${EX}/plate_clamped.yaml
+        -mesh_size 0.0039 -model_bending hinge -ksp_view -output ${RUN}/${name})
+string(REPLACE ";" "|" cmd "${cmd}")
+add_test(NAME ${name}
+         COMMAND ${CMAKE_COMMAND} -DCMD=${cmd} -DEXIT_CODE=0 -DWORKDIR=${CMAKE_BINARY_DIR}
+                 "-DMATCH=linear solver: iterative: cg \\+ hypre[^\n]*above the 2e\\+05 of a flat plate with vertex unknowns under transverse loads[^\n]*: iterative\\).*Cycle type W.*converged \\(CONVERGED"
+                 -P ${PROJECT_SOURCE_DIR}/tests/e2e/expect.cmake)
+set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2)
+# ... and not where the plate is loaded in its plane (direct, whatever its size) or with edge
+# unknowns (morley: V-cycles), nor on a shell (V-cycles).
+set(name solver_auto_plate_in_plane_direct_np2)
+set(cmd ${THINSHELL_MPIEXEC} -n 2 $<TARGET_FILE:thinshell_exe> ${EX}/plate_clamped.yaml
+        -model_bending hinge -load_traction 1e-4,0,0 -output ${RUN}/${name})
+string(REPLACE ";" "|" cmd "${cmd}")
+add_test(NAME ${name}
+         COMMAND ${CMAKE_COMMAND} -DCMD=${cmd} -DEXIT_CODE=0 -DWORKDIR=${CMAKE_BINARY_DIR}
+                 "-DMATCH=linear solver: direct[^\n]*within 80 %\\): direct\\)"
+                 -P ${PROJECT_SOURCE_DIR}/tests/e2e/expect.cmake)
+set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2)
+foreach(c "plate_clamped.yaml|-model_bending|hinge|W" "plate_clamped.yaml|-model_bending|morley|V"
+          "scordelis_lo.yaml|-model_bending|hinge|V")
+  string(REPLACE "|" ";" c "${c}")
+  list(GET c 0 file)
+  list(GET c 2 model)
+  list(GET c 3 cycle)
+  string(REGEX REPLACE "\\.yaml$" "" base ${file})
+  set(name solver_iterative_cycle_${base}_${model}_np2)
+  set(cmd ${THINSHELL_MPIEXEC} -n 2 $<TARGET_FILE:thinshell_exe> ${EX}/${file} -model_bending
+          ${model} -solver iterative -ksp_view -output ${RUN}/${name})
+  string(REPLACE ";" "|" cmd "${cmd}")
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_COMMAND} -DCMD=${cmd} -DEXIT_CODE=0 -DWORKDIR=${CMAKE_BINARY_DIR}
+                   "-DMATCH=Cycle type ${cycle}" -P ${PROJECT_SOURCE_DIR}/tests/e2e/expect.cmake)
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2)
+endforeach()
 # The user's -snes_lag_preconditioner replaces thinshell's reuse (PETSc options override the
 # policy): lag 1 is a setup per solve.
 add_test(NAME solver_plate_user_lag_np2

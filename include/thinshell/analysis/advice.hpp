@@ -96,6 +96,10 @@ struct SceneGeometry {
 /// Measure the rest surface and supports of the model's mesh. Collective.
 PetscErrorCode measure_scene(const Case &c, const Model &model, SceneGeometry &g);
 
+/// The loads and prescribed displacements of a flat scene that have a part in its plane
+/// (g.normal), as a list of their options ("" when all are normal to it). Pure.
+std::string in_plane_loads(const Case &c, const SceneGeometry &g);
+
 /// The pre-solve findings of a case on a scene (pure).
 std::vector<Finding> advise_scene(const Case &c, const SceneGeometry &g);
 

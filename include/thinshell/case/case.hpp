@@ -134,7 +134,8 @@ struct SolverSettings {
   int reuse_max_its = 5;    ///< -solver_reuse_max_its: refactor after a solve that took more
   bool pc_reuse = true;     ///< -solver_pc_reuse: iterative and bddc paths, the preconditioner's
                             ///< setup kept within a load step while it converges as fast
-  double direct_max_unknowns = 0; ///< -solver_direct_max_unknowns (0: memory only)
+  /// -solver_direct_max_unknowns (0: memory only; -1, not given: auto's own, LinearSolver)
+  double direct_max_unknowns = -1;
 };
 
 /// Accuracy on demand (-accuracy tol): the refine-and-estimate loop over whole runs

@@ -19,10 +19,16 @@
 // Bddc: CG (GMRES when unsymmetric) with balancing domain decomposition by constraints (PCBDDC,
 // one subdomain per rank, on the subdomain matrix the assembler builds from each rank's own
 // elements; the subdomain problems factored by MUMPS), Krylov tolerances as the iterative path.
-// Auto: direct while its predicted memory fits the machine (and the problem is within
-// -solver_direct_max_unknowns, if given), iterative beyond: on the 2-core machine measured
-// (docs/SCALING.md) the direct path costs about what the iterative one does on the plate and
-// 2-12 times less on shells, does not depend on the thickness, and gives the inertia.
+// On a flat plate with vertex unknowns only (the hinge model) BoomerAMG runs W-cycles: its
+// iterations no longer grow with the mesh there (12 a Newton step from 1e5 to 1e6 unknowns).
+// Auto: direct while its predicted memory fits the machine and the problem is within
+// -solver_direct_max_unknowns, iterative beyond. That bound is, unless given, none (the memory
+// only), except on such a plate under transverse loads under load control: 2e5 unknowns. On the
+// 2-core machine measured (docs/SCALING.md) the direct path costs 1-11 times less than the
+// iterative one on shells and with edge unknowns, does not depend on the thickness, and gives
+// the inertia; on the transversely loaded hinge plate the iterative path with W-cycles is
+// faster from about 1e5 unknowns (0.75x the direct path's time at 3e5, 0.7x at 1e6, in 0.4x
+// its memory), and a plate under transverse loads needs no inertia to tell it is stable.
 #pragma once
 
 #include "thinshell/petsc_compat.hpp"
@@ -43,10 +49,21 @@ namespace thinshell {
 /// none); only where MUMPS does factor (an option nobody reads would be reported as unused).
 PetscErrorCode default_mumps_workspace(const char *prefix);
 
+/// What the solver policy knows of the scene, measured above it (the analysis layer); the
+/// defaults assume nothing.
+struct SolverScene {
+  bool plate = false;      ///< the rest surface is flat
+  bool transverse = false; ///< a plate whose loads and prescribed displacements are all normal to it
+};
+
 class LinearSolver {
 public:
+  /// Auto's bound on the direct path for a transversely loaded plate with vertex unknowns only,
+  /// under load control (-solver_direct_max_unknowns not given).
+  static constexpr double plate_direct_max_unknowns = 2e5;
   /// Choose the path and set its defaults on ksp, before KSPSetFromOptions. Collective.
-  PetscErrorCode set_defaults(KSP ksp, const Case &c, const Assembler &assembler, bool symmetric);
+  PetscErrorCode set_defaults(KSP ksp, const Case &c, const Assembler &assembler, bool symmetric,
+                              const SolverScene &scene = SolverScene());
   /// After KSPSetFromOptions (collective): what the chosen solver needs (the near null space for
   /// multigrid; MUMPS in parallel: ICNTL(13) = 1 for the inertia, unless the user set it), the
   /// reuse hooks, and the description of the choice.

@@ -39,7 +39,8 @@ class Newton {
 public:
   ~Newton();
   /// SNES with thinshell's defaults, then the user's PETSc options. Collective.
-  PetscErrorCode setup(const Case &c, Model &model, Assembler &assembler);
+  PetscErrorCode setup(const Case &c, Model &model, Assembler &assembler,
+                       const SolverScene &scene = SolverScene());
 
   /// Newton at load factor lambda from u (the start state, constraints imposed), in place.
   /// f_ref is the residual norm the relative tolerances refer to: the residual at the new load
