@@ -622,7 +622,8 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
   PetscOptionsBegin(comm, nullptr, "thinshell: linear solver", "thinshell");
   PetscCall(opt_choice<SolverPath>(
       PetscOptionsObject, comm, "-solver",
-      "linear solver: auto (direct while its predicted factor fits the memory, else iterative), "
+      "linear solver: auto (direct while its predicted factor fits the memory and, on a flat "
+      "plate with the hinge model under transverse loads, up to 2e5 unknowns; else iterative), "
       "direct (MUMPS Cholesky or LU), iterative (Krylov with algebraic multigrid), bddc (Krylov "
       "with domain decomposition, one subdomain per rank: PCBDDC); -ksp_type and -pc_type "
       "override it",

@@ -78,9 +78,9 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
   PetscCallMPI(MPI_Comm_size(assembler.model().mesh().comm, &size));
   const double n = static_cast<double>(assembler.global_dofs());
   // A flat plate whose unknowns are the vertices' displacements (the hinge model): its bending
-  // is a discrete biharmonic, on which BoomerAMG's W-cycle converges in iterations independent
-  // of the mesh. Under transverse loads and load control it cannot lose stability without the
-  // energy showing it (advice: snap-through), so it needs no inertia.
+  // is a discrete biharmonic, on which BoomerAMG's W-cycle converges in iterations that grow
+  // slowly with the mesh. Under transverse loads and load control it cannot lose stability without
+  // the energy showing it (advice: snap-through), so it needs no inertia.
   const bool vertex_plate = scene.plate && !bending_model_info(c.model.bending).edges;
   const bool transverse_plate = vertex_plate && scene.transverse &&
                                 c.analysis == AnalysisKind::Static &&
@@ -104,12 +104,12 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
     // unknowns, whatever the thickness, and gives the inertia (the stability report): auto
     // bounds it by memory only, unless -solver_direct_max_unknowns says otherwise; on a
     // transversely loaded hinge plate the iterative path (W-cycles) is faster from about 1e5
-    // unknowns (docs/SCALING.md: 0.75x at 3e5, 0.7x at 1e6, on 2 ranks), so the bound is 2e5
+    // unknowns (docs/SCALING.md: 0.9x at 3e5, 0.6-0.7x at 1e6, on 2 ranks), so the bound is 2e5
     // there unless given.
     const bool user_bound = c.solver.direct_max_unknowns >= 0;
-    const double bound = user_bound          ? c.solver.direct_max_unknowns
+    const double bound = user_bound         ? c.solver.direct_max_unknowns
                          : transverse_plate ? plate_direct_max_unknowns
-                                             : 0;
+                                            : 0;
     const bool bounded = bound > 0;
     const bool within = !bounded || n <= bound;
     const bool fits = est.limit <= 0 || est.needed <= 0.8 * est.limit;
@@ -160,8 +160,12 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
     // BoomerAMG as thinshell sets it up (Chebyshev smoothing, below) needs up to 5000
     // iterations on shells; 1000 otherwise.
     const bool own_amg = c.solver.path != SolverPath::Bddc && !user_chose_solver();
-    PetscCall(KSPSetTolerances(ksp, c.model.linear ? 1e-10 : 1e-8, 1e-50, PETSC_DEFAULT,
-                               own_amg ? 5000 : 1000));
+    // No divergence test: CG's true residual may rise by up to the square root of the
+    // condition number before it falls, which on the plate's fourth-order bending grows as
+    // 1/h^2: at 4e6 unknowns it rose past PETSc's 1e5 |b| within 2 iterations
+    // (DIVERGED_DTOL, a useless first Newton update); the iteration limit bounds the work.
+    PetscCall(
+        KSPSetTolerances(ksp, c.model.linear ? 1e-10 : 1e-8, 1e-50, 1e50, own_amg ? 5000 : 1000));
     if (c.solver.path == SolverPath::Bddc) {
       // One subdomain per rank.
       PetscCall(PCSetType(pc, PCBDDC));
@@ -183,11 +187,10 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
       // 1.1-1.2x). Shells need many: the morley hemisphere at 4e4 unknowns 1001 (655 with
       // Gauss-Seidel), so up to 5000 iterations.
       if (own_amg) PetscCall(default_option("-pc_hypre_boomeramg_relax_type_all", "Chebyshev"));
-      // W-cycles on the flat plate's biharmonic: 12 CG iterations a Newton step from 1e5 to 1e6
-      // unknowns (V-cycles: 23 to 41), 0.75-0.8x the solve time. Not on shells, where they cost
+      // W-cycles on the flat plate's biharmonic: 9-12 CG iterations a Newton step from 1e5 to 1e6
+      // unknowns (V-cycles: 17 to 41), 0.65-0.85x the solve time. Not on shells, where they cost
       // 1.4-4 times the V-cycle's time (docs/SCALING.md, BoomerAMG's smoother).
-      if (own_amg && vertex_plate)
-        PetscCall(default_option("-pc_hypre_boomeramg_cycle_type", "W"));
+      if (own_amg && vertex_plate) PetscCall(default_option("-pc_hypre_boomeramg_cycle_type", "W"));
       // Newton's solves end at Eisenstat-Walker's tolerance, relative to Newton's residual: the
       // true residual, not CG's preconditioned one. On the clamped plate (hinge, 1e5 unknowns)
       // a preconditioned reduction to 1e-8 took 41 iterations for the same Newton step as 26

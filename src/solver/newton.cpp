@@ -92,8 +92,8 @@ PetscErrorCode Newton::converged_test(SNES snes, PetscInt it, PetscReal xnorm, P
     *reason = SNES_CONVERGED_FNORM_RELATIVE;
   } else if (it >= 2 && fnorm <= std::sqrt(s->rtol_) * ref && rlin >= 0 && s->rlin_prev_ >= 0 &&
              full_step && snorm < s->snorm_prev_ &&
-             fnorm > 10 * (rlin + (s->fnorm_prev_ + s->rlin_prev_) *
-                                      (snorm / s->snorm_prev_) * (snorm / s->snorm_prev_))) {
+             fnorm > 10 * (rlin + (s->fnorm_prev_ + s->rlin_prev_) * (snorm / s->snorm_prev_) *
+                                      (snorm / s->snorm_prev_))) {
     // A full Newton update leaves F(u + s) = r + N + e: r the linear solve's residual, N the
     // nonlinear remainder (quadratic in s: at most the previous update's, |F| + r at the
     // previous iterate, times the square of the updates' ratio), e the round-off of F. A

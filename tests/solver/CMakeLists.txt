@@ -562,6 +562,8 @@ add_test(NAME ${name}
                  "-DMATCH=linear solver: direct[^\n]*within 80 %\\): direct\\)"
                  -P ${PROJECT_SOURCE_DIR}/tests/e2e/expect.cmake)
 set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2)
+# (and CG without a divergence test: its true residual rises by up to the square root of the
+# condition number first, past PETSc's 1e5 on the 4e6 plate)
 foreach(c "plate_clamped.yaml|-model_bending|hinge|W" "plate_clamped.yaml|-model_bending|morley|V"
           "scordelis_lo.yaml|-model_bending|hinge|V")
   string(REPLACE "|" ";" c "${c}")
@@ -575,7 +577,8 @@ foreach(c "plate_clamped.yaml|-model_bending|hinge|W" "plate_clamped.yaml|-model
   string(REPLACE ";" "|" cmd "${cmd}")
   add_test(NAME ${name}
            COMMAND ${CMAKE_COMMAND} -DCMD=${cmd} -DEXIT_CODE=0 -DWORKDIR=${CMAKE_BINARY_DIR}
-                   "-DMATCH=Cycle type ${cycle}" -P ${PROJECT_SOURCE_DIR}/tests/e2e/expect.cmake)
+                   "-DMATCH=divergence=1e\\+50.*Cycle type ${cycle}"
+                   -P ${PROJECT_SOURCE_DIR}/tests/e2e/expect.cmake)
   set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2)
 endforeach()
 # The user's -snes_lag_preconditioner replaces thinshell's reuse (PETSc options override the

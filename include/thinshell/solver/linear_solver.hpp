@@ -20,15 +20,17 @@
 // one subdomain per rank, on the subdomain matrix the assembler builds from each rank's own
 // elements; the subdomain problems factored by MUMPS), Krylov tolerances as the iterative path.
 // On a flat plate with vertex unknowns only (the hinge model) BoomerAMG runs W-cycles: its
-// iterations no longer grow with the mesh there (12 a Newton step from 1e5 to 1e6 unknowns).
+// iterations grow slowly with the mesh there (9-12 a Newton step from 1e5 to 1e6 unknowns, 20
+// at 4e6; V-cycles 17-41 to 1e6).
 // Auto: direct while its predicted memory fits the machine and the problem is within
 // -solver_direct_max_unknowns, iterative beyond. That bound is, unless given, none (the memory
 // only), except on such a plate under transverse loads under load control: 2e5 unknowns. On the
 // 2-core machine measured (docs/SCALING.md) the direct path costs 1-11 times less than the
 // iterative one on shells and with edge unknowns, does not depend on the thickness, and gives
 // the inertia; on the transversely loaded hinge plate the iterative path with W-cycles is
-// faster from about 1e5 unknowns (0.75x the direct path's time at 3e5, 0.7x at 1e6, in 0.4x
-// its memory), and a plate under transverse loads needs no inertia to tell it is stable.
+// as fast from about 1e5 unknowns and faster beyond (0.9x the direct path's time at 3e5,
+// 0.6-0.7x at 1e6, in 0.4x its memory), and a plate under transverse loads needs no inertia to
+// tell it is stable.
 #pragma once
 
 #include "thinshell/petsc_compat.hpp"
@@ -52,8 +54,9 @@ PetscErrorCode default_mumps_workspace(const char *prefix);
 /// What the solver policy knows of the scene, measured above it (the analysis layer); the
 /// defaults assume nothing.
 struct SolverScene {
-  bool plate = false;      ///< the rest surface is flat
-  bool transverse = false; ///< a plate whose loads and prescribed displacements are all normal to it
+  bool plate = false; ///< the rest surface is flat
+  bool transverse =
+      false; ///< a plate whose loads and prescribed displacements are all normal to it
 };
 
 class LinearSolver {
@@ -100,13 +103,13 @@ public:
   static constexpr double floor_test_rtol = 1e-3;
   /// The next Newton solve ends at most at floor_test_rtol.
   void tight_next() { tight_next_ = true; }
+  /// The last Newton solve's linear residual in the true norm; -1 when not known (a
+  /// preconditioned norm, or no Eisenstat-Walker).
+  double last_residual() const { return last_residual_; }
   /// The last Newton solve cannot explain a residual `fnorm` after it that has stopped falling:
   /// always so without Eisenstat-Walker; with it, when that solve's linear residual (true norm)
   /// was at most a tenth of fnorm (the stall is then round-off, or the nonlinearity), or, with
   /// the norm unknown, its tolerance at most floor_test_rtol.
-  /// The last Newton solve's linear residual in the true norm; -1 when not known (a
-  /// preconditioned norm, or no Eisenstat-Walker).
-  double last_residual() const { return last_residual_; }
   bool last_solve_accurate(double fnorm) const {
     if (last_residual_ >= 0) return last_residual_ <= 0.1 * fnorm;
     return last_rtol_ <= floor_test_rtol;
