@@ -225,15 +225,21 @@ PetscErrorCode LinearSolver::pre_solve(KSP ksp, Vec b, Vec x, void *ctx) {
             KSPSetTolerances(ksp, floor_test_rtol, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT));
       // Kelley's safeguard (Iterative Methods for Linear and Nonlinear Equations, 1995, 6.2):
       // a linear residual below half of Newton's target cannot change whether Newton converges.
-      // On the true residual only, the norm Newton's target is in.
+      // On the true residual only, the norm Newton's target is in. Not for the solve the
+      // round-off test asks for (tight_next): where the floor is near the target, half the target
+      // is no less than the residual that solve must leave far below (the cantilever's steps 3
+      // and 5 went on 18 iterations to the negligible update).
       KSPNormType norm;
       PetscCall(KSPGetNormType(ksp, &norm));
       if (norm == KSP_NORM_UNPRECONDITIONED && s->newton_target_ > 0) {
         PetscReal abstol;
         PetscCall(KSPGetTolerances(ksp, &rtol, &abstol, nullptr, nullptr));
-        if (abstol < kelley_fraction * s->newton_target_)
-          PetscCall(KSPSetTolerances(ksp, rtol, kelley_fraction * s->newton_target_, PETSC_DEFAULT,
-                                     PETSC_DEFAULT));
+        if (s->base_abstol_ < 0) s->base_abstol_ = abstol; // the KSP's own, before any raise
+        const double want = s->tight_next_
+                                ? s->base_abstol_
+                                : std::max(s->base_abstol_, kelley_fraction * s->newton_target_);
+        if (abstol != want)
+          PetscCall(KSPSetTolerances(ksp, rtol, want, PETSC_DEFAULT, PETSC_DEFAULT));
       }
     }
     s->tight_next_ = false;

@@ -540,6 +540,19 @@ add_test(NAME ${name}
                  "-DMATCH=CONVERGED_ATOL.*converged \\(CONVERGED_ROUNDOFF\\)"
                  -P ${PROJECT_SOURCE_DIR}/tests/e2e/expect.cmake)
 set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2)
+# ... and the accurate solve the round-off test asks for after a loose one is not cut short by
+# Kelley's safeguard: the cantilever's step 3 reaches its floor near the target and ends there
+# (with the safeguard on that solve too it went on to 31 Newton iterations and the negligible
+# update).
+set(name solver_cantilever_roundoff_iterative_np2)
+set(cmd ${THINSHELL_MPIEXEC} -n 2 $<TARGET_FILE:thinshell_exe> ${EX}/cantilever_shear.yaml
+        -solver iterative -output ${RUN}/${name})
+string(REPLACE ";" "|" cmd "${cmd}")
+add_test(NAME ${name}
+         COMMAND ${CMAKE_COMMAND} -DCMD=${cmd} -DEXIT_CODE=0 -DWORKDIR=${CMAKE_BINARY_DIR}
+                 "-DMATCH=step 3/8[^\n]*converged \\(CONVERGED_ROUNDOFF\\) in 1[0-9] Newton"
+                 -P ${PROJECT_SOURCE_DIR}/tests/e2e/expect.cmake)
+set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2)
 # auto on a transversely loaded flat plate with vertex unknowns (hinge) above 2e5 unknowns: the
 # iterative path, with W-cycles, and the choice printed with its reason (2.2e5 unknowns).
 set(name solver_auto_plate_iterative_np2)

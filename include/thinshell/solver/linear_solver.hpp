@@ -86,6 +86,7 @@ public:
     last_residual_ = -1;
     last_rtol_ = 0;
     newton_target_ = 0;
+    base_abstol_ = -1;
   }
   /// The residual norm Newton's test asks for (its absolute target): with Eisenstat-Walker on the
   /// true residual, no Newton solve is asked for a linear residual below half of it (Kelley's
@@ -193,6 +194,7 @@ private:
   // The last Newton solve: its linear residual in the true norm (-1: not known or exact) and
   // its Krylov tolerance (0 without Eisenstat-Walker); Newton's absolute target.
   double last_residual_ = -1, last_rtol_ = 0, newton_target_ = 0;
+  double base_abstol_ = -1; // the KSP's absolute tolerance when the Newton solve began
   double fresh_rate_ = 0;
   long factorizations_ = 0, solves_ = 0, krylov_its_ = 0;
 };
