@@ -605,11 +605,9 @@ PetscErrorCode Advice::report(MPI_Comm comm, const std::vector<Finding> &found) 
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode Advice::before_solve(const Case &c, const Model &model) {
-  SceneGeometry g;
+PetscErrorCode Advice::before_solve(MPI_Comm comm, const Case &c, const SceneGeometry &g) {
   PetscFunctionBeginUser;
-  PetscCall(measure_scene(c, model, g));
-  PetscCall(report(model.mesh().comm, advise_scene(c, g)));
+  PetscCall(report(comm, advise_scene(c, g)));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include "thinshell/analysis/advice.hpp"
 #include "thinshell/io/json.hpp"
 #include "thinshell/solver/interrupt.hpp"
 
@@ -39,12 +38,12 @@ PetscErrorCode Analysis::setup(const Case &c, Model &model, Assembler &assembler
   PetscCall(assembler.create_vector(&u_));
   PetscCall(assembler.create_vector(&mask_));
   PetscCall(assembler.free_mask(mask_));
-  // What the linear-solver policy needs of the scene: a flat plate, and its loads transverse.
-  SceneGeometry g;
-  PetscCall(measure_scene(c, model, g));
+  // The scene, measured once: the advice reads it, and the linear-solver policy what it needs
+  // of it (a flat plate, its loads transverse).
+  PetscCall(measure_scene(c, model, scene_));
   SolverScene scene;
-  scene.plate = g.flat;
-  scene.transverse = g.flat && in_plane_loads(c, g).empty();
+  scene.plate = scene_.flat;
+  scene.transverse = scene_.flat && in_plane_loads(c, scene_).empty();
   PetscCall(newton_.setup(c, model, assembler, scene));
   const LinearSolver &ls = newton_.linear_solver();
   PetscCall(PetscPrintf(model.mesh().comm, "linear solver: %s (%s)\n", ls.description().c_str(),

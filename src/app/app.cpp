@@ -223,7 +223,7 @@ PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &re
   PetscCall(writer.open(mesh, c.output.dir));
   // Model advice: where the scene needs what the chosen model lacks (printed, and in summary.json).
   Advice advice;
-  PetscCall(advice.before_solve(c, model));
+  PetscCall(advice.before_solve(comm, c, analysis->scene()));
   const double t_setup = MPI_Wtime() - t_start;
 
   auto summary = [&](const SolveOutcome &out, SummaryInfo &info) {

@@ -81,6 +81,16 @@ PetscErrorCode Newton::converged_test(SNES snes, PetscInt it, PetscReal xnorm, P
     full_step = step == 1.0;
   }
   s->linear_.set_newton_target(std::max(s->atol_, s->rtol_ * ref));
+  // A full Newton update leaves F(u + s) = r + N + e: r the linear solve's residual, N the
+  // nonlinear remainder (quadratic in s: at most the previous update's, |F| + r at the previous
+  // iterate, times the square of the updates' ratio), e the round-off of F. A residual ten times
+  // what r and N can be is e: the round-off floor (known where the linear residual is: the
+  // Eisenstat-Walker paths).
+  bool unexplained = false;
+  if (it >= 2 && rlin >= 0 && s->rlin_prev_ >= 0 && full_step && snorm < s->snorm_prev_) {
+    const double ratio = snorm / s->snorm_prev_;
+    unexplained = fnorm > 10 * (rlin + (s->fnorm_prev_ + s->rlin_prev_) * ratio * ratio);
+  }
   PetscInt nfuncs, max_funcs;
   PetscCall(SNESGetNumberFunctionEvals(snes, &nfuncs));
   PetscCall(SNESGetTolerances(snes, nullptr, nullptr, nullptr, nullptr, &max_funcs));
@@ -90,16 +100,9 @@ PetscErrorCode Newton::converged_test(SNES snes, PetscInt it, PetscReal xnorm, P
     *reason = SNES_CONVERGED_FNORM_ABS;
   } else if (fnorm <= s->rtol_ * ref) {
     *reason = SNES_CONVERGED_FNORM_RELATIVE;
-  } else if (it >= 2 && fnorm <= std::sqrt(s->rtol_) * ref && rlin >= 0 && s->rlin_prev_ >= 0 &&
-             full_step && snorm < s->snorm_prev_ &&
-             fnorm > 10 * (rlin + (s->fnorm_prev_ + s->rlin_prev_) * (snorm / s->snorm_prev_) *
-                                      (snorm / s->snorm_prev_))) {
-    // A full Newton update leaves F(u + s) = r + N + e: r the linear solve's residual, N the
-    // nonlinear remainder (quadratic in s: at most the previous update's, |F| + r at the
-    // previous iterate, times the square of the updates' ratio), e the round-off of F. A
-    // residual ten times what r and N can be is e: the round-off floor, reached now rather than
-    // found by two more iterations that no longer halve it (the Eisenstat-Walker paths, whose
-    // linear residual is known).
+  } else if (unexplained && fnorm <= std::sqrt(s->rtol_) * ref) {
+    // Far below the step's first residual and unexplained (above): the round-off floor, reached
+    // now rather than found by two more iterations that no longer halve it.
     s->roundoff_ = true;
     *reason = SNES_CONVERGED_SNORM_RELATIVE;
   } else if (it >= 2 && fnorm <= std::sqrt(s->rtol_) * ref && fnorm > 0.5 * s->fnorm_prev_) {

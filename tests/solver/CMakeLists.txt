@@ -509,90 +509,63 @@ foreach(reuse on off)
   set_tests_properties(${name}_setups PROPERTIES TIMEOUT 60 LABELS "solver;solvers"
                        FIXTURES_REQUIRED ${name})
 endforeach()
+# solver_expect(name MATCH re ARGS case-file options...): thinshell on 2 ranks (output in
+# ${RUN}/name), exit 0 and its output matching re (tests/e2e/expect.cmake).
+function(solver_expect name)
+  cmake_parse_arguments(E "" "MATCH" "ARGS" ${ARGN})
+  set(cmd ${THINSHELL_MPIEXEC} -n 2 $<TARGET_FILE:thinshell_exe> ${E_ARGS} -output ${RUN}/${name})
+  string(REPLACE ";" "|" cmd "${cmd}")
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_COMMAND} -DCMD=${cmd} -DEXIT_CODE=0 -DWORKDIR=${CMAKE_BINARY_DIR}
+                   "-DMATCH=${E_MATCH}" -P ${PROJECT_SOURCE_DIR}/tests/e2e/expect.cmake)
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2)
+endfunction()
 # Inexact Newton on the iterative and bddc paths: every Newton solve's Krylov tolerance is
 # Eisenstat-Walker's (PETSc computes it in the KSP's pre-solve, which thinshell's reuse hooks
 # replace and must call: until 2026-12-19 they did not, and every solve ran to 1e-8). -info
 # prints the tolerance of each Newton iteration; past the first it comes from the residuals.
 foreach(path iterative bddc)
-  set(name solver_plate_eisenstat_walker_${path}_np2)
-  set(cmd ${THINSHELL_MPIEXEC} -n 2 $<TARGET_FILE:thinshell_exe> ${EX}/plate_clamped.yaml
-          -mesh_size 0.05 -load_pressure 300 -load_steps 1 -model_bending hinge -solver ${path}
-          -info :snes -output ${RUN}/${name})
-  string(REPLACE ";" "|" cmd "${cmd}")
-  add_test(NAME ${name}
-           COMMAND ${CMAKE_COMMAND} -DCMD=${cmd} -DEXIT_CODE=0 -DWORKDIR=${CMAKE_BINARY_DIR}
-                   "-DMATCH=iter 2, Eisenstat-Walker \\(version 2\\) KSP rtol=.*converged"
-                   -P ${PROJECT_SOURCE_DIR}/tests/e2e/expect.cmake)
-  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2)
+  solver_expect(solver_plate_eisenstat_walker_${path}_np2
+    MATCH "iter 2, Eisenstat-Walker \\(version 2\\) KSP rtol=.*converged"
+    ARGS ${EX}/plate_clamped.yaml -mesh_size 0.05 -load_pressure 300 -load_steps 1
+         -model_bending hinge -solver ${path} -info :snes)
 endforeach()
 # Kelley's safeguard and the round-off floor: asked for a residual below its round-off floor
 # (-snes_rtol 1e-15), the last Newton solve ends at half of Newton's target (CONVERGED_ATOL,
 # not the far smaller Eisenstat-Walker tolerance), and Newton accepts the floor at the first
 # iterate whose residual the linear residual and the quadratic remainder cannot explain
 # (CONVERGED_ROUNDOFF; before, one more iteration ended on the negligible update).
-set(name solver_plate_kelley_roundoff_iterative_np2)
-set(cmd ${THINSHELL_MPIEXEC} -n 2 $<TARGET_FILE:thinshell_exe> ${EX}/plate_clamped.yaml
-        -mesh_size 0.05 -model_bending hinge -solver iterative -snes_rtol 1e-15
-        -ksp_converged_reason -output ${RUN}/${name})
-string(REPLACE ";" "|" cmd "${cmd}")
-add_test(NAME ${name}
-         COMMAND ${CMAKE_COMMAND} -DCMD=${cmd} -DEXIT_CODE=0 -DWORKDIR=${CMAKE_BINARY_DIR}
-                 "-DMATCH=CONVERGED_ATOL.*converged \\(CONVERGED_ROUNDOFF\\)"
-                 -P ${PROJECT_SOURCE_DIR}/tests/e2e/expect.cmake)
-set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2)
+solver_expect(solver_plate_kelley_roundoff_iterative_np2
+  MATCH "CONVERGED_ATOL.*converged \\(CONVERGED_ROUNDOFF\\)"
+  ARGS ${EX}/plate_clamped.yaml -mesh_size 0.05 -model_bending hinge -solver iterative
+       -snes_rtol 1e-15 -ksp_converged_reason)
 # ... and the accurate solve the round-off test asks for after a loose one is not cut short by
 # Kelley's safeguard: the cantilever's step 3 reaches its floor near the target and ends there
 # (with the safeguard on that solve too it went on to 31 Newton iterations and the negligible
 # update).
-set(name solver_cantilever_roundoff_iterative_np2)
-set(cmd ${THINSHELL_MPIEXEC} -n 2 $<TARGET_FILE:thinshell_exe> ${EX}/cantilever_shear.yaml
-        -solver iterative -output ${RUN}/${name})
-string(REPLACE ";" "|" cmd "${cmd}")
-add_test(NAME ${name}
-         COMMAND ${CMAKE_COMMAND} -DCMD=${cmd} -DEXIT_CODE=0 -DWORKDIR=${CMAKE_BINARY_DIR}
-                 "-DMATCH=step 3/8[^\n]*converged \\(CONVERGED_ROUNDOFF\\) in 1[0-9] Newton"
-                 -P ${PROJECT_SOURCE_DIR}/tests/e2e/expect.cmake)
-set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2)
+solver_expect(solver_cantilever_roundoff_iterative_np2
+  MATCH "step 3/8[^\n]*converged \\(CONVERGED_ROUNDOFF\\) in 1[0-9] Newton"
+  ARGS ${EX}/cantilever_shear.yaml -solver iterative)
 # auto on a transversely loaded flat plate with vertex unknowns (hinge) above 2e5 unknowns: the
 # iterative path, with W-cycles, and the choice printed with its reason (2.2e5 unknowns).
-set(name solver_auto_plate_iterative_np2)
-set(cmd ${THINSHELL_MPIEXEC} -n 2 $<TARGET_FILE:thinshell_exe> ${EX}/plate_clamped.yaml
-        -mesh_size 0.0039 -model_bending hinge -ksp_view -output ${RUN}/${name})
-string(REPLACE ";" "|" cmd "${cmd}")
-add_test(NAME ${name}
-         COMMAND ${CMAKE_COMMAND} -DCMD=${cmd} -DEXIT_CODE=0 -DWORKDIR=${CMAKE_BINARY_DIR}
-                 "-DMATCH=linear solver: iterative: cg \\+ hypre[^\n]*above the 2e\\+05 of a flat plate with vertex unknowns under transverse loads[^\n]*: iterative\\).*Cycle type W.*converged \\(CONVERGED"
-                 -P ${PROJECT_SOURCE_DIR}/tests/e2e/expect.cmake)
-set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2)
+solver_expect(solver_auto_plate_iterative_np2
+  MATCH "linear solver: iterative: cg \\+ hypre[^\n]*above the 2e\\+05 of a flat plate with vertex unknowns under transverse loads[^\n]*: iterative\\).*Cycle type W.*converged \\(CONVERGED"
+  ARGS ${EX}/plate_clamped.yaml -mesh_size 0.0039 -model_bending hinge -ksp_view)
 # ... and not where the plate is loaded in its plane (direct, whatever its size) or with edge
 # unknowns (morley: V-cycles), nor on a shell (V-cycles).
-set(name solver_auto_plate_in_plane_direct_np2)
-set(cmd ${THINSHELL_MPIEXEC} -n 2 $<TARGET_FILE:thinshell_exe> ${EX}/plate_clamped.yaml
-        -model_bending hinge -load_traction 1e-4,0,0 -output ${RUN}/${name})
-string(REPLACE ";" "|" cmd "${cmd}")
-add_test(NAME ${name}
-         COMMAND ${CMAKE_COMMAND} -DCMD=${cmd} -DEXIT_CODE=0 -DWORKDIR=${CMAKE_BINARY_DIR}
-                 "-DMATCH=linear solver: direct[^\n]*within 80 %\\): direct\\)"
-                 -P ${PROJECT_SOURCE_DIR}/tests/e2e/expect.cmake)
-set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2)
+solver_expect(solver_auto_plate_in_plane_direct_np2
+  MATCH "linear solver: direct[^\n]*within 80 %\\): direct\\)"
+  ARGS ${EX}/plate_clamped.yaml -model_bending hinge -load_traction 1e-4,0,0)
 # (and CG without a divergence test: its true residual rises by up to the square root of the
 # condition number first, past PETSc's 1e5 on the 4e6 plate)
-foreach(c "plate_clamped.yaml|-model_bending|hinge|W" "plate_clamped.yaml|-model_bending|morley|V"
-          "scordelis_lo.yaml|-model_bending|hinge|V")
+foreach(c "plate_clamped|hinge|W" "plate_clamped|morley|V" "scordelis_lo|hinge|V")
   string(REPLACE "|" ";" c "${c}")
-  list(GET c 0 file)
-  list(GET c 2 model)
-  list(GET c 3 cycle)
-  string(REGEX REPLACE "\\.yaml$" "" base ${file})
-  set(name solver_iterative_cycle_${base}_${model}_np2)
-  set(cmd ${THINSHELL_MPIEXEC} -n 2 $<TARGET_FILE:thinshell_exe> ${EX}/${file} -model_bending
-          ${model} -solver iterative -ksp_view -output ${RUN}/${name})
-  string(REPLACE ";" "|" cmd "${cmd}")
-  add_test(NAME ${name}
-           COMMAND ${CMAKE_COMMAND} -DCMD=${cmd} -DEXIT_CODE=0 -DWORKDIR=${CMAKE_BINARY_DIR}
-                   "-DMATCH=divergence=1e\\+50.*Cycle type ${cycle}"
-                   -P ${PROJECT_SOURCE_DIR}/tests/e2e/expect.cmake)
-  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2)
+  list(GET c 0 base)
+  list(GET c 1 model)
+  list(GET c 2 cycle)
+  solver_expect(solver_iterative_cycle_${base}_${model}_np2
+    MATCH "divergence=1e\\+50.*Cycle type ${cycle}"
+    ARGS ${EX}/${base}.yaml -model_bending ${model} -solver iterative -ksp_view)
 endforeach()
 # The user's -snes_lag_preconditioner replaces thinshell's reuse (PETSc options override the
 # policy): lag 1 is a setup per solve.

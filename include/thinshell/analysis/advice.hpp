@@ -123,8 +123,8 @@ std::vector<Finding> advise_path(const Case &c, const std::vector<StepRecord> &s
 /// The findings of one run: pre-solve, then post-solve; each printed once, as it is found.
 class Advice {
 public:
-  /// Measure the scene, decide and print the new findings. Collective.
-  PetscErrorCode before_solve(const Case &c, const Model &model);
+  /// Decide and print the new findings on the scene g (measure_scene). Collective on comm.
+  PetscErrorCode before_solve(MPI_Comm comm, const Case &c, const SceneGeometry &g);
   /// From the last converged step of steps (none: nothing), whose state is u. Collective.
   PetscErrorCode after_solve(const Case &c, Assembler &assembler, Vec u,
                              const std::vector<StepRecord> &steps);

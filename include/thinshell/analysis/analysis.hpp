@@ -4,6 +4,7 @@
 // path, interrupts, restart) lives in the base class. Chosen by -analysis and -load_control.
 #pragma once
 
+#include "thinshell/analysis/advice.hpp"
 #include "thinshell/assembly/assembler.hpp"
 #include "thinshell/io/output.hpp"
 #include "thinshell/solver/newton.hpp"
@@ -60,6 +61,8 @@ public:
   Vec solution() const { return u_; }
   /// The reactions and equilibrium check of the last recorded step (null before one).
   const Reactions *last_reactions() const { return have_reactions_ ? &reactions_ : nullptr; }
+  /// The rest surface and supports, measured at setup (the advice and the solver policy).
+  const SceneGeometry &scene() const { return scene_; }
 
 protected:
   /// Energy, probes, residual and reactions of the converged state u at lambda (the reactions of
@@ -90,6 +93,7 @@ protected:
   Model *model_ = nullptr;
   Assembler *assembler_ = nullptr;
   Newton newton_;
+  SceneGeometry scene_;
   Vec u_ = nullptr;
   Vec mask_ = nullptr;         ///< 1 on free dofs
   Vec eig_warm_ = nullptr;     ///< eigenvector estimate for the eigenvalue nearest zero
