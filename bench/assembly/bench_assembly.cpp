@@ -22,6 +22,7 @@
 
 #include "thinshell/assembly/assembler.hpp"
 #include "thinshell/case/case.hpp"
+#include "thinshell/model/bending.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -80,8 +81,8 @@ std::unique_ptr<Problem> build(const ModelCase &mc) {
                 THINSHELL_SOURCE_DIR, mc.mesh_size, mc.bending);
   BENCH_CHECK(PetscOptionsClear(nullptr));
   BENCH_CHECK(PetscOptionsInsertString(nullptr, options));
-  BENCH_CHECK(read_case(PETSC_COMM_WORLD, "", 0, nullptr, p->c));
-  const BendingModelInfo &bm = bending_model_info(p->c.model.bending);
+  BENCH_CHECK(read_case(PETSC_COMM_WORLD, "", 0, nullptr, bending_model_choices(), p->c));
+  const BendingModelInfo &bm = bending_model(p->c.model.bending);
   MeshReadOptions ropts;
   ropts.mesh_size = p->c.mesh.size;
   BENCH_CHECK(load_local_mesh(PETSC_COMM_WORLD, p->c.mesh.file, ropts, PartitionMethod::Metis,

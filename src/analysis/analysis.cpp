@@ -40,7 +40,7 @@ PetscErrorCode Analysis::setup(const Case &c, Model &model, Assembler &assembler
   PetscCall(assembler.free_mask(mask_));
   // The scene, measured once: the advice reads it, and the linear-solver policy what it needs
   // of it (a flat plate, its loads transverse).
-  PetscCall(measure_scene(c, model, scene_));
+  PetscCall(measure_scene(model.mesh(), model.scene_supports(), scene_));
   SolverScene scene;
   scene.plate = scene_.flat;
   scene.transverse = scene_.flat && in_plane_loads(c, scene_).empty();

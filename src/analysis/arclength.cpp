@@ -228,8 +228,10 @@ PetscErrorCode ArcLengthAnalysis::run(ResultWriter *writer, SolveOutcome &out,
     if (!*v) PetscCall(VecDuplicate(u_, v));
   const int nmax = st.steps;
   const double ds0 = std::sqrt(2.0) / nmax;
-  const double ds_min = st.arclength_min > 0 ? st.arclength_min : 1e-4 * ds0;
-  const double ds_max = st.arclength_max > 0 ? st.arclength_max : 1e4 * ds0;
+  const double ds_min =
+      st.arclength_min > 0 ? st.arclength_min : StepSettings::kArclengthMinFactor * ds0;
+  const double ds_max =
+      st.arclength_max > 0 ? st.arclength_max : StepSettings::kArclengthMaxFactor * ds0;
   const std::string saved_in = writer ? " in " + writer->dir() : std::string();
 
   // The scale u0: the linear response to the whole load at the rest state.

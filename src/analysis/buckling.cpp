@@ -172,10 +172,10 @@ PetscErrorCode BucklingAnalysis::prepare() {
       PetscCall(PCFactorGetMatSolverType(spc, &solver));
     PetscCall(PCGetOptionsPrefix(spc, &prefix));
     if (solver && std::strcmp(solver, MATSOLVERMUMPS) == 0)
-      PetscCall(default_mumps_workspace(prefix));
+      PetscCall(default_mumps_workspace(case_->petsc, prefix));
   }
   PetscCall(EPSSolve(eps));
-  PetscCall(check_unused_options(comm, true));
+  if (options_check_) PetscCall(options_check_(false));
   PetscInt nconv;
   PetscCall(EPSGetConverged(eps, &nconv));
   converged_ = static_cast<int>(nconv);

@@ -2,6 +2,7 @@
 
 #include "thinshell/app/run.hpp"
 #include "thinshell/io/json.hpp"
+#include "thinshell/model/bending.hpp"
 #include "thinshell/solver/memory.hpp"
 
 #include <algorithm>
@@ -261,8 +262,8 @@ double largest_fitting(const RunResult &r, int ranks) {
 
 } // namespace
 
-double expected_order(BendingModel) {
-  return 2.0;
+double expected_order(const std::string &bending) {
+  return bending_model(bending).order;
 }
 
 Richardson richardson(const std::vector<double> &f1, const std::vector<double> &f2,
@@ -331,7 +332,7 @@ PetscErrorCode run_accuracy(MPI_Comm comm, const Case &c, int &status) {
                 "accuracy: target %.3g (relative) on probe(s) %s; meshes from h = %g, "
                 "refined by %g; expected order %g (%s)\n",
                 c.accuracy.target, probe_names.c_str(), c.mesh.size, r,
-                expected_order(c.model.bending), to_string(c.model.bending)));
+                expected_order(c.model.bending), c.model.bending.c_str()));
   RunResult best; // the latest solved mesh, whose output the folder holds
   bool have_best = false;
   double h = c.mesh.size;

@@ -9,8 +9,10 @@
 #include "thinshell/io/json.hpp"
 #include "thinshell/io/output.hpp"
 #include "thinshell/mesh/local_mesh.hpp"
+#include "thinshell/model/bending.hpp"
 #include "thinshell/solver/interrupt.hpp"
 #include "thinshell/solver/memory.hpp"
+#include "thinshell/solver/newton.hpp"
 
 #include <slepcsys.h>
 
@@ -22,6 +24,7 @@
 #include <filesystem>
 #include <memory>
 #include <new>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -29,17 +32,25 @@ namespace thinshell {
 
 namespace {
 
-const char kHelp[] =
-    "thinshell: statics of thin elastic plates and shells (Kirchhoff-Love) on PETSc.\n"
-    "Usage: mpiexec -n N thinshell CASE.yaml [options]\n"
-    "The case file is a YAML file of PETSc options (nested keys join with '_'); options on the\n"
-    "command line override it. Every thinshell option is listed below with its default.\n"
-    "Solver defaults (each a PETSc option that the command line or the case overrides):\n"
-    "  -snes_type newtonls, line search on the energy (basic for loads without a potential)\n"
-    "  -snes_rtol 1e-9 -snes_stol 1e-10 -snes_max_it 50\n"
-    "  -ksp_type preonly -pc_type lu -pc_factor_mat_solver_type mumps\n"
-    "Model advice: before and after the solve, 'thinshell: warning: <why>; <what instead>' where\n"
-    "the case needs what the bending model or -model_linear lacks (also in summary.json).\n";
+// The text -help prints above the options; the numbers are the defaults' own constants.
+std::string help_text() {
+  std::ostringstream h;
+  h << "thinshell: statics of thin elastic plates and shells (Kirchhoff-Love) on PETSc.\n"
+       "Usage: mpiexec -n N thinshell CASE.yaml [options]\n"
+       "The case file is a YAML file of PETSc options (nested keys join with '_'); options on the\n"
+       "command line override it. Every thinshell option is listed below with its default.\n"
+       "Solver defaults (each a PETSc option that the command line or the case overrides):\n"
+       "  -snes_type newtonls, line search on the energy (basic for loads without a potential)\n"
+    << "  -snes_rtol " << Newton::kRtol << " -snes_stol " << Newton::kStol << " -snes_max_it "
+    << Newton::kMaxIt << "\n"
+    << "  the linear solver chosen by -solver (auto: MUMPS Cholesky, or LU where the Jacobian is\n"
+       "  unsymmetric, reused under GMRES across Newton iterations while it fits the memory;\n"
+       "  CG with BoomerAMG beyond); -ksp_type or -pc_type take over from it\n"
+       "Model advice: before and after the solve, 'thinshell: warning: <why>; <what instead>' "
+       "where\n"
+       "the case needs what the bending model or -model_linear lacks (also in summary.json).\n";
+  return h.str();
+}
 
 // User input errors print one line from rank 0; anything else gets PETSc's traceback.
 PetscErrorCode error_handler(MPI_Comm comm, int line, const char *fun, const char *file,
@@ -148,7 +159,7 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
   PetscFunctionBeginUser;
   PetscCall(insert_case_file(comm, case_file, argc, argv));
   Case c;
-  PetscCall(read_case(comm, case_file, argc, argv, c));
+  PetscCall(read_case(comm, case_file, argc, argv, bending_model_choices(), c));
   PetscBool help = PETSC_FALSE;
   PetscCall(PetscOptionsHasHelp(nullptr, &help));
   if (help) PetscFunctionReturn(PETSC_SUCCESS);
@@ -182,7 +193,7 @@ PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &re
   LocalMesh mesh;
   MeshReadOptions ropts;
   ropts.mesh_size = c.mesh.size;
-  const BendingModelInfo &bending = bending_model_info(c.model.bending);
+  const BendingModelInfo &bending = bending_model(c.model.bending);
   PetscCall(load_local_mesh(comm, c.mesh.file, ropts, c.mesh.partition, mesh, bending.flaps,
                             bending.edges));
   if (c.mesh.view) {
@@ -197,6 +208,11 @@ PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &re
   Assembler assembler;
   PetscCall(assembler.setup(model));
   std::unique_ptr<Analysis> analysis = make_analysis(c);
+  // A misspelled option is an error, found once every option has been read (PETSc reads some,
+  // e.g. -mat_mumps_*, only inside the first solve): the analysis calls this then.
+  analysis->set_options_check([comm](bool stability_later) {
+    return check_unused_options(comm, true, nullptr, stability_later);
+  });
   PetscCall(analysis->setup(c, model, assembler));
   // Everything that can be checked before solving is, before the output folder is touched.
   PetscCall(check_probes(mesh, c.output.probes));
@@ -317,7 +333,8 @@ int run(int argc, char **argv) {
   args.push_back(nullptr);
   char **pargv = args.data();
   // SLEPc (buckling eigenproblems) initializes PETSc too.
-  if (SlepcInitialize(&pargc, &pargv, nullptr, kHelp)) return 1;
+  const std::string help = help_text();
+  if (SlepcInitialize(&pargc, &pargv, nullptr, help.c_str())) return 1;
   PetscPushErrorHandler(error_handler, nullptr);
   install_interrupt_handlers();
   int status = 0;

@@ -68,21 +68,7 @@ void add_force(Resultant &r, const Eigen::Vector3d &x, const Eigen::Vector3d &f)
   add(r.moment, x.cross(f));
 }
 
-double norm_sum(const std::array<double, 3> &a, const std::array<double, 3> &b) {
-  return std::sqrt((a[0] + b[0]) * (a[0] + b[0]) + (a[1] + b[1]) * (a[1] + b[1]) +
-                   (a[2] + b[2]) * (a[2] + b[2]));
-}
-
 } // namespace
-
-double Reactions::force_residual() const {
-  return load_magnitude > 0 ? norm_sum(total.force, load.force) / load_magnitude : std::nan("");
-}
-
-double Reactions::moment_residual() const {
-  const double scale = lever * load_magnitude;
-  return scale > 0 ? norm_sum(total.moment, load.moment) / scale : std::nan("");
-}
 
 PetscErrorCode Assembler::reactions(Vec u, double lambda, Reactions &r, Vec u0) {
   PetscFunctionBeginUser;

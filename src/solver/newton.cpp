@@ -219,10 +219,7 @@ PetscErrorCode Newton::setup(const Case &c, Model &model, Assembler &assembler,
   PetscCall(SNESSetFunction(snes_, r_, form_function, this));
   PetscCall(SNESSetJacobian(snes_, assembler.matrix(), assembler.matrix(), form_jacobian, this));
   if (model.conservative()) PetscCall(SNESSetObjective(snes_, form_objective, this));
-  // Defaults. The residual's round-off floor on thin plates is set by the membrane forces
-  // (about eps E t |grad u|); rtol 1e-9 sits above it down to t/a = 1e-5, and stol ends the
-  // iteration once Newton's update is negligible against the displacement.
-  PetscCall(SNESSetTolerances(snes_, 1e-50, 1e-9, 1e-10, 50, 10000));
+  PetscCall(SNESSetTolerances(snes_, kAtol, kRtol, kStol, kMaxIt, kMaxFuncs));
   PetscCall(linear_.set_defaults(ksp(), c, assembler, model.conservative(), scene));
   if (linear_.needs_subdomain_matrix()) {
     PetscCall(assembler.setup_subdomain_matrix());
@@ -262,8 +259,7 @@ PetscErrorCode Newton::setup(const Case &c, Model &model, Assembler &assembler,
   // thin shells (membrane forces dwarf bending forces), so without one take full Newton steps
   // and rely on load-step cutbacks. Set after SNESSetFromOptions (which installs its own
   // default), unless the user chose one with -snes_linesearch_type.
-  PetscBool user_ls;
-  PetscCall(PetscOptionsHasName(nullptr, nullptr, "-snes_linesearch_type", &user_ls));
+  const bool user_ls = c.petsc.given("-snes_linesearch_type");
   PetscCall(SNESGetLineSearch(snes_, &ls));
   if (!user_ls && model.conservative()) {
     PetscCall(SNESLineSearchSetType(ls, SNESLINESEARCHSHELL));
@@ -303,7 +299,6 @@ PetscErrorCode Newton::energy(Vec u, double lambda, double *E) {
 }
 
 PetscErrorCode Newton::solve(Vec u, double lambda, double f_ref, NewtonResult &r) {
-  MPI_Comm comm = model_->mesh().comm;
   PetscFunctionBeginUser;
   r = NewtonResult();
   lambda_ = lambda;
@@ -337,7 +332,7 @@ PetscErrorCode Newton::solve(Vec u, double lambda, double f_ref, NewtonResult &r
   seconds_ += MPI_Wtime() - t0;
   // A misspelled PETSc option is an error, found once every option has been read (PETSc reads
   // some, e.g. -mat_mumps_*, only inside the first solve).
-  if (first_solve_) PetscCall(check_unused_options(comm, true, nullptr, linear_.eigen_stability()));
+  if (first_solve_ && options_check_) PetscCall(options_check_(linear_.eigen_stability()));
   first_solve_ = false;
   PetscInt its;
   PetscReal fnorm;

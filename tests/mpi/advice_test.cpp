@@ -1,6 +1,7 @@
 // Model advice, the measurements: measure_scene on the stock meshes (curvature radius, right
 // angles, neighbour symmetry, slivers, free and pinned boundary), the same on 1 and 2 ranks.
 #include "thinshell/analysis/advice.hpp"
+#include "thinshell/model/bending.hpp"
 
 #include <gtest/gtest.h>
 
@@ -21,13 +22,13 @@ SceneGeometry scene(const std::string &options) {
   Model model;
   EXPECT_EQ(PetscOptionsClear(nullptr), 0);
   EXPECT_EQ(PetscOptionsInsertString(nullptr, options.c_str()), 0);
-  EXPECT_EQ(read_case(PETSC_COMM_WORLD, "", 0, nullptr, c), 0);
-  const BendingModelInfo &bm = bending_model_info(c.model.bending);
+  EXPECT_EQ(read_case(PETSC_COMM_WORLD, "", 0, nullptr, bending_model_choices(), c), 0);
+  const BendingModelInfo &bm = bending_model(c.model.bending);
   EXPECT_EQ(load_local_mesh(PETSC_COMM_WORLD, c.mesh.file, {c.mesh.size}, PartitionMethod::Metis,
                             mesh, bm.flaps, bm.edges),
             0);
   EXPECT_EQ(model.setup(c, mesh), 0);
-  EXPECT_EQ(measure_scene(c, model, g), 0);
+  EXPECT_EQ(measure_scene(mesh, model.scene_supports(), g), 0);
   PetscOptionsClear(nullptr);
   return g;
 }

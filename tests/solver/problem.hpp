@@ -4,6 +4,7 @@
 
 #include "thinshell/assembly/assembler.hpp"
 #include "thinshell/case/case.hpp"
+#include "thinshell/model/bending.hpp"
 
 #include <gtest/gtest.h>
 
@@ -22,8 +23,8 @@ struct Problem {
 inline void build(Problem &p, const std::string &options) {
   ASSERT_EQ(PetscOptionsClear(nullptr), 0);
   ASSERT_EQ(PetscOptionsInsertString(nullptr, options.c_str()), 0);
-  ASSERT_EQ(read_case(PETSC_COMM_WORLD, "", 0, nullptr, p.c), 0);
-  const BendingModelInfo &bm = bending_model_info(p.c.model.bending);
+  ASSERT_EQ(read_case(PETSC_COMM_WORLD, "", 0, nullptr, bending_model_choices(), p.c), 0);
+  const BendingModelInfo &bm = bending_model(p.c.model.bending);
   ASSERT_EQ(load_local_mesh(PETSC_COMM_WORLD, p.c.mesh.file, {p.c.mesh.size}, p.c.mesh.partition,
                             p.mesh, bm.flaps, bm.edges),
             0);

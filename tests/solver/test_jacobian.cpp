@@ -417,7 +417,7 @@ TEST(AssemblyPlan, RecordsAgainWhenTheElementsChange) {
   ASSERT_EQ(PetscOptionsClear(nullptr), 0);
   ASSERT_EQ(PetscOptionsInsertString(nullptr, (kPlanSupports + "-load_pressure 0").c_str()), 0);
   Case c2;
-  ASSERT_EQ(read_case(PETSC_COMM_WORLD, "", 0, nullptr, c2), 0);
+  ASSERT_EQ(read_case(PETSC_COMM_WORLD, "", 0, nullptr, bending_model_choices(), c2), 0);
   ASSERT_EQ(p.model.setup(c2, p.mesh), 0); // the same supports: the same constrained dofs
   ASSERT_EQ(p.assembler.jacobian(u, 0.7, J), 0);
   EXPECT_EQ(p.assembler.jacobian_recordings(), 2);

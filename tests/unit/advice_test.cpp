@@ -41,7 +41,7 @@ SceneGeometry clean_shell(Case &c) {
   return g;
 }
 
-Case with_model(BendingModel m) {
+Case with_model(const std::string &m) {
   Case c;
   c.model.bending = m;
   return c;
@@ -58,23 +58,23 @@ std::vector<std::string> codes(const std::vector<Finding> &f) {
 }
 
 TEST(Advice, DefaultModelIsMorley) {
-  EXPECT_EQ(Case().model.bending, BendingModel::Morley);
+  EXPECT_EQ(Case().model.bending, "morley");
 }
 
 TEST(Advice, CleanScenesGiveNothing) {
-  for (BendingModel m : {BendingModel::Morley, BendingModel::Hinge, BendingModel::Midedge}) {
+  for (const char *m : {"morley", "hinge", "midedge"}) {
     EXPECT_THAT(codes(advise_scene(with_model(m), clean_plate())), IsEmpty());
     SolutionMeasures s{0.5e-3, 0.01}; // w = t/20
     Case c = with_model(m);
     c.model.linear = true;
     EXPECT_THAT(codes(advise_solution(c, s)), IsEmpty());
   }
-  Case c = with_model(BendingModel::Morley);
+  Case c = with_model("morley");
   EXPECT_THAT(codes(advise_scene(c, clean_shell(c))), IsEmpty());
 }
 
 TEST(Advice, HingeOnACurvedShell) {
-  Case c = with_model(BendingModel::Hinge);
+  Case c = with_model("hinge");
   SceneGeometry g = clean_shell(c);
   EXPECT_THAT(codes(advise_scene(c, g)), ElementsAre("hinge_nu_curved"));
   // Curved means span^2 / (R t) above 1: a nearly flat plate (R = 2 span^2/t) is not.
@@ -85,21 +85,21 @@ TEST(Advice, HingeOnACurvedShell) {
   EXPECT_THAT(codes(advise_scene(c, g)), IsEmpty());
   g.radius = 0.9 / c.material.thickness;
   EXPECT_THAT(codes(advise_scene(c, g)), ElementsAre("hinge_nu_curved"));
-  EXPECT_THAT(codes(advise_scene(with_model(BendingModel::Morley), g)), IsEmpty());
+  EXPECT_THAT(codes(advise_scene(with_model("morley"), g)), IsEmpty());
 }
 
 TEST(Advice, HingeWithFreeEdges) {
-  Case c = with_model(BendingModel::Hinge);
+  Case c = with_model("hinge");
   SceneGeometry g = clean_plate();
   g.free_length = 0.5 * advice::kFreeFraction * g.boundary_length;
   EXPECT_THAT(codes(advise_scene(c, g)), IsEmpty());
   g.free_length = 3;
   EXPECT_THAT(codes(advise_scene(c, g)), ElementsAre("hinge_nu_free_edge"));
-  EXPECT_THAT(codes(advise_scene(with_model(BendingModel::Midedge), g)), IsEmpty());
+  EXPECT_THAT(codes(advise_scene(with_model("midedge"), g)), IsEmpty());
 }
 
 TEST(Advice, HingeWithACurvedPinnedEdge) {
-  Case c = with_model(BendingModel::Hinge);
+  Case c = with_model("hinge");
   SceneGeometry g = clean_plate();
   g.pinned_turning = 0.9 * advice::kCurvedEdgeTurning;
   EXPECT_THAT(codes(advise_scene(c, g)), IsEmpty());
@@ -111,7 +111,7 @@ TEST(Advice, HingeWithACurvedPinnedEdge) {
 }
 
 TEST(Advice, HingeOnAPlateLoadedInItsPlane) {
-  Case c = with_model(BendingModel::Hinge);
+  Case c = with_model("hinge");
   SceneGeometry g = clean_plate();
   c.load.pressure = 1;
   c.load.force.push_back({"center", {0, 0, 1}});
@@ -124,7 +124,7 @@ TEST(Advice, HingeOnAPlateLoadedInItsPlane) {
   g.flat = false;
   EXPECT_THAT(codes(advise_scene(c, g)), IsEmpty());
   // A prescribed in-plane displacement on another plate, normal x.
-  Case d = with_model(BendingModel::Hinge);
+  Case d = with_model("hinge");
   g.flat = true;
   g.normal = {1, 0, 0};
   d.bc.displace.push_back({"top", {0, 0, -0.01}});
@@ -135,16 +135,14 @@ TEST(Advice, HingeOnAPlateLoadedInItsPlane) {
 TEST(Advice, StructuredMeshes) {
   SceneGeometry g = clean_plate();
   g.right = static_cast<long long>(advice::kRightFraction * g.triangles); // not above
-  EXPECT_THAT(codes(advise_scene(with_model(BendingModel::Hinge), g)), IsEmpty());
+  EXPECT_THAT(codes(advise_scene(with_model("hinge"), g)), IsEmpty());
   g.right = g.triangles;
-  EXPECT_THAT(codes(advise_scene(with_model(BendingModel::Hinge), g)),
-              ElementsAre("structured_mesh"));
+  EXPECT_THAT(codes(advise_scene(with_model("hinge"), g)), ElementsAre("structured_mesh"));
   // Right triangles with the diagonals one way are fine for the mid-edge models.
-  EXPECT_THAT(codes(advise_scene(with_model(BendingModel::Midedge), g)), IsEmpty());
+  EXPECT_THAT(codes(advise_scene(with_model("midedge"), g)), IsEmpty());
   g.mirror_only = g.hinges / 2;
-  EXPECT_THAT(codes(advise_scene(with_model(BendingModel::Midedge), g)),
-              ElementsAre("structured_mesh"));
-  EXPECT_THAT(codes(advise_scene(with_model(BendingModel::Morley), g)), IsEmpty());
+  EXPECT_THAT(codes(advise_scene(with_model("midedge"), g)), ElementsAre("structured_mesh"));
+  EXPECT_THAT(codes(advise_scene(with_model("morley"), g)), IsEmpty());
 }
 
 TEST(Advice, Slivers) {
@@ -152,22 +150,22 @@ TEST(Advice, Slivers) {
   g.slivers = 3;
   g.worst_aspect = 1e3;
   g.worst_tag = 324;
-  const auto f = advise_scene(with_model(BendingModel::Hinge), g);
+  const auto f = advise_scene(with_model("hinge"), g);
   EXPECT_THAT(codes(f), ElementsAre("sliver"));
   EXPECT_THAT(f[0].message, ::testing::HasSubstr("gmsh element 324"));
-  EXPECT_THAT(codes(advise_scene(with_model(BendingModel::Midedge), g)), ElementsAre("sliver"));
-  EXPECT_THAT(codes(advise_scene(with_model(BendingModel::Morley), g)), IsEmpty());
+  EXPECT_THAT(codes(advise_scene(with_model("midedge"), g)), ElementsAre("sliver"));
+  EXPECT_THAT(codes(advise_scene(with_model("morley"), g)), IsEmpty());
 }
 
 TEST(Advice, Thickness) {
-  Case c = with_model(BendingModel::Morley);
+  Case c = with_model("morley");
   SceneGeometry g = clean_plate();
   c.material.thickness = advice::kThickRatio * g.span; // a tenth: still thin
   EXPECT_THAT(codes(advise_scene(c, g)), IsEmpty());
   c.material.thickness = 0.11;
   EXPECT_THAT(codes(advise_scene(c, g)), ElementsAre("thick"));
   // On a shell, against the radius too: t = 0.3 on R = 2, span 10.
-  Case s = with_model(BendingModel::Morley);
+  Case s = with_model("morley");
   g = clean_shell(s);
   g.span = 10;
   g.radius = 2;
@@ -179,7 +177,7 @@ TEST(Advice, Thickness) {
 }
 
 TEST(Advice, BoundaryLayer) {
-  Case c = with_model(BendingModel::Morley);
+  Case c = with_model("morley");
   SceneGeometry g = clean_shell(c); // sqrt(R t) = 2.5
   g.mean_boundary_edge = 1.24;
   EXPECT_THAT(codes(advise_scene(c, g)), IsEmpty());
@@ -190,7 +188,7 @@ TEST(Advice, BoundaryLayer) {
   // No layer on a plate.
   g = clean_plate();
   g.mean_boundary_edge = 0.09;
-  EXPECT_THAT(codes(advise_scene(with_model(BendingModel::Morley), g)), IsEmpty());
+  EXPECT_THAT(codes(advise_scene(with_model("morley"), g)), IsEmpty());
 }
 
 TEST(Advice, AllHeld) {

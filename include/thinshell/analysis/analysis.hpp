@@ -54,6 +54,12 @@ public:
   /// a SIGINT or SIGTERM arrives. Collective.
   virtual PetscErrorCode run(ResultWriter *writer, SolveOutcome &out, const RestartReader *restart,
                              const StepCallback &on_step) = 0;
+  /// The check that every option given has been read, to call once every option has been
+  /// (after the first solve or eigensolve): the driver's, which knows the case layer's.
+  void set_options_check(OptionsCheck f) {
+    options_check_ = f;
+    newton_.set_options_check(std::move(f));
+  }
   /// The summary.json sections every analysis has: "analysis" and "stability".
   std::vector<std::pair<std::string, std::string>> summary_sections() const;
   Newton &newton() { return newton_; }
@@ -89,6 +95,7 @@ protected:
   void find_events(SolveOutcome &out) const;
   virtual const char *name() const = 0;
 
+  OptionsCheck options_check_;
   const Case *case_ = nullptr;
   Model *model_ = nullptr;
   Assembler *assembler_ = nullptr;
@@ -103,17 +110,6 @@ protected:
   Reactions reactions_;           ///< of the last recorded step
   bool have_reactions_ = false;
 };
-
-/// The step's summary.json members "reactions" ({GROUP: {"force", "moment"[, "edge_moment"]}})
-/// and "equilibrium" (the loads' and the reactions' totals, and the relative residuals).
-/// (src/analysis/equilibrium.cpp)
-void add_reactions_json(const Reactions &r, StepRecord &rec);
-/// Print each group's reaction and the equilibrium check (rank 0). Collective.
-PetscErrorCode print_reactions(MPI_Comm comm, const Reactions &r);
-/// "energy E" for a step line, or "energy n/a (...)" when the loads have no potential.
-std::string energy_text(double energy);
-/// Why a step's energy is null in summary.json when the loads have no potential.
-extern const char *const kNoPotentialNote;
 
 /// The analysis the case asks for (-analysis, -load_control).
 std::unique_ptr<Analysis> make_analysis(const Case &c);

@@ -34,10 +34,10 @@ struct Richardson {
 Richardson richardson(const std::vector<double> &f1, const std::vector<double> &f2,
                       const std::vector<double> &f3, double r, double expected);
 
-/// The order in which the displacement at a point converges under the bending model: 2 for
-/// every model (morley: Morley's element, O(h^2) in the deflection; hinge and midedge on
-/// unstructured meshes, measured in docs/VERIFICATION.md; the linear membrane triangle).
-double expected_order(BendingModel m);
+/// The order in which the displacement at a point converges under the bending model (its
+/// registry entry: 2 for every model; morley: Morley's element, O(h^2) in the deflection; hinge
+/// and midedge on unstructured meshes, measured in docs/VERIFICATION.md).
+double expected_order(const std::string &bending);
 
 /// The accuracy loop for c (c.accuracy.active()); sets the exit status: 0 target reached, 1
 /// out of reach (unknowns, memory) or a failed solve, 128 + signal when interrupted.

@@ -1,32 +1,29 @@
 // The validated settings of a load case, read from the PETSc options database (a load case is a
-// YAML file of PETSc options; the command line overrides it).
+// YAML file of PETSc options; the command line overrides it). One struct per concern; each reads
+// and checks its own options (its read(), src/case/settings.cpp, in the order of this file):
+// the option's name, help, default and range stand together there. read_case is the list of
+// those calls and the checks across structs. `thinshell -help` prints every option.
 #pragma once
 
 #include "thinshell/mesh/local_mesh.hpp"
 
 #include <array>
 #include <limits>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace thinshell {
 
-enum class BendingModel { Hinge, Midedge, Morley, None };
+class OptionReader; // src/case/options.hpp
 
-/// The bending models, chosen by name with -model_bending: one line each in bending_models()
-/// (src/case/case.cpp), with the stencil data the mesh layer must distribute for it and the
-/// description -help shows.
-struct BendingModelInfo {
-  const char *name;
-  BendingModel model;
-  bool flaps; ///< needs each triangle's three neighbours (triangle-based models, and the hinge
-              ///< model's curvature field)
-  bool edges; ///< has one unknown per edge
-  const char *description;
+/// A named alternative of an option whose alternatives a layer above registers (the bending
+/// models: include/thinshell/model/bending.hpp), as read_case takes them.
+struct OptionChoice {
+  std::string name, description;
 };
-const std::vector<BendingModelInfo> &bending_models();
-const BendingModelInfo &bending_model_info(BendingModel m);
+
 enum class HingeEnergyKind { Shells, Willmore, Cloth };
 enum class MembraneModel { StVK, Linear, None };
 
@@ -35,40 +32,51 @@ struct MeshSettings {
   double size = 0.0; ///< -mesh_size (0: as the .geo says)
   bool view = false; ///< -mesh_view
   PartitionMethod partition = PartitionMethod::Metis; ///< -partition
+  PetscErrorCode read(OptionReader &o);
 };
 
 struct ModelSettings {
-  BendingModel bending = BendingModel::Morley; ///< -model_bending (morley: right on any mesh)
-  HingeEnergyKind hinge_energy = HingeEnergyKind::Shells;
-  MembraneModel membrane = MembraneModel::StVK;
+  /// Small-deflection theory (-model_linear) holds while |w| is at most this fraction of t and
+  /// the normals turn by at most kLinearMaxRotation radians (the advice warns beyond).
+  static constexpr double kLinearMaxDeflection = 0.1;
+  static constexpr double kLinearMaxRotation = 0.05;
+  std::string bending = "morley"; ///< -model_bending, a registered name (morley: right on any mesh)
+  HingeEnergyKind hinge_energy = HingeEnergyKind::Shells; ///< -model_hinge_energy
+  MembraneModel membrane = MembraneModel::StVK;           ///< -model_membrane
   bool linear = false; ///< -model_linear: one linear solve about the rest state
+  PetscErrorCode read(OptionReader &o, const std::vector<OptionChoice> &bending_models);
 };
 
 struct Material {
-  double E = 1.0, nu = 0.3, thickness = 0.01;
+  double E = 1.0, nu = 0.3, thickness = 0.01; ///< -material_E, _nu, _thickness
+  PetscErrorCode read(OptionReader &o);
 };
 
 using Vec3 = std::array<double, 3>;
 
 struct Supports {
-  std::vector<std::string> clamped, pinned;
+  std::vector<std::string> clamped, pinned;           ///< -bc_clamped, -bc_pinned
   std::vector<std::string> fix[3];                    ///< -bc_fix_x, _y, _z
   std::vector<std::string> symmetry[3];               ///< -bc_symmetry_x, _y, _z
   std::vector<std::pair<std::string, Vec3>> displace; ///< -bc_displace G, -bc_displace_G u
+  PetscErrorCode read(OptionReader &o);
 };
 
 struct Loads {
-  double pressure = 0.0;
-  Vec3 traction{0, 0, 0};
+  double pressure = 0.0;                              ///< -load_pressure
+  Vec3 traction{0, 0, 0};                             ///< -load_traction
   std::vector<std::pair<std::string, Vec3>> force;    ///< -load_force G, -load_force_G f
   std::vector<std::pair<std::string, double>> moment; ///< -load_moment G, -load_moment_G m
   bool any() const;
+  PetscErrorCode read(OptionReader &o);
 };
 
 enum class LoadControl { Load, ArcLength };
 enum class AnalysisKind { Static, Buckling };
 
 struct StepSettings {
+  /// Arc-length's bounds when not given: these times the first arc length.
+  static constexpr double kArclengthMinFactor = 1e-4, kArclengthMaxFactor = 1e4;
   int steps = 1;                ///< -load_steps (arc-length: the maximum number of steps)
   int max_cutbacks = 8;         ///< -load_max_cutbacks
   bool secant_predictor = true; ///< -load_predictor secant|none
@@ -76,8 +84,9 @@ struct StepSettings {
   double max_factor = 1.0;                 ///< -load_max_factor: arc-length ends past it
   double min_factor = -std::numeric_limits<double>::infinity(); ///< -load_min_factor
   int arclength_target_its = 3; ///< -arclength_target_its: Newton iterations a step aims at
-  double arclength_min = 0;     ///< -arclength_min (0: the first arc length / 1000)
-  double arclength_max = 0;     ///< -arclength_max (0: 100 times the first arc length)
+  double arclength_min = 0;     ///< -arclength_min (0: kArclengthMinFactor times the first)
+  double arclength_max = 0;     ///< -arclength_max (0: kArclengthMaxFactor times the first)
+  PetscErrorCode read(OptionReader &o);
 };
 
 /// Linear buckling (-analysis buckling) and imperfections taken from a buckling run.
@@ -86,6 +95,7 @@ struct BucklingSettings {
   std::string imperfection;          ///< -imperfection DIR: a buckling run's output folder
   int imperfection_mode = 1;         ///< -imperfection_mode k (1-based)
   double imperfection_amplitude = 0; ///< -imperfection_amplitude a (length)
+  PetscErrorCode read(OptionReader &o);
 };
 
 /// Stability along the path.
@@ -95,6 +105,7 @@ struct StabilitySettings {
   /// the tangent by LOBPCG or Jacobi-Davidson at every step; auto: with arc-length only.
   enum class Iterative { Auto, On, Off } iterative = Iterative::Auto;
   int modes = 3; ///< -stability_modes: how many lowest eigenvalues (negatives counted up to it)
+  PetscErrorCode read(OptionReader &o);
 };
 
 struct Probe {
@@ -103,9 +114,12 @@ struct Probe {
 };
 
 struct OutputSettings {
+  /// The values each triangle writes per step with -output_resultants (Model::fields).
+  static constexpr int kResultantValuesPerTriangle = 38;
   std::string dir; ///< -output (default results/<case name>)
   std::vector<Probe> probes;
   bool resultants = true; ///< -output_resultants: write the per-triangle resultant fields
+  PetscErrorCode read(OptionReader &o, const std::string &case_name);
 };
 
 /// A reference value to compare one probe component with at the end of the run.
@@ -115,12 +129,14 @@ struct Reference {
   double value = 0.0; ///< -reference_value
   std::string source; ///< -reference_source: where the value comes from (free text)
   bool active() const { return !probe.empty(); }
+  PetscErrorCode read(OptionReader &o);
 };
 
 /// How the run starts and what it may use.
 struct RunSettings {
   std::string restart;       ///< -restart DIR: continue from the last converged step saved there
   double memory_limit = 0.0; ///< -memory_limit GB per machine (0: MemAvailable of /proc/meminfo)
+  PetscErrorCode read(OptionReader &o);
 };
 
 enum class SolverPath { Auto, Direct, Iterative, Bddc };
@@ -128,6 +144,13 @@ enum class SolverPath { Auto, Direct, Iterative, Bddc };
 /// The linear-solver policy (src/solver/linear_solver.cpp); PETSc's -ksp_* / -pc_* options
 /// override whatever it chooses.
 struct SolverSettings {
+  /// Auto's bound on the direct path for a transversely loaded plate with vertex unknowns only,
+  /// under load control (-solver_direct_max_unknowns not given): the iterative path with
+  /// W-cycles is the faster beyond (docs/SCALING.md).
+  static constexpr double kPlateDirectMaxUnknowns = 2e5;
+  /// The iterative paths keep a preconditioner's setup while a solve's convergence rate (decades
+  /// per iteration) stays above the rate right after the setup divided by this.
+  static constexpr double kPcReuseSlowdown = 1.5;
   SolverPath path = SolverPath::Auto; ///< -solver auto|direct|iterative|bddc
   bool factor_reuse = true; ///< -solver_factor_reuse: direct path, a Krylov method on the last
                             ///< factor while it converges quickly
@@ -136,6 +159,7 @@ struct SolverSettings {
                             ///< setup kept within a load step while it converges as fast
   /// -solver_direct_max_unknowns (0: memory only; -1, not given: auto's own, LinearSolver)
   double direct_max_unknowns = -1;
+  PetscErrorCode read(OptionReader &o);
 };
 
 /// Accuracy on demand (-accuracy tol): the refine-and-estimate loop over whole runs
@@ -145,6 +169,22 @@ struct AccuracySettings {
   double refine = 2;       ///< -accuracy_refine: factor by which h shrinks from mesh to mesh
   double max_unknowns = 0; ///< -accuracy_max_unknowns (0: the largest that fits in memory)
   bool active() const { return target > 0; }
+  PetscErrorCode read(OptionReader &o);
+};
+
+/// What the user gave of the PETSc options that thinshell's solver policy consults or gives a
+/// default for, recorded once by read_case from the options database (the case file and the
+/// command line), so that the solver and analysis layers never probe the database themselves.
+struct PetscChoices {
+  /// Every option recorded: the solver layer asks given() and value() of these only.
+  static const std::vector<const char *> &names();
+  std::map<std::string, std::string> values; ///< the given ones: name -> value ("" when bare)
+  bool given(const std::string &name) const { return values.count(name) > 0; }
+  /// Its value ("" when not given).
+  std::string value(const std::string &name) const;
+  /// -ksp_type or -pc_type given: PETSc's options choose the linear solver.
+  bool user_solver() const { return given("-ksp_type") || given("-pc_type"); }
+  PetscErrorCode read();
 };
 
 struct Case {
@@ -164,17 +204,20 @@ struct Case {
   RunSettings run;
   SolverSettings solver;
   AccuracySettings accuracy;
+  PetscChoices petsc;
 };
 
 /// Insert the case file (YAML) into the options database, below the command line: options on the
 /// command line (argc, argv without the case file) override the file's. Collective.
+/// (src/case/case_file.cpp)
 PetscErrorCode insert_case_file(MPI_Comm comm, const std::string &case_file, int argc, char **argv);
 
 /// Read and validate every thinshell option (printing them all under -help). Collective.
 /// `argc, argv` are the command line, used to tell paths given there (resolved against the
 /// working directory) from paths in the case file (resolved against the case file's folder).
+/// `bending_models`: the names -model_bending may take, with their descriptions for -help.
 PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, char **argv,
-                         Case &c);
+                         const std::vector<OptionChoice> &bending_models, Case &c);
 
 /// Error on any option left unused whose name starts with one of thinshell's prefixes (a typo);
 /// when `all` is set, on any unused option at all, except those starting with `defer` (options
@@ -184,7 +227,6 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
 PetscErrorCode check_unused_options(MPI_Comm comm, bool all, const char *defer = nullptr,
                                     bool stability_later = false);
 
-const char *to_string(BendingModel m);
 const char *to_string(HingeEnergyKind m);
 const char *to_string(MembraneModel m);
 const char *to_string(LoadControl m);

@@ -84,45 +84,10 @@ struct SummaryInfo {
 };
 
 /// Writes the results of one run into a folder. Collective on the mesh's communicator; only rank
-/// 0 touches files. Displacements are gathered to rank 0 in gmsh node order.
-///
-/// solution.h5 (HDF5, all arrays in gmsh order, identical for any number of ranks):
-///   /geometry/coordinates      nv x 3 float64  rest coordinates, row i = vertex of file_index i
-///   /geometry/node_tags        nv     uint64   gmsh node tag of each row (increasing)
-///   /topology/triangles        nt x 3 int64    0-based rows of /geometry/coordinates, triangles
-///                                              in increasing gmsh element tag order
-///   /topology/triangle_tags    nt     uint64   gmsh element tag of each triangle
-///   /topology/edges            ne x 2 int64    only with edge unknowns (-model_bending morley):
-///                                              every mesh edge as its two rows of
-///                                              /geometry/coordinates, smaller first, rows sorted
-///   /steps/<k>/edge_rotation   ne     float64  with edge unknowns: the edge angle phi
-///                                              (radians) of each row of /topology/edges, the
-///                                              rotation of its mid-edge normal about the edge
-///                                              away from the mean of its triangles' normals
-///                                              (boundary edge: from its triangle's normal),
-///                                              signed for the edge oriented from its first
-///                                              vertex to its second (MIDEDGE_MATH.md)
-///   /topology/triangle_edges   nt x 3 int64    with edge unknowns: per triangle, the row of
-///                                              /topology/edges of its edge opposite each of its
-///                                              three vertices (in /topology/triangles' order)
-///   /steps/<k>/displacement    nv x 3 float64  converged step k = 0, 1, ... (decimal, no padding)
-///   /steps/<k>/<field>         the fields of the step (StepRecord::fields, Field): a Cell field
-///                              nt, nt x 3 or nt x 3 x 3 float64 in /topology/triangles' order, a
-///                              Node field nv, nv x 3 or nv x 3 x 3 in /geometry/coordinates'
-///                              order. From Model::fields: membrane_force, moment, stress_top,
-///                              stress_bottom (nt x 3 x 3), von_mises_top, von_mises_bottom (nt)
-///   /steps/<k>/triangle_edge_rotation  nt x 3 float64  with edge unknowns: edge_rotation of
-///                              the three edges of each triangle (/topology/triangle_edges), the
-///                              edge rotations as a cell field that ParaView shows
-///   /steps/<k> attributes      load_factor (float64), newton_iterations (int64), energy (float64),
-///                              load_increment (float64: the load step taken, after cutbacks)
-///   / attributes               format = "thinshell", format_version = 1, mesh_source, num_steps
-/// solution.xdmf (XDMF 3): a temporal collection, one Uniform grid per converged step with
-/// <Time Value=load_factor>, the triangles, the coordinates, a node Vector "displacement" and
-/// one Attribute per field of the step (Center Cell or Node, AttributeType Scalar, Vector or
-/// Tensor; triangle_edge_rotation a cell Vector), each referencing its dataset (before the first
-/// step: one Uniform grid of the rest geometry, no time).
-/// summary.json: see write_summary. Every file is written under "<name>.tmp" and renamed.
+/// 0 touches files. Displacements are gathered to rank 0 in gmsh node order, so that the files are
+/// the same for any number of ranks. The layout of solution.h5, solution.xdmf and summary.json
+/// is written once, in docs/guide/output.md; every file is written under "<name>.tmp" and
+/// renamed.
 class ResultWriter {
 public:
   /// Create (or reuse) the folder, check that it can be written, and write the rest geometry
@@ -142,18 +107,10 @@ public:
   /// /steps/<k>/<name> (nv x 3) and, with edge unknowns, /steps/<k>/<name>_edge.
   PetscErrorCode write_step(const StepRecord &step, Vec u,
                             const std::vector<std::pair<std::string, Vec>> &vectors = {});
-  /// (Re)write summary.json with all steps written so far (converged or not):
-  ///   {"case", "ranks", "mesh": {"vertices", "triangles", "hinges", "unknowns"},
-  ///    "steps": [{"load_factor", "converged", "newton_iterations", "energy",
-  ///               "probes": {NAME: {"point": [x,y,z], "displacement": [ux,uy,uz], "distance",
-  ///                                 FIELD: [[.,.,.],[.,.,.],[.,.,.]] for each probe field,
-  ///                                 e.g. "moment", "membrane_force"}}}],
-  ///    "converged", "message", "interrupted", "restarted_from", "timing": {"setup_s",
-  ///    "assembly_s", "solve_s", "total_s"}, "extra": {NAME: number}, "solution": {"h5", "xdmf",
-  ///    "steps_written"}}
-  /// Numbers round-trip exactly (shortest of %.15g..%.17g that reads back the same); NaN and
-  /// infinities are written as null. Collective; may be called before open() has written any
-  /// step, but needs open() to have succeeded.
+  /// (Re)write summary.json with all steps written so far (converged or not; its members:
+  /// docs/guide/output.md). Numbers round-trip exactly (shortest of %.15g..%.17g that reads back
+  /// the same); NaN and infinities are written as null. Collective; may be called before open() has
+  /// written any step, but needs open() to have succeeded.
   PetscErrorCode write_summary(const SummaryInfo &info, const std::vector<StepRecord> &steps);
   const std::string &dir() const { return dir_; }
   int steps_written() const { return steps_written_; }

@@ -40,6 +40,7 @@
 
 #include <petscsnes.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -49,7 +50,14 @@ namespace thinshell {
 /// 20-35 %, is exceeded by the delayed pivots of a symmetric indefinite factorization: INFOG(1)
 /// = -9 on a 2-rank buckling run). For the factorizations whose options have this prefix (null:
 /// none); only where MUMPS does factor (an option nobody reads would be reported as unused).
-PetscErrorCode default_mumps_workspace(const char *prefix);
+/// `user`: what the user gave (the case's record; an option given is left alone).
+PetscErrorCode default_mumps_workspace(const PetscChoices &user, const char *prefix);
+
+/// The check that every option given has been read (a typo is an error), which the driver hands
+/// down (app.cpp): called once every option has been read, after the first solve or
+/// eigensolve. `stability_later`: the stability check's SLEPc options are read only at its
+/// first step.
+using OptionsCheck = std::function<PetscErrorCode(bool stability_later)>;
 
 /// What the solver policy knows of the scene, measured above it (the analysis layer); the
 /// defaults assume nothing.
@@ -61,9 +69,8 @@ struct SolverScene {
 
 class LinearSolver {
 public:
-  /// Auto's bound on the direct path for a transversely loaded plate with vertex unknowns only,
-  /// under load control (-solver_direct_max_unknowns not given).
-  static constexpr double plate_direct_max_unknowns = 2e5;
+  /// The options check to call once the eigensolver of lowest_eigenvalues has read its options.
+  void set_options_check(OptionsCheck f) { options_check_ = std::move(f); }
   /// Choose the path and set its defaults on ksp, before KSPSetFromOptions. Collective.
   PetscErrorCode set_defaults(KSP ksp, const Case &c, const Assembler &assembler, bool symmetric,
                               const SolverScene &scene = SolverScene());
@@ -172,6 +179,8 @@ private:
   static PetscErrorCode pre_solve(KSP ksp, Vec b, Vec x, void *ctx);
   static PetscErrorCode post_solve(KSP ksp, Vec b, Vec x, void *ctx);
 
+  PetscChoices user_; ///< what the user gave of PETSc's options (the case's record)
+  OptionsCheck options_check_;
   bool inertia_ = false;
   std::string inertia_note_ = "the linear solver is not set up";
   std::string description_, path_, reason_;

@@ -37,6 +37,12 @@ struct NewtonResult {
 
 class Newton {
 public:
+  /// Newton's default tolerances (-snes_atol, _rtol, _stol, _max_it, _max_funcs; the user's
+  /// PETSc options override them). The residual's round-off floor on thin plates is set by the
+  /// membrane forces (about eps E t |grad u|); rtol 1e-9 sits above it down to t/a = 1e-5, and
+  /// stol ends the iteration once Newton's update is negligible against the displacement.
+  static constexpr double kAtol = 1e-50, kRtol = 1e-9, kStol = 1e-10;
+  static constexpr int kMaxIt = 50, kMaxFuncs = 10000;
   ~Newton();
   /// SNES with thinshell's defaults, then the user's PETSc options. Collective.
   PetscErrorCode setup(const Case &c, Model &model, Assembler &assembler,
@@ -60,6 +66,12 @@ public:
   /// model its quadratic form about the start state of the last solve. Collective.
   PetscErrorCode energy(Vec u, double lambda, double *E);
 
+  /// The options check to call after the first solve (and hand to the linear solver's
+  /// eigensolves).
+  void set_options_check(OptionsCheck f) {
+    options_check_ = f;
+    linear_.set_options_check(std::move(f));
+  }
   SNES snes() const { return snes_; }
   KSP ksp() const;
   const LinearSolver &linear_solver() const { return linear_; }
@@ -82,6 +94,7 @@ private:
   static PetscErrorCode converged_test(SNES snes, PetscInt it, PetscReal xnorm, PetscReal gnorm,
                                        PetscReal f, SNESConvergedReason *reason, void *ctx);
 
+  OptionsCheck options_check_;
   const Case *case_ = nullptr;
   Model *model_ = nullptr;
   Assembler *assembler_ = nullptr;

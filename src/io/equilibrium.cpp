@@ -1,5 +1,6 @@
-// The reactions and the equilibrium check as summary.json members and as printed lines.
-#include "thinshell/analysis/analysis.hpp"
+// The reactions and the equilibrium check as summary.json members and as printed lines, and the
+// residuals of the check (include/thinshell/io/equilibrium.hpp).
+#include "thinshell/io/equilibrium.hpp"
 
 #include "thinshell/io/json.hpp"
 
@@ -42,6 +43,11 @@ void add_reactions_json(const Reactions &r, StepRecord &rec) {
 
 namespace {
 
+double norm_sum(const std::array<double, 3> &a, const std::array<double, 3> &b) {
+  return std::sqrt((a[0] + b[0]) * (a[0] + b[0]) + (a[1] + b[1]) * (a[1] + b[1]) +
+                   (a[2] + b[2]) * (a[2] + b[2]));
+}
+
 std::string vec_text(const std::array<double, 3> &a) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "(%.6g, %.6g, %.6g)", a[0], a[1], a[2]);
@@ -49,6 +55,15 @@ std::string vec_text(const std::array<double, 3> &a) {
 }
 
 } // namespace
+
+double Reactions::force_residual() const {
+  return load_magnitude > 0 ? norm_sum(total.force, load.force) / load_magnitude : std::nan("");
+}
+
+double Reactions::moment_residual() const {
+  const double scale = lever * load_magnitude;
+  return scale > 0 ? norm_sum(total.moment, load.moment) / scale : std::nan("");
+}
 
 PetscErrorCode print_reactions(MPI_Comm comm, const Reactions &r) {
   PetscFunctionBeginUser;

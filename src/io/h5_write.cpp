@@ -1,0 +1,155 @@
+// Writing solution.h5 (src/io/h5_write.hpp).
+#include "h5_write.hpp"
+
+#include "text_formats.hpp"
+
+#include <hdf5.h>
+
+namespace thinshell::io_detail {
+
+namespace {
+
+H5Id h5_group(hid_t loc, const std::string &name) {
+  return H5Id(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+              "cannot create group " + name);
+}
+
+/// A dataset of the given shape, written whole.
+void h5_dataset(hid_t loc, const std::string &name, hid_t file_type, hid_t mem_type,
+                const std::vector<hsize_t> &dims, const void *data) {
+  H5Id space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose,
+             "cannot create dataspace");
+  H5Id set(H5Dcreate2(loc, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+           H5Dclose, "cannot create dataset " + name);
+  if (dims[0] > 0)
+    h5_check(H5Dwrite(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
+             "cannot write dataset " + name);
+}
+
+/// A 1-d (cols == 0) or 2-d dataset, written whole.
+void h5_dataset(hid_t loc, const std::string &name, hid_t file_type, hid_t mem_type, hsize_t rows,
+                hsize_t cols, const void *data) {
+  h5_dataset(loc, name, file_type, mem_type,
+             cols ? std::vector<hsize_t>{rows, cols} : std::vector<hsize_t>{rows}, data);
+}
+
+/// A scalar attribute (replaced when it exists).
+void h5_attribute(hid_t loc, const char *name, hid_t file_type, hid_t mem_type, const void *value) {
+  if (H5Aexists(loc, name) > 0)
+    h5_check(H5Adelete(loc, name), std::string("cannot replace attribute ") + name);
+  H5Id space(H5Screate(H5S_SCALAR), H5Sclose, "cannot create dataspace");
+  H5Id attr(H5Acreate2(loc, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+            std::string("cannot create attribute ") + name);
+  h5_check(H5Awrite(attr, mem_type, value), std::string("cannot write attribute ") + name);
+}
+
+void h5_string_attribute(hid_t loc, const char *name, const std::string &value) {
+  H5Id type(H5Tcopy(H5T_C_S1), H5Tclose, "cannot create string type");
+  h5_check(H5Tset_size(type, std::max<std::size_t>(value.size(), 1)), "cannot size string type");
+  h5_check(H5Tset_strpad(type, H5T_STR_NULLPAD), "cannot pad string type");
+  std::string padded = value;
+  padded.resize(std::max<std::size_t>(value.size(), 1), '\0');
+  h5_attribute(loc, name, type, type, padded.data());
+}
+
+} // namespace
+
+void write_geometry_h5(const std::string &path, const Geometry &g) {
+  H5Id file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
+            "cannot create the file");
+  {
+    const std::int64_t version = 1, steps = 0;
+    h5_string_attribute(file, "format", "thinshell");
+    h5_attribute(file, "format_version", H5T_STD_I64LE, H5T_NATIVE_INT64, &version);
+    h5_string_attribute(file, "mesh_source", g.source);
+    h5_attribute(file, "num_steps", H5T_STD_I64LE, H5T_NATIVE_INT64, &steps);
+    const hsize_t nv = g.node_tag.size(), nt = g.tri_tag.size();
+    H5Id geometry = h5_group(file, "/geometry");
+    h5_dataset(geometry, "coordinates", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, nv, 3, g.x.data());
+    h5_dataset(geometry, "node_tags", H5T_STD_U64LE, H5T_NATIVE_UINT64, nv, 0, g.node_tag.data());
+    H5Id topology = h5_group(file, "/topology");
+    h5_dataset(topology, "triangles", H5T_STD_I64LE, H5T_NATIVE_INT64, nt, 3, g.tri.data());
+    h5_dataset(topology, "triangle_tags", H5T_STD_U64LE, H5T_NATIVE_UINT64, nt, 0,
+               g.tri_tag.data());
+    if (!g.edges.empty()) {
+      h5_dataset(topology, "edges", H5T_STD_I64LE, H5T_NATIVE_INT64, g.edges.size() / 2, 2,
+                 g.edges.data());
+      h5_dataset(topology, "triangle_edges", H5T_STD_I64LE, H5T_NATIVE_INT64, nt, 3,
+                 g.tri_edges.data());
+    }
+    H5Id steps_group = h5_group(file, "/steps");
+  }
+  file.close("cannot close the file");
+}
+
+// fields: called with each field's dataset writer in turn; it gathers the next field (rank 0
+// holds one gathered field at a time: on a 4e6-unknown plate the fields are 0.8 GB a step).
+void append_step_h5(const std::string &path, int k, const StepRecord &step,
+                    const std::vector<double> &u, const std::vector<double> &edge_rotation,
+                    const std::vector<NamedVector> &extra,
+                    const std::function<void(const std::function<void(const Field &)> &)> &fields) {
+  H5Id file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "cannot open the file");
+  {
+    const std::string name = "/steps/" + std::to_string(k);
+    H5Id group = h5_group(file, name);
+    for (const NamedVector &v : extra) {
+      h5_dataset(group, v.name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.vertex.size() / 3, 3,
+                 v.vertex.data());
+      if (!v.edge.empty())
+        h5_dataset(group, v.name + "_edge", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.edge.size(), 0,
+                   v.edge.data());
+    }
+    h5_dataset(group, "displacement", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, u.size() / 3, 3, u.data());
+    if (!edge_rotation.empty())
+      h5_dataset(group, "edge_rotation", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, edge_rotation.size(), 0,
+                 edge_rotation.data());
+    fields([&](const Field &f) {
+      h5_dataset(group, f.name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                 field_shape(f, f.values.size() / static_cast<std::size_t>(f.components())),
+                 f.values.data());
+    });
+    const std::int64_t its = step.newton_iterations, steps = k + 1;
+    h5_attribute(group, "load_factor", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &step.load_factor);
+    h5_attribute(group, "newton_iterations", H5T_STD_I64LE, H5T_NATIVE_INT64, &its);
+    h5_attribute(group, "energy", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &step.energy);
+    if (std::isfinite(step.increment))
+      h5_attribute(group, "load_increment", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &step.increment);
+    const std::pair<const char *, double> optional[] = {
+        {"residual_norm", step.residual_norm},
+        {"lowest_eigenvalue", step.lowest_eigenvalue},
+        {"arc_length", step.arc_length},
+        {"arc_length_next", step.arc_length_next},
+        {"load_rate", step.load_rate}};
+    for (const auto &o : optional)
+      if (std::isfinite(o.second))
+        h5_attribute(group, o.first, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &o.second);
+    const std::int64_t neg = step.negative_eigenvalues;
+    h5_attribute(group, "negative_eigenvalues", H5T_STD_I64LE, H5T_NATIVE_INT64, &neg);
+    h5_attribute(file, "num_steps", H5T_STD_I64LE, H5T_NATIVE_INT64, &steps);
+  }
+  file.close("cannot close the file");
+}
+
+void append_modes_h5(const std::string &path, const std::vector<double> &load_factors,
+                     const std::vector<std::vector<double>> &u,
+                     const std::vector<std::vector<double>> &edge_rotation) {
+  H5Id file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "cannot open the file");
+  {
+    if (H5Lexists(file, "/modes", H5P_DEFAULT) <= 0) H5Id modes = h5_group(file, "/modes");
+    for (std::size_t k = 0; k < u.size(); ++k) {
+      const std::string name = "/modes/" + std::to_string(k);
+      H5Id group = h5_group(file, name);
+      h5_dataset(group, "displacement", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, u[k].size() / 3, 3,
+                 u[k].data());
+      if (!edge_rotation[k].empty())
+        h5_dataset(group, "edge_rotation", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                   edge_rotation[k].size(), 0, edge_rotation[k].data());
+      h5_attribute(group, "load_factor", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &load_factors[k]);
+    }
+    const std::int64_t n = static_cast<std::int64_t>(u.size());
+    h5_attribute(file, "num_modes", H5T_STD_I64LE, H5T_NATIVE_INT64, &n);
+  }
+  file.close("cannot close the file");
+}
+
+} // namespace thinshell::io_detail

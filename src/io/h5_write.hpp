@@ -1,0 +1,71 @@
+// Writing solution.h5 (private to the io layer; its layout: docs/guide/output.md): the rest
+// geometry, one step, the buckling modes, each into a file that h5_atomic then publishes. Rank 0
+// only; an HDF5 failure throws H5Failure (io_detail.hpp), which h5_atomic turns into a message.
+#pragma once
+
+#include "files.hpp"
+#include "io_detail.hpp"
+#include "thinshell/io/output.hpp"
+
+#include <cstdint>
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace thinshell::io_detail {
+
+/// The rest geometry in gmsh order, as rank 0 holds it after the gather.
+struct Geometry {
+  std::vector<double> x;               // nv x 3
+  std::vector<std::uint64_t> node_tag; // nv
+  std::vector<std::int64_t> tri;       // nt x 3
+  std::vector<std::uint64_t> tri_tag;  // nt
+  std::vector<std::int64_t> edges;     // ne x 2 (only with edge unknowns)
+  std::vector<std::int64_t> tri_edges; // nt x 3 (only with edge unknowns)
+  std::string source;
+};
+
+/// A named state vector of a step, in gmsh order (nv x 3) and canonical edge order.
+struct NamedVector {
+  std::string name;
+  std::vector<double> vertex, edge;
+};
+
+/// Create path and write the rest geometry with no steps.
+void write_geometry_h5(const std::string &path, const Geometry &g);
+/// Add step k to the file at path: its attributes, the displacement (gmsh order) and edge
+/// rotations, the further state vectors, and the fields (each written by `fields`, which hands
+/// the writer of one dataset at a time).
+void append_step_h5(const std::string &path, int k, const StepRecord &step,
+                    const std::vector<double> &u, const std::vector<double> &rotation,
+                    const std::vector<NamedVector> &vectors,
+                    const std::function<void(const std::function<void(const Field &)> &)> &fields);
+/// Add the buckling modes to the file at path.
+void append_modes_h5(const std::string &path, const std::vector<double> &load_factors,
+                     const std::vector<std::vector<double>> &modes,
+                     const std::vector<std::vector<double>> &rotations);
+
+/// Run an HDF5 writer on "<path>.tmp" and publish it; "" on success, else a message naming the
+/// file. `prepare` may fill the temporary file first (e.g. copy the current one).
+template <class Prepare, class Write>
+std::string h5_atomic(const std::string &path, Prepare prepare, Write write) {
+  const std::string tmp = path + ".tmp";
+  std::string err;
+  try {
+    H5Quiet quiet;
+    err = prepare(tmp);
+    if (err.empty()) write(tmp);
+  } catch (const H5Failure &e) {
+    err = "HDF5 cannot write '" + tmp + "': " + e.what();
+  } catch (const std::exception &e) {
+    err = "cannot write '" + tmp + "': " + e.what();
+  }
+  if (!err.empty()) {
+    std::remove(tmp.c_str());
+    return err;
+  }
+  return publish(tmp, path);
+}
+
+} // namespace thinshell::io_detail
