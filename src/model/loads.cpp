@@ -289,11 +289,14 @@ public:
 };
 
 // Whether the pressure has its volume potential: every boundary edge held at both ends or on a
-// symmetry plane (collective), and the volume's origin, on every symmetry plane.
+// symmetry plane, and at most one symmetry plane normal to each axis (collective); and the
+// volume's origin, on every symmetry plane. Two parallel planes cannot both hold the origin: the
+// cones' volume would then miss a cap that changes as the edges on the other plane move in it.
 PetscErrorCode pressure_potential(const LocalMesh &m, const MeshSupports &supports, bool *potential,
                                   std::array<double, 3> &origin) {
   PetscFunctionBeginUser;
-  origin = {0, 0, 0};
+  // Per axis the smallest and largest plane coordinate over all ranks (+-inf: no plane).
+  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
   std::vector<char> held(m.num_local(), 1);
   {
     std::vector<int> count(m.num_local(), 0);
@@ -305,7 +308,8 @@ PetscErrorCode pressure_potential(const LocalMesh &m, const MeshSupports &suppor
   std::set<std::array<int, 2>> mirror_edges;
   for (const auto &se : supports.symmetry()) {
     mirror_edges.insert({std::min(se.a, se.b), std::max(se.a, se.b)});
-    origin[se.axis] = se.plane;
+    lo[se.axis] = std::min(lo[se.axis], se.plane);
+    hi[se.axis] = std::max(hi[se.axis], se.plane);
   }
   int closed = 1;
   for (const auto &be : m.boundary)
@@ -313,9 +317,12 @@ PetscErrorCode pressure_potential(const LocalMesh &m, const MeshSupports &suppor
         !mirror_edges.count({std::min(be.a, be.b), std::max(be.a, be.b)}))
       closed = 0;
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &closed, 1, MPI_INT, MPI_MIN, m.comm));
-  // Symmetry planes of different ranks: the same planes (supports are global), so the origin
-  // agrees; take the max over ranks for ranks that have no symmetry edge.
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, origin.data(), 3, MPI_DOUBLE, MPI_MAX, m.comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, lo, 3, MPI_DOUBLE, MPI_MIN, m.comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, hi, 3, MPI_DOUBLE, MPI_MAX, m.comm));
+  for (int d = 0; d < 3; ++d) {
+    origin[d] = lo[d] <= hi[d] ? lo[d] : 0.0;
+    if (lo[d] < hi[d]) closed = 0; // two parallel planes
+  }
   *potential = closed != 0;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
