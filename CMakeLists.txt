@@ -33,7 +33,7 @@ find_library(GMSH_LIBRARY gmsh REQUIRED)
 set(HDF5_PREFER_PARALLEL ON)
 find_package(HDF5 REQUIRED COMPONENTS C)
 
-# Kernels: header-only, no PETSc, no MPI (DESIGN.md layer 1).
+# Kernels: header-only, no PETSc, no MPI (the kernel layer of docs/guide/architecture.md).
 add_library(thinshell_kernels INTERFACE)
 target_include_directories(thinshell_kernels INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(thinshell_kernels INTERFACE Eigen3::Eigen)

@@ -1,4 +1,4 @@
-# Cantilever strip under an end shear force (Sze, Liu & Lo 2004; BENCHMARKS.md section 3):
+# Cantilever strip under an end shear force (Sze, Liu & Lo 2004; docs/benchmarks.md section 3):
 # L = 10, b = 1, t = 0.1, E = 1.2e6, nu = 0 (EI = 100), clamped at x = 0, a total transverse
 # force P = 4 (Pmax) spread along the tip edge. Elastica at P L^2 / EI = 4: w_tip / L = 0.66996,
 # -u_tip / L = 0.32894; at 1: 0.30172 and 0.05643; at 2: 0.49346 and 0.16064.

@@ -1,5 +1,5 @@
 # Clamped circular plate of radius a = 1 under a uniform pressure, small deflection.
-# Reference (Timoshenko & Woinowsky-Krieger, ../shared/BENCHMARKS.md section 1):
+# Reference (Timoshenko & Woinowsky-Krieger, docs/benchmarks.md section 1):
 #   w_center = q a^4 / (64 D),  D = E t^3 / (12 (1 - nu^2)).
 # With E = 1.092e6, t = 0.01, nu = 0.3: D = 0.1; q = 1e-4: w_center = 1.5625e-5
 # (w/t = 1.6e-3: linear regime). The boundary is a polygon inscribed in the circle.

@@ -1,5 +1,5 @@
 # Clamped circular plate of radius a = 1 under a center point load, small deflection.
-# Reference (Timoshenko & Woinowsky-Krieger, ../shared/BENCHMARKS.md section 1):
+# Reference (Timoshenko & Woinowsky-Krieger, docs/benchmarks.md section 1):
 #   w_center = P a^2 / (16 pi D),  D = E t^3 / (12 (1 - nu^2)).
 # With E = 1.092e6, t = 0.01, nu = 0.3: D = 0.1; P = 1e-5: w_center = 1.98943679e-6
 # (w/t = 2e-4: linear regime). The load acts on the embedded center point of disk.geo.

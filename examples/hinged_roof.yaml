@@ -1,5 +1,5 @@
 # Hinged cylindrical roof under a central point load (Sze, Liu & Lo 2004, section 3.8, table 9a;
-# BENCHMARKS.md section 4): snap-through past two limit points, followed by arc-length
+# docs/benchmarks.md section 4): snap-through past two limit points, followed by arc-length
 # continuation. Quarter model: R = 2540, straight edges 508 long, half-angle 0.1 rad,
 # E = 3102.75, nu = 0.3, t = 12.7; straight edges hinged (displacements held, rotation free),
 # curved edges free, symmetry planes through the crown line and mid-span; P_max = 3000 on the

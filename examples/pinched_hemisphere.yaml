@@ -1,4 +1,4 @@
-# Pinched hemisphere with an 18 degree hole (MacNeal & Harder 1985; BENCHMARKS.md section 2),
+# Pinched hemisphere with an 18 degree hole (MacNeal & Harder 1985; docs/benchmarks.md section 2),
 # quarter model with two symmetry planes: radial point loads of alternating sign on the free
 # equator, 2 on the full shell, 1 on the quarter (outward at (R,0,0), inward at (0,R,0)); u_z
 # held at one load point to remove the rigid translation (its reaction is zero). Reference:

@@ -1,5 +1,5 @@
 # Buckling of a simply supported square plate in uniaxial compression (Timoshenko & Gere;
-# BENCHMARKS.md section 4): unit square, E = 1e4, nu = 0.3, t = 0.01 (D = E t^3 / (12 (1 -
+# docs/benchmarks.md section 4): unit square, E = 1e4, nu = 0.3, t = 0.01 (D = E t^3 / (12 (1 -
 # nu^2)) = 9.158e-4); out-of-plane displacement held on every edge, rotations free; in plane,
 # u_x held on the left edge and u_y at the center (rigid motions only), so that a total force
 # P = 1 along -x on the right edge makes a uniform N_x = -1 per unit length. The first buckling

@@ -1,5 +1,5 @@
 # Clamped unit square plate under a uniform pressure, small deflection.
-# Reference (Timoshenko & Woinowsky-Krieger, ../shared/BENCHMARKS.md section 1):
+# Reference (Timoshenko & Woinowsky-Krieger, docs/benchmarks.md section 1):
 #   w_center = 0.00126532 q a^4 / D,  D = E t^3 / (12 (1 - nu^2)).
 # With E = 1.092e6, t = 0.01, nu = 0.3: D = 0.1; q = 1e-4, a = 1: w_center = 1.26532e-6
 # (w/t = 4e-4: deep in the linear regime). morley prints a relative error of +3.5e-03 (it

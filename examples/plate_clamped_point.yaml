@@ -1,5 +1,5 @@
 # Clamped unit square plate under a center point load, small deflection.
-# Reference (Timoshenko & Woinowsky-Krieger, ../shared/BENCHMARKS.md section 1):
+# Reference (Timoshenko & Woinowsky-Krieger, docs/benchmarks.md section 1):
 #   w_center = 0.0056 P a^2 / D (3 digits),  D = E t^3 / (12 (1 - nu^2)).
 # With E = 1.092e6, t = 0.01, nu = 0.3: D = 0.1; P = 1e-5, a = 1: w_center = 5.6e-7
 # (w/t = 5.6e-5: linear regime). The load acts on the embedded center point of square.geo.

@@ -1,5 +1,5 @@
 # Simply supported unit square plate under a uniform pressure, small deflection.
-# Reference (Timoshenko & Woinowsky-Krieger, ../shared/BENCHMARKS.md section 1):
+# Reference (Timoshenko & Woinowsky-Krieger, docs/benchmarks.md section 1):
 #   w_center = 0.00406235 q a^4 / D,  D = E t^3 / (12 (1 - nu^2)).
 # With E = 1.092e6, t = 0.01, nu = 0.3: D = 0.1; q = 1e-4, a = 1: w_center = 4.06235e-6
 # (w/t = 4e-4: deep in the linear regime). thinshell's default example (./run.sh); with the

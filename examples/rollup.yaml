@@ -1,5 +1,5 @@
 # Cantilever strip rolled up by an end moment into a full circle (Sze, Liu & Lo 2004;
-# BENCHMARKS.md section 3): L = 12, b = 1, t = 0.1, E = 1.2e6, nu = 0, EI = 100; clamped at
+# docs/benchmarks.md section 3): L = 12, b = 1, t = 0.1, E = 1.2e6, nu = 0, EI = 100; clamped at
 # x = 0, end moment up to Mmax = 2 pi EI / L = 52.36 on the tip edge. Closed form with
 # phi = M L / EI: -u_tip = L (1 - sin(phi)/phi), w_tip = L (1 - cos(phi)) / phi; at Mmax the tip
 # returns to the clamp (u_tip = -12, w_tip = 0). morley: +9.2e-05 on u_tip at h = 0.25.

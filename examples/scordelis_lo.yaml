@@ -1,4 +1,4 @@
-# Scordelis-Lo roof (MacNeal & Harder 1985; BENCHMARKS.md section 2), quarter model with two
+# Scordelis-Lo roof (MacNeal & Harder 1985; docs/benchmarks.md section 2), quarter model with two
 # symmetry planes. Self-weight 90 per unit area; curved ends on rigid diaphragms (u_x = u_z = 0);
 # straight edges free. Reference: vertical displacement at the midpoint of the free edge,
 # 0.3006 downward (converged Kirchhoff-Love value). morley: -2.8e-03 at h = 0.5 (the hinge model

@@ -1,4 +1,4 @@
-# Scordelis-Lo roof (BENCHMARKS.md section 2), the full roof without symmetry planes (a check
+# Scordelis-Lo roof (docs/benchmarks.md section 2), the full roof without symmetry planes (a check
 # of the quarter model's symmetry planes, examples/scordelis_lo.yaml): both curved ends on rigid
 # diaphragms (u_x = u_z = 0), straight edges free, self-weight 90 per unit area. Reference:
 # vertical displacement at the midpoint of a free edge, 0.3006 downward. morley: -1.1e-02 at

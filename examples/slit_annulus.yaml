@@ -1,4 +1,4 @@
-# Slit annular plate under a lifting line force (Sze, Liu & Lo 2004; BENCHMARKS.md section 3):
+# Slit annular plate under a lifting line force (Sze, Liu & Lo 2004; docs/benchmarks.md section 3):
 # inner radius 6, outer radius 10, t = 0.03, E = 21e6, nu = 0; one side of the radial slit
 # clamped, the other carrying a vertical line force of up to 0.8 per unit length (total 3.2 on
 # the side of length 4). Published converged shell-element values at P/Pmax = 1: w_A = 13.891

@@ -1,5 +1,5 @@
-// Cantilever strip [0, L] x [0, b], L = 10, b = 1 (BENCHMARKS.md section 3, end shear): "clamp"
-// is the edge x = 0, "tip" the edge x = L, "tip_mid" the point (L, b/2, 0).
+// Cantilever strip [0, L] x [0, b], L = 10, b = 1 (docs/benchmarks.md section 3, end shear):
+// "clamp" is the edge x = 0, "tip" the edge x = L, "tip_mid" the point (L, b/2, 0).
 L = 10;
 b = 1;
 h = 0.25;

@@ -1,6 +1,6 @@
-// A strip [0, L] x [0, b] in the plane z = 0 for Euler buckling (BENCHMARKS.md section 4): "left"
-// is the edge x = 0, "right" the edge x = L, "sides" the long edges, "mid" the point (L/2, b/2)
-// at midspan (embedded in the mesh), "strip" the surface.
+// A strip [0, L] x [0, b] in the plane z = 0 for Euler buckling (docs/benchmarks.md section 4):
+// "left" is the edge x = 0, "right" the edge x = L, "sides" the long edges, "mid" the point
+// (L/2, b/2) at midspan (embedded in the mesh), "strip" the surface.
 L = 10;
 b = 1;
 h = 0.125;

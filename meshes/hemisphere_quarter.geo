@@ -1,5 +1,5 @@
-// Pinched hemisphere with an 18 degree hole (BENCHMARKS.md section 2), quarter model: sphere of
-// radius R = 10 about the origin, polar angle from 18 degrees (the hole's edge) to 90 degrees
+// Pinched hemisphere with an 18 degree hole (docs/benchmarks.md section 2), quarter model: sphere
+// of radius R = 10 about the origin, polar angle from 18 degrees (the hole's edge) to 90 degrees
 // (the free equator z = 0), azimuth from 0 (plane y = 0) to 90 degrees (plane x = 0).
 // Groups: sym_y (the meridian in y = 0), sym_x (the meridian in x = 0), equator, hole,
 // load_x (the point (R, 0, 0)), load_y (the point (0, R, 0)), shell.

@@ -1,6 +1,6 @@
 // Hinged cylindrical roof under a central point load (Sze, Liu & Lo 2004, section 3.8;
-// BENCHMARKS.md section 4), quarter model: cylinder of radius R = 2540 about the y axis, crown at
-// z = R, half-angle 0.1 rad, length 508 along y. The quarter spans the crown line x = 0
+// docs/benchmarks.md section 4), quarter model: cylinder of radius R = 2540 about the y axis,
+// crown at z = R, half-angle 0.1 rad, length 508 along y. The quarter spans the crown line x = 0
 // (symmetry) to the straight edge at 0.1 rad (hinged), and the free curved edge y = 0 to the
 // midspan y = 254 (symmetry). Groups: crown (x = 0), midspan (y = 254), hinged (the straight
 // edge), free (the curved edge y = 0), center (the crown point at midspan, where the load acts),

@@ -1,4 +1,4 @@
-// Pinched cylinder with rigid end diaphragms (BENCHMARKS.md section 2), octant model: radius
+// Pinched cylinder with rigid end diaphragms (docs/benchmarks.md section 2), octant model: radius
 // R = 300 about the y axis, length L = 600; the octant spans the angle from the top generator
 // (x = 0, z = R) to the side generator (x = R, z = 0), and y from the midsection y = 0 to the
 // diaphragm y = L/2. Groups: diaphragm (y = L/2), mid (y = 0), top (x = 0 line), side (z = 0

@@ -1,4 +1,4 @@
-// Scordelis-Lo roof, quarter model (BENCHMARKS.md section 2): cylinder of radius R = 25 about
+// Scordelis-Lo roof, quarter model (docs/benchmarks.md section 2): cylinder of radius R = 25 about
 // the y axis, crown at z = R, half-angle 40 degrees, length L = 50; the quarter spans the crown
 // line x = 0 to the free edge at 40 degrees, and the diaphragm y = 0 to the midspan y = L/2.
 // Groups: diaphragm (y = 0), midspan (y = L/2, symmetry), crown (x = 0, symmetry), free (the

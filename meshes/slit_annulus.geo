@@ -1,4 +1,4 @@
-// Slit annular plate (BENCHMARKS.md section 3): inner radius 6, outer radius 10, in z = 0, cut
+// Slit annular plate (docs/benchmarks.md section 3): inner radius 6, outer radius 10, in z = 0, cut
 // along the positive x axis. Two half annuli (upper: angles 0..180, lower: 180..360) share the
 // segment at 180 degrees; the two sides of the slit are distinct curves on coincident points
 // (Geometry.AutoCoherence = 0 keeps them apart): "clamped" (the side at angle 0) and "loaded"

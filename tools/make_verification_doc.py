@@ -245,8 +245,8 @@ def main():
       f"Source: commit {commit}{' with local changes in src/ or include/' if dirty else ''}, "
       f"{os.cpu_count()} cores. Each table is one `tools/study.py` run; its CSV and plot are in "
       "`docs/verification/`, the raw runs (summary.json, stdout, command line) in "
-      "`results/study/<label>/`. The reference cases are in `../shared/BENCHMARKS.md`; the "
-      "ctest tests with their tolerances are in `tests/verification/CMakeLists.txt` and "
+      "`results/study/<label>/`. The reference cases are in [docs/benchmarks.md](benchmarks.md); "
+      "the ctest tests with their tolerances are in `tests/verification/CMakeLists.txt` and "
       "`tests/solver/CMakeLists.txt`.\n")
     w("Columns: h the target element size (`-mesh_size`, or 1/n for the structured square), "
       "unknowns 3 x vertices (hinge and midedge models; the morley model adds one rotation per "
@@ -259,10 +259,11 @@ def main():
       "RSS of the largest rank.\n")
 
     w("## Summary: the three bending models, error against cost\n")
-    w("`hinge` (discrete-shells hinges, effective Poisson ratio -1/3, HINGE_MATH.md), "
+    w("`hinge` (discrete-shells hinges, effective Poisson ratio -1/3, "
+      "[theory/hinge_energies.md](theory/hinge_energies.md)), "
       "`midedge` (averaged mid-edge normals, the material's nu, no extra unknowns) and `morley` "
       "(the default; mid-edge edge directors, the material's nu, one rotation unknown per edge; "
-      "Morley's plate element in the flat limit), MIDEDGE_MATH.md; "
+      "Morley's plate element in the flat limit), [theory/midedge.md](theory/midedge.md); "
       "`-model_bending hinge|midedge|morley`, "
       "the variants of the same name in the tables below (`hinge_stvk` in the plate studies that "
       "also vary the membrane). Error and total time (thinshell's setup + solve, 1 rank) of each "
@@ -332,7 +333,8 @@ def main():
       "+0.01 % at 1/64, +0.08 % at 1/128), so its observed orders are meaningless and the "
       "1/64 figure is partly luck; what is solid is |error| < 0.2 % from h = 1/64 on. These "
       "deflections do not depend on nu, so the hinge model's effective Poisson ratio of -1/3 "
-      "(HINGE_MATH.md section 5) does not show here; that is exactly why they pass. Anything "
+      "([Effective Poisson ratio](theory/hinge_energies.md#effective-poisson-ratio)) does not show "
+      "here; that is exactly why they pass. Anything "
       "that does depend on nu (moments, free edges, curved simply supported edges, twisting) "
       "would be biased and is not verified by these cases.\n")
     w("**The mid-edge models on unstructured meshes** (`-model_bending midedge` and `morley`, "
@@ -346,7 +348,8 @@ def main():
       f"{es(st, 'plate_clamped', 'morley', 0.015625)} and "
       f"{es(st, 'plate_clamped', 'morley', 0.0078125)}. **midedge** (averaged mid-edge normals, "
       "no extra unknowns) is exact only where neighbouring triangles are point-symmetric about "
-      "their shared edge (regular grids, MIDEDGE_MATH.md), which a Frontal-Delaunay mesh is "
+      "their shared edge (regular grids, [theory/midedge.md](theory/midedge.md#accuracy)), which a "
+      "Frontal-Delaunay mesh is "
       "not, so a small bias remains: simply supported "
       f"{es(st, 'plate_simply_supported', 'midedge', 0.015625)} at h = 1/64 and "
       f"{es(st, 'plate_simply_supported', 'midedge', 0.0078125)} at 1/128, clamped "
@@ -407,7 +410,9 @@ def main():
       f"{em(st, 'plate_clamped_structured_p2', 'hinge', 0.0078125)}. The discrete-shells "
       "weight 3|e|^2/A_e is consistent with a Kirchhoff plate only on (nearly) equilateral "
       "meshes; on right triangles the bending energy is anisotropic and too stiff "
-      "(HINGE_MATH.md section 5), and refining keeps the same triangle shapes and so the same "
+      "([Bias on structured meshes and "
+      "slivers](theory/hinge_energies.md#bias-on-structured-meshes-and-slivers)), and refining "
+      "keeps the same triangle shapes and so the same "
       "bias. **Use unstructured, near-equilateral meshes with the hinge model.**\n")
 
     def pat3(case, model, h):
@@ -421,7 +426,8 @@ def main():
       f"{pat3('plate_clamped', 'morley', 0.015625)} and "
       f"{pat3('plate_clamped', 'morley', 0.0078125)}. **midedge fails on alternating "
       "diagonals**: its averaged normals are exact only where neighbouring triangles are "
-      "point-symmetric about their shared edge (MIDEDGE_MATH.md), true with all diagonals one "
+      "point-symmetric about their shared edge ([theory/midedge.md](theory/midedge.md#accuracy)), "
+      "true with all diagonals one "
       "way (pattern 0) and inside each quadrant of pattern 2, but across an edge of pattern 1 the "
       "two triangles are mirror images. Simply supported "
       f"{pat3('plate_simply_supported', 'midedge', 0.015625)} at h = 1/64 and "
@@ -528,15 +534,17 @@ def main():
       "hinge model's bias). The Scordelis-Lo roof (nu = 0, free straight edges) stalls about "
       f"10 % too stiff ({em(st, 'scordelis_lo', 'hinge', 0.25)} at h = 0.25): the answer is "
       "governed by bending with twist near the free edge, where the hinge model's effective "
-      "Poisson ratio of -1/3 (HINGE_MATH.md section 5) replaces the material's 0. The pinched "
-      "hemisphere is the worst case: about half the reference displacement "
+      "Poisson ratio of -1/3 ([Effective Poisson "
+      "ratio](theory/hinge_energies.md#effective-poisson-ratio)) replaces the material's 0. The "
+      "pinched hemisphere is the worst case: about half the reference displacement "
       f"({em(st, 'pinched_hemisphere', 'hinge', 0.25)} at h = 0.25). Its deformation is nearly "
       "inextensional bending with tr K ~ 0, where the Kirchhoff-Love energy density is "
       "(D/2)[(tr K)^2 - 2(1 - nu) det K] = (D/2)(1.4 |det K|) for nu = 0.3, but the hinge model's "
       "is (D/2)(2(1 + 1/3)|det K|) = (D/2)(2.67 |det K|): 1.9 times stiffer, which is the "
       "factor observed. Refining the hinge model does not help these two cases; the mid-edge "
       "models do.\n")
-    w("**The mid-edge models, where nu matters** (MIDEDGE_MATH.md: the mid-edge shape operator "
+    w("**The mid-edge models, where nu matters** ([theory/midedge.md](theory/midedge.md): the "
+      "mid-edge shape operator "
       "with the material's nu, which removes the hinge model's Poisson bias). Scordelis-Lo "
       "quarter roof (nu = 0, bending with twist at the free edges): midedge "
       f"{es(st, 'scordelis_lo', 'midedge', 0.5)} at h = 0.5 and "
@@ -625,11 +633,12 @@ def main():
       "gives w/t = 50 at q; the computed 46.4 is 7 % below it, consistent with the known "
       "stiffness of that one-term approximation; Hencky's membrane series is the sharper "
       "comparison at w/t ~ 100.\n")
-    # The accuracy-on-demand section (tools/accuracy_table.py prints its table) is kept as it is.
+    # The accuracy-on-demand section (tools/accuracy_table.py prints its table) is kept as it is,
+    # its relative links rewritten from docs/verification/ to docs/.
     accuracy = os.path.join(vdir, "accuracy.md")
     if os.path.exists(accuracy):
         with open(accuracy) as f:
-            out.append(f.read().rstrip("\n"))
+            out.append(f.read().rstrip("\n").replace("](../", "]("))
     path = os.path.join(docs, "VERIFICATION.md")
     with open(path + ".tmp", "w") as f:
         f.write("\n".join(out) + "\n")

@@ -1,5 +1,5 @@
-// Tests of the hinge angle kernel: theta, gradient, closed-form Hessian (HINGE_MATH sections 2-4,
-// test plan of section 6).
+// Tests of the hinge angle kernel: theta, gradient, closed-form Hessian
+// (docs/theory/hinge_angle.md; the test plan is its section "How it is verified").
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,7 +1,7 @@
 // Independent references for the kernel tests and benchmarks (tests/bench only, never used by
 // the library): a dense second-order forward-mode AD scalar (Jet2), reference formulas templated
 // on the scalar type (double, __float128, Jet2), and random stencils in every category of
-// HINGE_MATH.md section 6.
+// docs/theory/hinge_angle.md, "How it is verified".
 //
 // The reference formulas deliberately differ from the kernels: theta uses the determinant form
 // atan2(-l0 det[x1-x0, x2-x0, x3-x0], N . N~), the membrane strain uses the metric form
@@ -207,7 +207,8 @@ template <class T> inline T ref_theta(const T *x) {
   return atan2(-(l0 * det), dot(N, Nt));
 }
 
-// Gradient of theta, the literal HINGE_MATH section 3 formula (a_i with unit normals).
+// Gradient of theta, the literal formula of docs/theory/hinge_angle.md "Gradient" (a_i with unit
+// normals).
 template <class T> inline void ref_theta_grad(const T *x, T *g) {
   const V3<T> x0 = vtx(x, 0), x1 = vtx(x, 1), x2 = vtx(x, 2), x3 = vtx(x, 3);
   const V3<T> e0 = sub(x2, x1);
@@ -332,7 +333,7 @@ template <class T> inline void ref_pressure(const T *x, double p, T *f) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Random stencils (HINGE_MATH section 6).
+// Random stencils (docs/theory/hinge_angle.md, "How it is verified").
 enum class Category {
   Generic,
   NearlyFlat,

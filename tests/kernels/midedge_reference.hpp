@@ -1,5 +1,6 @@
 // Shared by the mid-edge kernel tests (midedge_test.cpp, morley_test.cpp): the edge-kind
-// combinations, random stencils, and the reference energy of MIDEDGE_MATH from the three II_i.
+// combinations, random stencils, and the reference energy of docs/theory/midedge.md from the
+// three II_i.
 #pragma once
 
 #include <array>
@@ -36,7 +37,7 @@ inline std::string kinds_name(const Kinds &k) {
 }
 
 // W = (t^3 / 12) A_rest [(lambda / 2) tr(M)^2 + mu tr(M^2)], M = a_rest^-1 (b - b_rest), b from
-// the three II_i, literally as in MIDEDGE_MATH, on any scalar type.
+// the three II_i, literally as in docs/theory/midedge.md ("Energy"), on any scalar type.
 template <class T>
 T ref_energy_of_II(const T II[3], const MidedgeRest &r, double E, double nu, double t) {
   T D[2][2] = {{II[0] + II[1] - T(r.b_rest(0, 0)), II[0] - T(r.b_rest(0, 1))},

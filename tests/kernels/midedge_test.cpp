@@ -31,7 +31,7 @@ bool all_free(const Kinds &k) {
 }
 
 // Reference energy on any scalar type: theta by the determinant form of kernel_reference.hpp,
-// h = |N| / l, II = 2 h sin(c theta), b, M, W literally as in MIDEDGE_MATH.
+// h = |N| / l, II = 2 h sin(c theta), b, M, W literally as in docs/theory/midedge.md.
 template <class T>
 T ref_midedge(const T *x, const MidedgeRest &r, const Kinds &kinds, double E, double nu, double t) {
   T II[3];

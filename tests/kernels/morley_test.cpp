@@ -40,9 +40,10 @@ namespace {
 
 using Signs = std::array<double, 3>;
 
-// Reference energy on any scalar type, literally as in MIDEDGE_MATH: y = [x (18); phi (3)],
-// theta by the determinant form of kernel_reference.hpp, h = |N| / l, II = 2 h sin(alpha) with
-// alpha = theta / 2 + s phi (Interior), s phi (Free), theta (Fixed); W by ref_energy_of_II.
+// Reference energy on any scalar type, literally as in docs/theory/midedge.md: y = [x (18);
+// phi (3)], theta by the determinant form of kernel_reference.hpp, h = |N| / l, II = 2 h
+// sin(alpha) with alpha = theta / 2 + s phi (Interior), s phi (Free), theta (Fixed); W by
+// ref_energy_of_II.
 template <class T>
 T ref_morley(const T *y, const Signs &sg, const MidedgeRest &r, const Kinds &kinds, double E,
              double nu, double t) {

@@ -1,6 +1,6 @@
 // Finite differences in __float128 (tests only). Inputs are double stencils, converted exactly;
 // steps and differences are taken in quad precision, so the truncation and round-off floors are
-// far below double's epsilon (HINGE_MATH section 6).
+// far below double's epsilon (docs/theory/hinge_angle.md, "How it is verified").
 #pragma once
 
 #include <array>

@@ -10,9 +10,9 @@ deflections of symmetric edge moments on x = +-1/2 and y = +-1/2 (Levy series in
 cos(n pi y), m, n odd), whose amplitudes make the edge slopes vanish, projected on cos(m pi s)
 (Timoshenko section 44, solved here as a linear system with N terms instead of by hand).
 Checks: w_center = 0.00406235 (simply supported) and 0.00126532 (clamped) q a^4/D, the values of
-BENCHMARKS.md. Results with N = 100: simply supported M_x = M_y = 0.0478864 q a^2 at the center;
-clamped 0.0229051 q a^2 at the center and M_x = -0.0513337 q a^2 at the middle of an edge
-(Timoshenko's table: 0.0479, 0.0231, -0.0513).
+docs/benchmarks.md section 1. Results with N = 100: simply supported M_x = M_y = 0.0478864 q a^2
+at the center; clamped 0.0229051 q a^2 at the center and M_x = -0.0513337 q a^2 at the middle of
+an edge (Timoshenko's table: 0.0479, 0.0231, -0.0513).
 """
 import os
 

@@ -56,8 +56,8 @@ inline std::array<double, 3> normal(const SurfaceMesh &m, int t) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
 
-/// Every invariant of Topology on an oriented mesh: edges, adjacency, hinges (HINGE_MATH.md
-/// stencils), boundary edges, consistent orientation, 3 F = 2 H + B.
+/// Every invariant of Topology on an oriented mesh: edges, adjacency, hinges (the stencils of
+/// docs/theory/hinge_angle.md), boundary edges, consistent orientation, 3 F = 2 H + B.
 inline void expect_valid_topology(const SurfaceMesh &m, const Topology &topo) {
   const int nt = m.num_triangles(), ne = topo.num_edges();
   ASSERT_EQ(static_cast<int>(topo.edge_tris.size()), ne);

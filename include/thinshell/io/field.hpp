@@ -1,6 +1,6 @@
 // A named result field of one load step, as the writer takes it: one entry per field, whatever
-// module computed it (DESIGN.md: derived results are computed where the data lives and written
-// through one field interface).
+// module computed it (docs/guide/architecture.md: derived results are computed where the data
+// lives and written through one field interface).
 #pragma once
 
 #include <string>

@@ -1,4 +1,5 @@
-// Shared fixed-size types of the element kernels (DESIGN.md layer 1: no PETSc, no MPI, no mesh).
+// Shared fixed-size types of the element kernels (the kernel layer, docs/guide/architecture.md
+// and docs/theory/README.md: no PETSc, no MPI, no mesh).
 #pragma once
 
 #include <Eigen/Core>

@@ -1,6 +1,6 @@
 // The hinge (dihedral) angle of a 4-vertex stencil: value, gradient and closed-form Hessian.
 //
-// Notation and derivations: ../shared/HINGE_MATH.md (Tamstorf & Grinspun 2013, "Discrete
+// Notation and derivations: docs/theory/hinge_angle.md (Tamstorf & Grinspun 2013, "Discrete
 // bending forces and their Jacobians"). Pure function: no PETSc, no MPI, no mesh, no globals.
 #pragma once
 
@@ -10,9 +10,9 @@
 
 namespace thinshell::kernels {
 
-// DOF ordering: x = [x0; x1; x2; x3] (12 doubles), HINGE_MATH section 1. T = (x0, x1, x2) and
-// T~ = (x3, x2, x1) are both counter-clockwise about their normals N = (x1-x0) x (x2-x0),
-// N~ = (x2-x3) x (x1-x3); they share the hinge edge e0 = x2 - x1.
+// DOF ordering: x = [x0; x1; x2; x3] (12 doubles), docs/theory/hinge_angle.md "Stencil".
+// T = (x0, x1, x2) and T~ = (x3, x2, x1) are both counter-clockwise about their normals
+// N = (x1-x0) x (x2-x0), N~ = (x2-x3) x (x1-x3); they share the hinge edge e0 = x2 - x1.
 //
 // Returns theta in (-pi, pi]: 0 flat, > 0 for a mountain fold seen from the side the normals
 // point to, sign(theta) = -sign det[x1-x0, x2-x0, x3-x0]. On a consistently oriented mesh the
@@ -23,7 +23,7 @@ namespace thinshell::kernels {
 // and that work is skipped. Degenerate input (a zero-area triangle or a zero-length hinge) is
 // rejected upstream by the mesh checks: here it does not crash but returns inf/NaN.
 //
-// Mathematics (HINGE_MATH sections 2-4):
+// Mathematics (docs/theory/hinge_angle.md, "The angle", "Gradient", "Hessian"):
 //
 //   theta = atan2( (N x N~) . e0 / l0 ,  N . N~ )            (= atan2(|N||N~| sin, |N||N~| cos);
 //                                                             one sqrt, no acos, accurate to
@@ -46,7 +46,8 @@ namespace thinshell::kernels {
 //
 // Cost, counted by hand from this code (+ - * / sqrt one flop each, atan2 one call): theta 56
 // flops (1 sqrt, 1 division, atan2); theta + gradient about 135 (3 sqrt, 3 divisions); theta +
-// gradient + Hessian about 670 (the same 3 sqrt and 3 divisions), cf. HINGE_MATH section 7.
+// gradient + Hessian about 670 (the same 3 sqrt and 3 divisions), cf. docs/theory/hinge_angle.md
+// "Cost".
 inline double hinge_angle(const Vec12 &x, Vec12 *grad, Mat12 *hess) {
   const Vec3 x0 = x.segment<3>(0), x1 = x.segment<3>(3), x2 = x.segment<3>(6), x3 = x.segment<3>(9);
   // N = e2 x e0 and N~ = e0 x E1 (the same vectors as (x1-x0) x (x2-x0), (x2-x3) x (x1-x3)):

@@ -1,6 +1,7 @@
 // Bending energies per hinge, psi(theta), and their chain rule onto the 12 stencil coordinates.
 //
-// Notation: ../shared/HINGE_MATH.md sections 1 and 5. Pure functions: no PETSc, no MPI, no mesh.
+// Notation and derivations: docs/theory/hinge_energies.md (stencil: docs/theory/hinge_angle.md).
+// Pure functions: no PETSc, no MPI, no mesh.
 #pragma once
 
 #include <cmath>
@@ -23,9 +24,10 @@ inline double plate_rigidity(double E, double nu, double t) {
 }
 
 // Plate-consistent hinge stiffness k w with k = D/6 and w = 3 |e_rest|^2 / A_e, A_e the sum of
-// the two rest triangle areas (HINGE_MATH section 5): k w = D |e_rest|^2 / (2 A_e). This gives
-// the plate's stiffness on an equilateral mesh where Poisson's ratio does not matter; the hinge
-// model cannot represent nu (effective nu = -1/3) and is mesh-anisotropic elsewhere.
+// the two rest triangle areas (docs/theory/hinge_energies.md, "Stiffness and weight"): k w =
+// D |e_rest|^2 / (2 A_e). This gives the plate's stiffness on an equilateral mesh where Poisson's
+// ratio does not matter; the hinge model cannot represent nu (effective nu = -1/3:
+// docs/theory/hinge_energies.md, Effective Poisson ratio) and is mesh-anisotropic elsewhere.
 inline double hinge_stiffness(double D, double edge_length_rest, double area_rest) {
   return D / 6.0 * 3.0 * edge_length_rest * edge_length_rest / area_rest;
 }
@@ -91,7 +93,7 @@ inline void hinge_psi(HingeEnergy kind, double theta, double theta_rest, double 
 }
 
 // Energy psi(theta(x)) of one hinge, and its gradient (12) and Hessian (12 x 12, symmetric) with
-// respect to x = [x0; x1; x2; x3] (HINGE_MATH section 5):
+// respect to x = [x0; x1; x2; x3] (docs/theory/hinge_energies.md, "Derivatives"):
 //   grad psi = psi' grad theta,   Hess psi = psi' Hess theta + psi'' grad theta grad theta^T.
 // This is the exact Hessian, not a PSD projection (it is indefinite when psi' Hess theta
 // dominates). grad and hess may be null. Degenerate stencils: see hinge_angle.

@@ -1,7 +1,7 @@
 // Averaged mid-edge ("midedge") bending energy of one triangle and its three flaps: energy,
 // gradient (18) and Hessian (18 x 18) in closed form, built on the hinge-angle kernel.
 //
-// Notation and derivation: ../shared/MIDEDGE_MATH.md (Grinspun et al. 2006; Weischedel 2012;
+// Notation and derivation: docs/theory/midedge.md (Grinspun et al. 2006; Weischedel 2012;
 // Chen et al. 2018 / libshell's averaged "MidedgeAngleSin" formulation). Pure functions: no
 // PETSc, no MPI, no mesh, no globals.
 #pragma once
@@ -43,7 +43,8 @@ struct MidedgeRest {
 // counter-clockwise about its normal N = (q1-q0) x (q2-q0); edge i = (q_{i+1}, q_{i+2}) is
 // opposite q_i (indices mod 3) and f_i is the opposite vertex of the neighbour across it.
 //
-// Mathematics (MIDEDGE_MATH "second fundamental form", "models", "energy", "derivatives"):
+// Mathematics (docs/theory/midedge.md, "The discrete second fundamental form", "Edge kinds and
+// the models", "Energy", "Derivatives"):
 //
 //   Edge i as a hinge stencil of hinge_angle: x0 = q_i, x1 = q_{i+1}, x2 = q_{i+2}, x3 = f_i
 //   (T = the triangle itself, T~ = (f_i, q_{i+2}, q_{i+1}) the neighbour), theta_i its angle
@@ -327,7 +328,8 @@ inline double midedge_bending(const Vec18 &x, const MidedgeRest &r,
 
 // ---------------------------------------------------------------------------------------------
 // Edge-director ("morley") model: the same energy with one unknown per edge, the angle phi_i of
-// the mid-edge director about edge i relative to the averaged director (MIDEDGE_MATH "models").
+// the mid-edge director about edge i relative to the averaged director (docs/theory/midedge.md,
+// Edge rotation unknowns).
 //
 // DOF ordering: x = [q0; q1; q2; f0; f1; f2] as above and phi = (phi0, phi1, phi2), the 21 dofs
 // of the gradient and Hessian being [x; phi]. s_i = +1 or -1 says on which side of edge i the

@@ -5,7 +5,7 @@
 //
 // Pure functions: no PETSc, no MPI, no mesh.
 //
-// Conventions (README "Stress resultants"):
+// Conventions (docs/theory/resultants.md; for the output fields docs/guide/resultants.md):
 //   - n is the triangle's unit normal, (X1 - X0) x (X2 - X0) normalized (the mesh orientation);
 //     zeta is the coordinate through the thickness along n, "top" the face zeta = +t/2 and
 //     "bottom" the face zeta = -t/2.
@@ -14,9 +14,9 @@
 //         sigma(zeta) = N / t + 12 M zeta / t^3,   sigma_top = N/t + 6 M/t^2,
 //                                                  sigma_bottom = N/t - 6 M/t^2,
 //     and M > 0 stretches the top face. For a plate with n = +z and deflection w along n,
-//     M = -D (w_,ab + nu w_,cc delta_ab): Timoshenko's sign (sagging positive) when the load
-//     pushes along +n (a pressure p > 0), so the center of a simply supported square plate has
-//     M_xx = M_yy = +0.0479 q a^2.
+//     M = -D ((1 - nu) w_,ab + nu w_,cc delta_ab), i.e. M_xx = -D (w_xx + nu w_yy): Timoshenko's
+//     sign (sagging positive) when the load pushes along +n (a pressure p > 0), so the center of
+//     a simply supported square plate has M_xx = M_yy = +0.0479 q a^2.
 //   - Material: plane stress, lambda = E nu / (1 - nu^2), mu = E / (2 (1 + nu)).
 //
 // Mathematics. T = [t1 t2] the rest frame of membrane_rest (orthonormal, t1 along X1 - X0),

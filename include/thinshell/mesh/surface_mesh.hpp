@@ -53,7 +53,8 @@ struct SurfaceMesh {
   std::string group_names() const { return join_group_names(groups); }
 };
 
-/// Hinge stencil of HINGE_MATH.md: T = (x0, x1, x2) and T~ = (x3, x2, x1), hinge edge x1-x2.
+/// Hinge stencil of docs/theory/hinge_angle.md: T = (x0, x1, x2) and T~ = (x3, x2, x1), hinge
+/// edge x1-x2.
 struct Hinge {
   std::array<int, 4> v; ///< x0, x1, x2, x3 (vertex indices)
   std::array<int, 2> t; ///< T, T~ (triangle indices)

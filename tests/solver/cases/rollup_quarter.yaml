@@ -1,4 +1,4 @@
-# Cantilever strip under an end moment (BENCHMARKS.md section 3), to a quarter of the roll-up
+# Cantilever strip under an end moment (docs/benchmarks.md section 3), to a quarter of the roll-up
 # moment: M = (1/4) 2 pi EI / L, EI = E t^3 b / 12 = 100, L = 12, so the end turns by pi/2 and
 # the closed form gives w_tip = L (1 - cos phi) / phi = 7.6394, u_tip = -L (1 - sin phi / phi).
 # Large rotations with a moment load, load steps, and the energy line search; u_y is free (the
