@@ -4,6 +4,8 @@ include(GoogleTest)
 set(THINSHELL_MPIEXEC ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe --bind-to none)
 set(THINSHELL_TEST_MESHES ${CMAKE_CURRENT_SOURCE_DIR}/meshes)
 set(THINSHELL_SOURCE_DIR ${PROJECT_SOURCE_DIR})
+# thinshell_test(): every test but the GoogleTest-discovered ones (tests/cmake/ThinshellTest.cmake).
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/ThinshellTest.cmake)
 
 # Kernel tests: pure functions, no MPI, no PETSc.
 file(GLOB KERNEL_TEST_SOURCES CONFIGURE_DEPENDS kernels/*.cpp)
@@ -60,21 +62,9 @@ if(MPI_TEST_SOURCES)
     THINSHELL_TEST_MESHES="${THINSHELL_TEST_MESHES}"
     THINSHELL_SOURCE_DIR="${THINSHELL_SOURCE_DIR}")
   foreach(np 1 2)
-    add_test(NAME mpi_np${np} COMMAND ${THINSHELL_MPIEXEC} -n ${np} $<TARGET_FILE:test_mpi>)
-    set_tests_properties(mpi_np${np} PROPERTIES TIMEOUT 600 LABELS mpi PROCESSORS ${np})
+    thinshell_test(mpi_np${np} NP ${np} PROGRAM $<TARGET_FILE:test_mpi> LABELS mpi TIMEOUT 600)
   endforeach()
 endif()
-
-# thinshell_expect_warnings(RUN DIR [CODE...]): the test RUN_warnings checks that the run RUN
-# (a fixture) left in DIR/summary.json exactly these model-advice codes; none: no warning (a false
-# alarm fails it). tests/advice has the cases made to trigger each warning.
-function(thinshell_expect_warnings run dir)
-  add_test(NAME ${run}_warnings
-           COMMAND ${THINSHELL_PYTHON} ${PROJECT_SOURCE_DIR}/tests/advice/check_warnings.py ${dir}
-                   ${ARGN})
-  set_tests_properties(${run}_warnings PROPERTIES LABELS advice TIMEOUT 60
-                       FIXTURES_REQUIRED ${run})
-endfunction()
 
 # End-to-end tests of the executable (scripts under tests/e2e).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/CMakeLists.txt)
@@ -117,4 +107,9 @@ endif()
 # Stability (issue 10): limit points, arc-length, buckling, imperfections (tests/stability).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/stability/CMakeLists.txt)
   add_subdirectory(stability)
+endif()
+
+# Documentation: the links of README.md and docs/, no references outside the repository.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/docs/CMakeLists.txt)
+  add_subdirectory(docs)
 endif()

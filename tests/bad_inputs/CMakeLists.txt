@@ -7,120 +7,121 @@ set(BAD_CASES ${CMAKE_CURRENT_SOURCE_DIR}/cases)
 set(BAD_RUN ${CMAKE_CURRENT_BINARY_DIR}/runs)
 set(BAD_NOISE "PETSC ERROR|[Cc]ore dumped|WARNING! There are options you set|Segmentation")
 
-# thinshell_bad(NAME EXIT_CODE rc MATCH regex [CASE file stem (default NAME)] [NO_OUTPUT_ARG]
-#               [ALLOW_OUTPUT] [ARGS extra...])
+set(GOOD ${BAD_CASES}/good.yaml)
+# The keywords of thinshell_test() (tests/cmake/ThinshellTest.cmake) every test here shares, and
+# the start of the one error line every MATCH looks for.
+set(BAD LABELS bad_inputs e2e TIMEOUT 60 WORKDIR ${CMAKE_BINARY_DIR} REJECT "${BAD_NOISE}"
+        COUNT_REGEX "thinshell: error:" COUNT 1)
+set(ERROR "thinshell: error: [^\n]*")
+
+# thinshell_bad(NAME EXIT_CODE rc ARGS case options... MATCH regex [OUTPUT_AFTER NO_TMP]): the
+# tests bad_NAME_np1 and bad_NAME_np2, written into runs/NAME_npN, which must stay empty
+# (OUTPUT_AFTER NO_TMP: hold no temporary file).
 function(thinshell_bad name)
-  cmake_parse_arguments(B "NO_OUTPUT_ARG;ALLOW_OUTPUT" "EXIT_CODE;MATCH;CASE" "ARGS" ${ARGN})
-  # A ';' in MATCH would split it into a list and silently drop all but its first piece: match
-  # a semicolon with '.' instead.
-  if(B_UNPARSED_ARGUMENTS)
-    message(FATAL_ERROR "thinshell_bad(${name}): unexpected arguments ${B_UNPARSED_ARGUMENTS} "
-                        "(a ';' in MATCH? write '.' for it)")
-  endif()
-  if(NOT B_CASE)
-    set(B_CASE ${name})
-  endif()
   foreach(np 1 2)
-    set(out ${BAD_RUN}/${name}_np${np})
-    set(args ${BAD_CASES}/${B_CASE}.yaml ${B_ARGS})
-    if(NOT B_NO_OUTPUT_ARG)
-      list(APPEND args -output ${out})
-    endif()
-    set(cmd ${THINSHELL_MPIEXEC} -n ${np} $<TARGET_FILE:thinshell_exe> ${args})
-    string(REPLACE ";" "|" cmd "${cmd}")
-    set(defs -DCMD=${cmd} -DEXIT_CODE=${B_EXIT_CODE} -DWORKDIR=${CMAKE_BINARY_DIR}
-             "-DMATCH=thinshell: error: [^\n]*${B_MATCH}" "-DREJECT=${BAD_NOISE}"
-             "-DCOUNT_REGEX=thinshell: error:" -DCOUNT=1)
-    if(NOT B_NO_OUTPUT_ARG)
-      list(APPEND defs -DOUTDIR=${out})
-    endif()
-    if(B_ALLOW_OUTPUT)
-      list(APPEND defs -DALLOW_OUTPUT=1)
-    endif()
-    add_test(NAME bad_${name}_np${np}
-             COMMAND ${CMAKE_COMMAND} ${defs} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_bad.cmake)
-    set_tests_properties(bad_${name}_np${np} PROPERTIES LABELS "bad_inputs;e2e" PROCESSORS ${np}
-                         TIMEOUT 60)
+    thinshell_test(bad_${name}_np${np} NP ${np} OUTPUT ${BAD_RUN}/${name}_np${np}
+                   OUTPUT_AFTER EMPTY ${BAD} ${ARGN})
   endforeach()
 endfunction()
 
-thinshell_bad(missing_mesh EXIT_CODE 2 MATCH "mesh file '[^']*no_such_mesh.msh' does not exist")
-thinshell_bad(not_a_mesh EXIT_CODE 2 MATCH "not_a_mesh.msh' is not a gmsh mesh")
-thinshell_bad(truncated EXIT_CODE 2 MATCH "truncated.msh'.*truncated or corrupt")
-thinshell_bad(quads EXIT_CODE 2 MATCH "not 3-node triangles: 2 Quadrilateral.*Recombine")
-thinshell_bad(zero_area EXIT_CODE 2 MATCH "zero-area triangle.*element tag")
-thinshell_bad(three_on_edge EXIT_CODE 2 MATCH "shared by more than two triangles.*non-manifold")
-thinshell_bad(moebius EXIT_CODE 2 MATCH "cannot be oriented.*Moebius")
-thinshell_bad(no_triangles EXIT_CODE 2 MATCH "lines_only.msh' has no triangles")
-thinshell_bad(unknown_group EXIT_CODE 2
-  MATCH "option -bc_clamped: [^\n]*no physical group 'boundry'. its groups are: bottom, boundary, center, left, plate, right, top")
-thinshell_bad(zero_thickness EXIT_CODE 2 MATCH "-material_thickness: the thickness must be positive, got 0")
-thinshell_bad(negative_E EXIT_CODE 2 MATCH "-material_E: Young's modulus must be positive, got -1.092e")
-thinshell_bad(nu_half EXIT_CODE 2 MATCH "-material_nu: the Poisson ratio must lie in \\(-1, 0.5\\), got 0.5")
-thinshell_bad(nu_below EXIT_CODE 2 MATCH "-material_nu: [^\n]*got -1.2")
-thinshell_bad(unknown_model EXIT_CODE 2 MATCH "option -model_bending: unknown value 'kirchhoff'. known: hinge, midedge, morley, none")
-thinshell_bad(misspelled EXIT_CODE 2 MATCH "unknown or unused option\\(s\\): -load_presure")
-thinshell_bad(malformed_number EXIT_CODE 2 MATCH "option -load_pressure: '1.0e-4.5' is not a number")
-thinshell_bad(unwritable_output EXIT_CODE 2 NO_OUTPUT_ARG
-  MATCH "output folder '/dev/null/thinshell' cannot be written")
-thinshell_bad(probe_off_surface EXIT_CODE 2
-  MATCH "probe 'center' at \\(0.5, 0.5, 0.3\\) is 0.3 from the surface [^\n]*nearest surface point \\(0.5, 0.5, 0\\)")
+thinshell_bad(missing_mesh EXIT_CODE 2 ARGS ${BAD_CASES}/missing_mesh.yaml
+  MATCH "${ERROR}mesh file '[^']*no_such_mesh.msh' does not exist")
+thinshell_bad(not_a_mesh EXIT_CODE 2 ARGS ${BAD_CASES}/not_a_mesh.yaml
+  MATCH "${ERROR}not_a_mesh.msh' is not a gmsh mesh")
+thinshell_bad(truncated EXIT_CODE 2 ARGS ${BAD_CASES}/truncated.yaml
+  MATCH "${ERROR}truncated.msh'.*truncated or corrupt")
+thinshell_bad(quads EXIT_CODE 2 ARGS ${BAD_CASES}/quads.yaml
+  MATCH "${ERROR}not 3-node triangles: 2 Quadrilateral.*Recombine")
+thinshell_bad(zero_area EXIT_CODE 2 ARGS ${BAD_CASES}/zero_area.yaml
+  MATCH "${ERROR}zero-area triangle.*element tag")
+thinshell_bad(three_on_edge EXIT_CODE 2 ARGS ${BAD_CASES}/three_on_edge.yaml
+  MATCH "${ERROR}shared by more than two triangles.*non-manifold")
+thinshell_bad(moebius EXIT_CODE 2 ARGS ${BAD_CASES}/moebius.yaml
+  MATCH "${ERROR}cannot be oriented.*Moebius")
+thinshell_bad(no_triangles EXIT_CODE 2 ARGS ${BAD_CASES}/no_triangles.yaml
+  MATCH "${ERROR}lines_only.msh' has no triangles")
+thinshell_bad(unknown_group EXIT_CODE 2 ARGS ${BAD_CASES}/unknown_group.yaml
+  MATCH "${ERROR}option -bc_clamped: [^\n]*no physical group 'boundry'. its groups are: bottom, boundary, center, left, plate, right, top")
+thinshell_bad(zero_thickness EXIT_CODE 2 ARGS ${BAD_CASES}/zero_thickness.yaml
+  MATCH "${ERROR}-material_thickness: the thickness must be positive, got 0")
+thinshell_bad(negative_E EXIT_CODE 2 ARGS ${BAD_CASES}/negative_E.yaml
+  MATCH "${ERROR}-material_E: Young's modulus must be positive, got -1.092e")
+thinshell_bad(nu_half EXIT_CODE 2 ARGS ${BAD_CASES}/nu_half.yaml
+  MATCH "${ERROR}-material_nu: the Poisson ratio must lie in \\(-1, 0.5\\), got 0.5")
+thinshell_bad(nu_below EXIT_CODE 2 ARGS ${BAD_CASES}/nu_below.yaml
+  MATCH "${ERROR}-material_nu: [^\n]*got -1.2")
+thinshell_bad(unknown_model EXIT_CODE 2 ARGS ${BAD_CASES}/unknown_model.yaml
+  MATCH "${ERROR}option -model_bending: unknown value 'kirchhoff'. known: hinge, midedge, morley, none")
+thinshell_bad(misspelled EXIT_CODE 2 ARGS ${BAD_CASES}/misspelled.yaml
+  MATCH "${ERROR}unknown or unused option\\(s\\): -load_presure")
+thinshell_bad(malformed_number EXIT_CODE 2 ARGS ${BAD_CASES}/malformed_number.yaml
+  MATCH "${ERROR}option -load_pressure: '1.0e-4.5' is not a number")
+# (-output in the case file itself: no runs/ folder to check.)
+foreach(np 1 2)
+  thinshell_test(bad_unwritable_output_np${np} NP ${np} ${BAD} EXIT_CODE 2
+    ARGS ${BAD_CASES}/unwritable_output.yaml
+    MATCH "${ERROR}output folder '/dev/null/thinshell' cannot be written")
+endforeach()
+thinshell_bad(probe_off_surface EXIT_CODE 2 ARGS ${BAD_CASES}/probe_off_surface.yaml
+  MATCH "${ERROR}probe 'center' at \\(0.5, 0.5, 0.3\\) is 0.3 from the surface [^\n]*nearest surface point \\(0.5, 0.5, 0\\)")
 # Not enough memory for the direct solver: stops before assembly, says what to try.
-thinshell_bad(memory_limit CASE good EXIT_CODE 2 ARGS -memory_limit 0.001
-  MATCH "not enough memory: the run would need about [0-9.e+-]+ GB [^\n]*0.001 GB is the limit \\(-memory_limit\\). try the iterative solver[^\n]*-solver iterative")
+thinshell_bad(memory_limit EXIT_CODE 2 ARGS ${GOOD} -memory_limit 0.001
+  MATCH "${ERROR}not enough memory: the run would need about [0-9.e+-]+ GB [^\n]*0.001 GB is the limit \\(-memory_limit\\). try the iterative solver[^\n]*-solver iterative")
 # A linear-solver path that does not exist: one line with the known ones.
 # Not bad input but a linear solve that fails (3 CG iterations allowed) on a linear model: one
 # clear error naming the solver, at the full load (no cutbacks: a smaller load would fail the
 # same), exit 1; the output folder holds the run's summary (no converged step).
-thinshell_bad(linear_solve_fails CASE good EXIT_CODE 1 ALLOW_OUTPUT
-  ARGS -model_linear true -solver iterative -ksp_max_it 3
-  MATCH "the linear solver \\(iterative: cg \\+ hypre\\) did not converge \\(DIVERGED_ITS after 3 iteration.s.\\) at load factor 1. the model is linear, so a smaller load would not help.*-solver direct")
+thinshell_bad(linear_solve_fails EXIT_CODE 1 OUTPUT_AFTER NO_TMP
+  ARGS ${GOOD} -model_linear true -solver iterative -ksp_max_it 3
+  MATCH "${ERROR}the linear solver \\(iterative: cg \\+ hypre\\) did not converge \\(DIVERGED_ITS after 3 iteration.s.\\) at load factor 1. the model is linear, so a smaller load would not help.*-solver direct")
 # Arc-length whose tangent solve fails (3 Krylov iterations allowed): one clear error naming the
 # solve, the reason and the solver, exit 1 (it was a PETSc traceback).
-thinshell_bad(arclength_tangent_fails CASE good EXIT_CODE 1 ALLOW_OUTPUT
-  ARGS -load_control arclength -solver iterative -ksp_max_it 3
-  MATCH "arc-length: the solve for the path's tangent at load factor 0 did not converge \\(DIVERGED_ITS after 3 iteration.s., iterative: minres \\+ hypre[^)]*\\). 0 converged step.s. are saved[^\n]*-solver direct")
+thinshell_bad(arclength_tangent_fails EXIT_CODE 1 OUTPUT_AFTER NO_TMP
+  ARGS ${GOOD} -load_control arclength -solver iterative -ksp_max_it 3
+  MATCH "${ERROR}arc-length: the solve for the path's tangent at load factor 0 did not converge \\(DIVERGED_ITS after 3 iteration.s., iterative: minres \\+ hypre[^)]*\\). 0 converged step.s. are saved[^\n]*-solver direct")
 # A linear shell too thin for double precision (the solution's recomputed residual stays above
 # the stopping test, whatever the refinement): one error that says so and what would accept it,
 # exit 1, at once (it was 8 cutbacks of the load, which cannot help a linear model, and advice
 # about load steps).
-thinshell_bad(hemisphere_too_thin EXIT_CODE 1 ALLOW_OUTPUT ARGS -solver direct
-  MATCH "met its own test \\(CONVERGED_ITS after 1 iteration.s.\\) at load factor 1, but the residual recomputed from its solution[^\n]*round-off[^\n]*a smaller load would not help. 0 converged step.s. are saved[^\n]*-snes_rtol")
+thinshell_bad(hemisphere_too_thin EXIT_CODE 1 OUTPUT_AFTER NO_TMP
+  ARGS ${BAD_CASES}/hemisphere_too_thin.yaml -solver direct
+  MATCH "${ERROR}met its own test \\(CONVERGED_ITS after 1 iteration.s.\\) at load factor 1, but the residual recomputed from its solution[^\n]*round-off[^\n]*a smaller load would not help. 0 converged step.s. are saved[^\n]*-snes_rtol")
 # A linear plate that no support holds: the same check, with the mechanism named.
-thinshell_bad(free_plate EXIT_CODE 1 ALLOW_OUTPUT ARGS -solver direct
-  MATCH "at load factor 1, but the residual recomputed from its solution[^\n]*the stiffness is singular: a mechanism[^\n]*-bc_")
+thinshell_bad(free_plate EXIT_CODE 1 OUTPUT_AFTER NO_TMP
+  ARGS ${BAD_CASES}/free_plate.yaml -solver direct
+  MATCH "${ERROR}at load factor 1, but the residual recomputed from its solution[^\n]*the stiffness is singular: a mechanism[^\n]*-bc_")
 # A misspelled SLEPc option of the stability check (read at the first step's check, not before):
 # the same one line as any misspelled option.
-thinshell_bad(stability_option_misspelled CASE good EXIT_CODE 2 ALLOW_OUTPUT
-  ARGS -solver iterative -stability_iterative true -stability_eps_tyep jd
-  MATCH "unknown or unused option\\(s\\): -stability_eps_tyep")
-thinshell_bad(stability_modes_zero CASE good EXIT_CODE 2 ARGS -stability_modes 0
-  MATCH "option -stability_modes")
-thinshell_bad(solver_value CASE good EXIT_CODE 2 ARGS -solver mumps
-  MATCH "option -solver: unknown value 'mumps'. known: auto, direct, iterative")
+thinshell_bad(stability_option_misspelled EXIT_CODE 2 OUTPUT_AFTER NO_TMP
+  ARGS ${GOOD} -solver iterative -stability_iterative true -stability_eps_tyep jd
+  MATCH "${ERROR}unknown or unused option\\(s\\): -stability_eps_tyep")
+thinshell_bad(stability_modes_zero EXIT_CODE 2 ARGS ${GOOD} -stability_modes 0
+  MATCH "${ERROR}option -stability_modes")
+thinshell_bad(solver_value EXIT_CODE 2 ARGS ${GOOD} -solver mumps
+  MATCH "${ERROR}option -solver: unknown value 'mumps'. known: auto, direct, iterative")
 # auto's bound on the direct path: a negative number of unknowns.
-thinshell_bad(negative_direct_max_unknowns CASE good EXIT_CODE 2
-  ARGS -solver_direct_max_unknowns -5
-  MATCH "option -solver_direct_max_unknowns: -5 is negative \\(expected a number of unknowns >= 0, 0 for no bound but the memory\\)")
+thinshell_bad(negative_direct_max_unknowns EXIT_CODE 2 ARGS ${GOOD} -solver_direct_max_unknowns -5
+  MATCH "${ERROR}option -solver_direct_max_unknowns: -5 is negative \\(expected a number of unknowns >= 0, 0 for no bound but the memory\\)")
 # A case file that is not YAML, or YAML that is not a mapping of options: one line naming the
 # file and the YAML problem with its line (PETSc alone says only "YAML parser loading error").
 # (No unbalanced square bracket in MATCH: CMake would then not split the arguments after it.)
-thinshell_bad(malformed_yaml EXIT_CODE 2
-  MATCH "case file '[^']*malformed_yaml.yaml' is not valid YAML: did not find expected .,. or ... at line 4, column 1 .while parsing a flow sequence at line 3.")
-thinshell_bad(yaml_not_mapping EXIT_CODE 2
-  MATCH "case file '[^']*yaml_not_mapping.yaml' is YAML that PETSc cannot read as options \\(Unsupported YAML node type: expected mapping\\)")
-thinshell_bad(output_resultants_not_bool CASE good EXIT_CODE 2 ARGS -output_resultants maybe
-  MATCH "option -output_resultants: 'maybe' is not a boolean \\(expected true or false\\)")
+thinshell_bad(malformed_yaml EXIT_CODE 2 ARGS ${BAD_CASES}/malformed_yaml.yaml
+  MATCH "${ERROR}case file '[^']*malformed_yaml.yaml' is not valid YAML: did not find expected .,. or ... at line 4, column 1 .while parsing a flow sequence at line 3.")
+thinshell_bad(yaml_not_mapping EXIT_CODE 2 ARGS ${BAD_CASES}/yaml_not_mapping.yaml
+  MATCH "${ERROR}case file '[^']*yaml_not_mapping.yaml' is YAML that PETSc cannot read as options \\(Unsupported YAML node type: expected mapping\\)")
+thinshell_bad(output_resultants_not_bool EXIT_CODE 2 ARGS ${GOOD} -output_resultants maybe
+  MATCH "${ERROR}option -output_resultants: 'maybe' is not a boolean \\(expected true or false\\)")
 # -accuracy (issue 13): it remeshes a .geo, needs a positive relative target, probes to estimate
 # and a refinement factor above 1; each is one line before anything is written.
-thinshell_bad(accuracy_msh CASE good EXIT_CODE 2
-  ARGS -accuracy 1e-3 -mesh_file ${PROJECT_SOURCE_DIR}/tests/meshes/square_msh4.msh
-  MATCH "option -accuracy needs a .geo mesh [^\n]*square_msh4.msh'. give the .geo it was made from")
-thinshell_bad(accuracy_zero CASE good EXIT_CODE 2 ARGS -accuracy 0
-  MATCH "option -accuracy: the target must be a relative error in \\(0, 1\\), such as 1e-3. got 0")
-thinshell_bad(accuracy_negative CASE good EXIT_CODE 2 ARGS -accuracy -1e-3
-  MATCH "option -accuracy: the target must be a relative error in \\(0, 1\\), such as 1e-3. got -0.001")
-thinshell_bad(accuracy_no_probes EXIT_CODE 2 ARGS -accuracy 1e-3
-  MATCH "option -accuracy estimates the error of the probes, but the case has none. add -probe NAME")
-thinshell_bad(accuracy_refine CASE good EXIT_CODE 2 ARGS -accuracy 1e-3 -accuracy_refine 1
-  MATCH "option -accuracy_refine: the refinement factor must lie in \\(1, 4. [^\n]*got 1")
+thinshell_bad(accuracy_msh EXIT_CODE 2
+  ARGS ${GOOD} -accuracy 1e-3 -mesh_file ${PROJECT_SOURCE_DIR}/tests/meshes/square_msh4.msh
+  MATCH "${ERROR}option -accuracy needs a .geo mesh [^\n]*square_msh4.msh'. give the .geo it was made from")
+thinshell_bad(accuracy_zero EXIT_CODE 2 ARGS ${GOOD} -accuracy 0
+  MATCH "${ERROR}option -accuracy: the target must be a relative error in \\(0, 1\\), such as 1e-3. got 0")
+thinshell_bad(accuracy_negative EXIT_CODE 2 ARGS ${GOOD} -accuracy -1e-3
+  MATCH "${ERROR}option -accuracy: the target must be a relative error in \\(0, 1\\), such as 1e-3. got -0.001")
+thinshell_bad(accuracy_no_probes EXIT_CODE 2
+  ARGS ${BAD_CASES}/accuracy_no_probes.yaml -accuracy 1e-3
+  MATCH "${ERROR}option -accuracy estimates the error of the probes, but the case has none. add -probe NAME")
+thinshell_bad(accuracy_refine EXIT_CODE 2 ARGS ${GOOD} -accuracy 1e-3 -accuracy_refine 1
+  MATCH "${ERROR}option -accuracy_refine: the refinement factor must lie in \\(1, 4. [^\n]*got 1")

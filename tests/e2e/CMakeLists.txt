@@ -1,84 +1,68 @@
 # End-to-end tests of the executable: build/thinshell run through mpiexec, its exit status and
-# output checked by expect.cmake. They run in the build folder (WORKDIR to change it), from which
-# the case file's relative mesh path does not resolve: only resolving it against the case file's
-# folder finds it. Mesh counts are checked through the side curves of the unit
-# square (1/h + 1 vertices on a side), which do not depend on gmsh's interior meshing.
+# output checked by thinshell_test() (tests/cmake/ThinshellTest.cmake). They run in the build
+# folder (WORKDIR to change it), from which the case file's relative mesh path does not resolve:
+# only resolving it against the case file's folder finds it. Mesh counts are checked through the
+# side curves of the unit square (1/h + 1 vertices on a side), which do not depend on gmsh's
+# interior meshing.
 
 set(E2E_CASES ${CMAKE_CURRENT_SOURCE_DIR}/cases)
 set(E2E_MESHES ${PROJECT_SOURCE_DIR}/meshes)
 set(E2E_TEST_MESHES ${PROJECT_SOURCE_DIR}/tests/meshes)
 
-# thinshell_e2e(NAME NP n [EXIT_CODE rc] [MATCH re] [REJECT re] [COUNT_REGEX re COUNT n]
-#               [WORKDIR dir] ARGS thinshell arguments...)
-function(thinshell_e2e name)
-  cmake_parse_arguments(E "" "NP;EXIT_CODE;MATCH;REJECT;COUNT_REGEX;COUNT;WORKDIR" "ARGS" ${ARGN})
-  if(NOT DEFINED E_EXIT_CODE)
-    set(E_EXIT_CODE 0)
-  endif()
-  if(NOT DEFINED E_WORKDIR)
-    set(E_WORKDIR ${CMAKE_BINARY_DIR})
-  endif()
-  set(cmd ${THINSHELL_MPIEXEC} -n ${E_NP} $<TARGET_FILE:thinshell_exe> ${E_ARGS})
-  string(REPLACE ";" "|" cmd "${cmd}")
-  set(defs -DCMD=${cmd} -DEXIT_CODE=${E_EXIT_CODE} -DWORKDIR=${E_WORKDIR})
-  foreach(k MATCH REJECT COUNT_REGEX COUNT)
-    if(DEFINED E_${k})
-      list(APPEND defs "-D${k}=${E_${k}}")
-    endif()
-  endforeach()
-  add_test(NAME e2e_${name} COMMAND ${CMAKE_COMMAND} ${defs} -P
-                                    ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
-  set_tests_properties(e2e_${name} PROPERTIES LABELS e2e PROCESSORS ${E_NP} TIMEOUT 300)
-endfunction()
+# The keywords every test here shares.
+set(E2E LABELS e2e TIMEOUT 300 WORKDIR ${CMAKE_BINARY_DIR})
 
 # A traceback or a PETSc warning about leftover options means an error path went wrong.
 set(NOISE "PETSC ERROR|WARNING! There are options you set")
 
 # The YAML case (mesh file relative to the case's folder, size 0.1) prints its statistics.
 foreach(np 1 2)
-  thinshell_e2e(view_yaml_np${np} NP ${np} ARGS ${E2E_CASES}/view.yaml
+  thinshell_test(e2e_view_yaml_np${np} ${E2E} NP ${np} ARGS ${E2E_CASES}/view.yaml
     MATCH "Mesh [^\n]*/meshes/square.geo.*vertices [0-9]+, triangles [0-9]+, edges [0-9]+, hinges [0-9]+, boundary edges 40.*Euler characteristic 1, components 1.*left +curve +11 vertices.*partition over ${np} rank"
     REJECT "${NOISE}")
 endforeach()
-thinshell_e2e(view_yaml_ranks_np2 NP 2 ARGS ${E2E_CASES}/view.yaml
+thinshell_test(e2e_view_yaml_ranks_np2 ${E2E} NP 2 ARGS ${E2E_CASES}/view.yaml
   MATCH "rank 0: [1-9][0-9]* triangles, [1-9][0-9]* owned vertices, [1-9][0-9]* ghosts.*rank 1: [1-9][0-9]* triangles")
 
 # The command line overrides the case file.
-thinshell_e2e(override_mesh_size NP 1 ARGS ${E2E_CASES}/view.yaml -mesh_size 0.2
+thinshell_test(e2e_override_mesh_size ${E2E} NP 1 ARGS ${E2E_CASES}/view.yaml -mesh_size 0.2
   MATCH "boundary edges 20.*left +curve +6 vertices" REJECT "${NOISE}")
-thinshell_e2e(override_mesh_file NP 2 ARGS ${E2E_CASES}/view.yaml -mesh_file ${E2E_MESHES}/disk.geo
+thinshell_test(e2e_override_mesh_file ${E2E} NP 2
+  ARGS ${E2E_CASES}/view.yaml -mesh_file ${E2E_MESHES}/disk.geo
   MATCH "Mesh [^\n]*/meshes/disk.geo.*boundary +curve.*center +points +1 vertices"
   REJECT "square|${NOISE}")
 # A relative path on the command line is relative to the working directory.
-thinshell_e2e(override_mesh_file_relative NP 1 WORKDIR ${PROJECT_SOURCE_DIR}
+thinshell_test(e2e_override_mesh_file_relative ${E2E} NP 1 WORKDIR ${PROJECT_SOURCE_DIR}
   ARGS ${E2E_CASES}/view.yaml -mesh_file meshes/disk.geo
   MATCH "Mesh meshes/disk.geo" REJECT "${NOISE}")
-thinshell_e2e(option_before_case NP 1 ARGS -partition simple ${E2E_CASES}/view.yaml
+thinshell_test(e2e_option_before_case ${E2E} NP 1 ARGS -partition simple ${E2E_CASES}/view.yaml
   MATCH "left +curve +11 vertices" REJECT "${NOISE}")
 
 # A misspelled option is an error that names it: one line from rank 0, exit status 2.
 foreach(np 1 2)
-  thinshell_e2e(typo_np${np} NP ${np} EXIT_CODE 2 ARGS ${E2E_CASES}/view.yaml -mesh_sise 0.1
+  thinshell_test(e2e_typo_np${np} ${E2E} NP ${np} EXIT_CODE 2
+    ARGS ${E2E_CASES}/view.yaml -mesh_sise 0.1
     MATCH "thinshell: error: unknown or unused option\\(s\\): -mesh_sise"
     COUNT_REGEX "thinshell: error:" COUNT 1 REJECT "${NOISE}")
 endforeach()
-thinshell_e2e(bad_choice NP 1 EXIT_CODE 2 ARGS ${E2E_CASES}/view.yaml -partition metsi
+thinshell_test(e2e_bad_choice ${E2E} NP 1 EXIT_CODE 2 ARGS ${E2E_CASES}/view.yaml -partition metsi
   MATCH "option -partition: unknown value 'metsi'. known: metis, simple" REJECT "${NOISE}")
-thinshell_e2e(bad_number NP 1 EXIT_CODE 2 ARGS ${E2E_CASES}/view.yaml -mesh_size 0.1x
+thinshell_test(e2e_bad_number ${E2E} NP 1 EXIT_CODE 2 ARGS ${E2E_CASES}/view.yaml -mesh_size 0.1x
   MATCH "option -mesh_size: '0.1x' is not a number" REJECT "${NOISE}")
-thinshell_e2e(missing_case NP 1 EXIT_CODE 2 ARGS no_such_case.yaml
+thinshell_test(e2e_missing_case ${E2E} NP 1 EXIT_CODE 2 ARGS no_such_case.yaml
   MATCH "case file 'no_such_case.yaml' does not exist" REJECT "${NOISE}")
-thinshell_e2e(no_mesh NP 1 EXIT_CODE 2 ARGS -mesh_view
+thinshell_test(e2e_no_mesh ${E2E} NP 1 EXIT_CODE 2 ARGS -mesh_view
   MATCH "thinshell: error: no mesh: give -mesh_file" REJECT "${NOISE}")
 
 # A bad mesh (read on rank 0 only) stops every rank with one line naming the file.
-thinshell_e2e(bad_mesh_np2 NP 2 EXIT_CODE 2 ARGS -mesh_file ${E2E_TEST_MESHES}/moebius.msh -mesh_view
+thinshell_test(e2e_bad_mesh_np2 ${E2E} NP 2 EXIT_CODE 2
+  ARGS -mesh_file ${E2E_TEST_MESHES}/moebius.msh -mesh_view
   MATCH "thinshell: error: mesh '[^\n]*moebius.msh': the surface cannot be oriented"
   COUNT_REGEX "thinshell: error:" COUNT 1 REJECT "${NOISE}")
-thinshell_e2e(missing_mesh NP 1 EXIT_CODE 2 ARGS -mesh_file no_such_mesh.msh -mesh_view
+thinshell_test(e2e_missing_mesh ${E2E} NP 1 EXIT_CODE 2 ARGS -mesh_file no_such_mesh.msh -mesh_view
   MATCH "mesh file 'no_such_mesh.msh' does not exist" REJECT "${NOISE}")
 
 # -help lists the thinshell options with their defaults.
-thinshell_e2e(help NP 1 ARGS -help
+thinshell_test(e2e_help ${E2E} NP 1 ARGS -help
   MATCH "Usage: mpiexec -n N thinshell CASE.yaml.*-mesh_file.*-mesh_size <now 0.*-mesh_view.*-partition <now metis.*-material_E <now 1"
   REJECT "PETSC ERROR")

@@ -6,33 +6,25 @@ target_compile_definitions(test_io PRIVATE THINSHELL_SOURCE_DIR="${THINSHELL_SOU
 
 set(IO_OUT ${CMAKE_CURRENT_BINARY_DIR}/out)
 foreach(np 1 2)
-  add_test(NAME io_np${np}
-           COMMAND ${THINSHELL_MPIEXEC} -n ${np} $<TARGET_FILE:test_io> -io_out ${IO_OUT}/np${np})
-  set_tests_properties(io_np${np} PROPERTIES TIMEOUT 300 LABELS "io;mpi" PROCESSORS ${np}
-                       FIXTURES_SETUP io_np${np})
+  thinshell_test(io_np${np} NP ${np} PROGRAM $<TARGET_FILE:test_io> ARGS -io_out ${IO_OUT}/np${np}
+                 LABELS io mpi TIMEOUT 300 FIXTURE io_np${np})
 endforeach()
-
 
 if(THINSHELL_PYTHON)
   set(CHECK ${THINSHELL_PYTHON} ${THINSHELL_SOURCE_DIR}/tools/check_output.py)
   foreach(np 1 2)
-    add_test(NAME io_check_xdmf_np${np} COMMAND ${CHECK} ${IO_OUT}/np${np})
-    set_tests_properties(io_check_xdmf_np${np} PROPERTIES TIMEOUT 120 LABELS io
-                         FIXTURES_REQUIRED io_np${np})
+    thinshell_test(io_check_xdmf_np${np} COMMAND ${CHECK} ${IO_OUT}/np${np}
+                   LABELS io TIMEOUT 120 REQUIRES io_np${np})
   endforeach()
-  add_test(NAME io_check_rest_geometry COMMAND ${CHECK} ${IO_OUT}/np2_rest)
-  set_tests_properties(io_check_rest_geometry PROPERTIES TIMEOUT 120 LABELS io
-                       FIXTURES_REQUIRED io_np2)
-  add_test(NAME io_ranks_agree
-           COMMAND ${CHECK} ${IO_OUT}/np1 --compare ${IO_OUT}/np2 --rtol 1e-15)
-  set_tests_properties(io_ranks_agree PROPERTIES TIMEOUT 120 LABELS io
-                       FIXTURES_REQUIRED "io_np1;io_np2")
+  thinshell_test(io_check_rest_geometry COMMAND ${CHECK} ${IO_OUT}/np2_rest
+                 LABELS io TIMEOUT 120 REQUIRES io_np2)
+  thinshell_test(io_ranks_agree COMMAND ${CHECK} ${IO_OUT}/np1 --compare ${IO_OUT}/np2 --rtol 1e-15
+                 LABELS io TIMEOUT 120 REQUIRES io_np1 io_np2)
   # The checker itself: broken copies of a good folder must be rejected.
-  add_test(NAME io_check_detects_errors
-           COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_detects_errors.py
-                   ${THINSHELL_SOURCE_DIR}/tools/check_output.py ${IO_OUT}/np1 ${IO_OUT})
-  set_tests_properties(io_check_detects_errors PROPERTIES TIMEOUT 300 LABELS io
-                       FIXTURES_REQUIRED io_np1)
+  thinshell_test(io_check_detects_errors
+                 COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_detects_errors.py
+                         ${THINSHELL_SOURCE_DIR}/tools/check_output.py ${IO_OUT}/np1 ${IO_OUT}
+                 LABELS io TIMEOUT 300 REQUIRES io_np1)
 else()
   message(WARNING "No python with h5py and numpy (apt-get install python3-h5py): the "
                   "io_check_xdmf and io_ranks_agree tests are not registered")
@@ -43,10 +35,9 @@ endif()
 find_program(THINSHELL_PVBATCH pvbatch)
 if(THINSHELL_PVBATCH)
   foreach(folder np2 np2_rest)
-    add_test(NAME io_paraview_${folder}
-             COMMAND ${THINSHELL_PVBATCH} --force-offscreen-rendering
-                     ${CMAKE_CURRENT_SOURCE_DIR}/paraview_check.py ${IO_OUT}/${folder})
-    set_tests_properties(io_paraview_${folder} PROPERTIES TIMEOUT 120 LABELS io
-                         FIXTURES_REQUIRED io_np2)
+    thinshell_test(io_paraview_${folder}
+                   COMMAND ${THINSHELL_PVBATCH} --force-offscreen-rendering
+                           ${CMAKE_CURRENT_SOURCE_DIR}/paraview_check.py ${IO_OUT}/${folder}
+                   LABELS io TIMEOUT 120 REQUIRES io_np2)
   endforeach()
 endif()

@@ -5,14 +5,12 @@ target_compile_definitions(test_jacobian PRIVATE THINSHELL_SOURCE_DIR="${PROJECT
 # jacobian_np*: finite-difference checks, exact preallocation, symmetry; assembly_plan_np*: the
 # Jacobian's assembly plan against a MatSetValues reference assembly (1e-14), its replay, and a
 # changed sequence of elements recorded again.
+# (thinshell_test(), here and below: tests/cmake/ThinshellTest.cmake.)
 foreach(np 1 2)
-  add_test(NAME jacobian_np${np} COMMAND ${THINSHELL_MPIEXEC} -n ${np} $<TARGET_FILE:test_jacobian>
-                                         --gtest_filter=-*AssemblyPlan*)
-  add_test(NAME assembly_plan_np${np}
-           COMMAND ${THINSHELL_MPIEXEC} -n ${np} $<TARGET_FILE:test_jacobian>
-                   --gtest_filter=*AssemblyPlan*)
-  set_tests_properties(jacobian_np${np} assembly_plan_np${np} PROPERTIES TIMEOUT 300
-                       LABELS solver PROCESSORS ${np})
+  thinshell_test(jacobian_np${np} NP ${np} PROGRAM $<TARGET_FILE:test_jacobian>
+                 ARGS --gtest_filter=-*AssemblyPlan* LABELS solver TIMEOUT 300)
+  thinshell_test(assembly_plan_np${np} NP ${np} PROGRAM $<TARGET_FILE:test_jacobian>
+                 ARGS --gtest_filter=*AssemblyPlan* LABELS solver TIMEOUT 300)
 endforeach()
 
 # The plate examples as verification tests: within 1 % of the analytic center deflection
@@ -25,6 +23,7 @@ set(CHECK_REF ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_reference.py
 set(CHECK_OUT ${THINSHELL_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_output.py)
 # Reactions plus loads vanish to 1e-8 of the load at every step (src/assembly/reactions.cpp).
 set(CHECK_EQ ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_equilibrium.py)
+set(CHECK_DRIFT ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_drift.py)
 foreach(plate plate_simply_supported plate_clamped)
   foreach(variant morley linear hinge midedge)
     set(extra_args "")
@@ -35,39 +34,45 @@ foreach(plate plate_simply_supported plate_clamped)
     endif()
     foreach(np 1 2)
       set(name ${plate}_${variant}_np${np})
-      add_test(NAME ${name}
-               COMMAND ${THINSHELL_MPIEXEC} -n ${np} $<TARGET_FILE:thinshell_exe>
-                       ${PROJECT_SOURCE_DIR}/examples/${plate}.yaml ${extra_args}
-                       -output ${RUN}/${name})
-      set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;examples"
-                           PROCESSORS ${np} FIXTURES_SETUP ${name})
-      add_test(NAME ${name}_reference COMMAND ${CHECK_REF} ${RUN}/${name} 0.01)
-      add_test(NAME ${name}_output COMMAND ${CHECK_OUT} ${RUN}/${name})
-      add_test(NAME ${name}_equilibrium COMMAND ${CHECK_EQ} ${RUN}/${name} 1e-8)
-      set_tests_properties(${name}_reference ${name}_output ${name}_equilibrium PROPERTIES TIMEOUT 120
-                           LABELS "solver;examples" FIXTURES_REQUIRED ${name})
       # Straight held edges, a pressure, a near-equilateral mesh: no warning with any model.
-      thinshell_expect_warnings(${name} ${RUN}/${name})
+      thinshell_test(${name} NP ${np}
+                     ARGS ${PROJECT_SOURCE_DIR}/examples/${plate}.yaml ${extra_args}
+                     OUTPUT ${RUN}/${name} LABELS solver examples TIMEOUT 300 WARNINGS
+                     CHECK_TIMEOUT 120
+                     CHECK reference ${CHECK_REF} ${RUN}/${name} 0.01
+                     CHECK output ${CHECK_OUT} ${RUN}/${name}
+                     CHECK equilibrium ${CHECK_EQ} ${RUN}/${name} 1e-8)
     endforeach()
-    add_test(NAME ${plate}_${variant}_ranks_agree
-             COMMAND ${CHECK_OUT} ${RUN}/${plate}_${variant}_np1
-                     --compare ${RUN}/${plate}_${variant}_np2 --rtol 1e-9)
-    set_tests_properties(${plate}_${variant}_ranks_agree PROPERTIES TIMEOUT 120
-                         LABELS "solver;examples"
-                         FIXTURES_REQUIRED "${plate}_${variant}_np1;${plate}_${variant}_np2")
+    thinshell_test(${plate}_${variant}_ranks_agree
+                   COMMAND ${CHECK_OUT} ${RUN}/${plate}_${variant}_np1
+                           --compare ${RUN}/${plate}_${variant}_np2 --rtol 1e-9
+                   LABELS solver examples TIMEOUT 120
+                   REQUIRES ${plate}_${variant}_np1 ${plate}_${variant}_np2)
   endforeach()
 endforeach()
 
-# solver_case(NAME LABELS TOLERANCE ARGS...): run thinshell ARGS into ${RUN}/NAME, then check its
-# reference probe within TOLERANCE (relative) as NAME_reference.
+# solver_case(NAME LABELS TOLERANCE ARGS thinshell arguments... [more thinshell_test keywords]):
+# thinshell (one process) into ${RUN}/NAME, then check its reference probe within TOLERANCE
+# (relative) as NAME_reference and its equilibrium as NAME_equilibrium; a CHECK of the call's
+# own comes last.
+# Model advice on these runs (WARNINGS): the warnings each should give, and no other
+# (tests/advice has the cases made to trigger each). The linear shells' deflection exceeds t/10
+# (Scordelis-Lo w = 1.3 t, hemisphere 2.4 t: their benchmarks are the linear answers; the
+# nonlinear path gives 16 % and 0.6 % less); the hinge model is warned where nu matters (free
+# edges); morley nowhere else.
 function(solver_case name labels tol)
-  add_test(NAME ${name} COMMAND $<TARGET_FILE:thinshell_exe> ${ARGN} -output ${RUN}/${name})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "${labels}" FIXTURES_SETUP ${name})
-  add_test(NAME ${name}_reference COMMAND ${CHECK_REF} ${RUN}/${name} ${tol})
-  add_test(NAME ${name}_equilibrium COMMAND ${CHECK_EQ} ${RUN}/${name} 1e-8)
-  set_tests_properties(${name}_reference ${name}_equilibrium PROPERTIES TIMEOUT 60
-                       LABELS "${labels}" FIXTURES_REQUIRED ${name})
+  thinshell_test(${name} OUTPUT ${RUN}/${name} LABELS ${labels} TIMEOUT 300 ${ARGN}
+                 CHECK reference ${CHECK_REF} ${RUN}/${name} ${tol}
+                 CHECK equilibrium ${CHECK_EQ} ${RUN}/${name} 1e-8)
 endfunction()
+
+# A tube under internal pressure between two parallel symmetry planes, where the pressure has no
+# volume potential (src/model/loads.cpp): the membrane closed form within 1 % at h = R/30, on 1
+# and 2 ranks (the potential from an origin on one plane put the crown at -4 times the answer).
+foreach(np 1 2)
+  solver_case(tube_two_planes_np${np} solver 0.01 NP ${np}
+              ARGS ${CMAKE_CURRENT_SOURCE_DIR}/cases/tube_two_planes.yaml)
+endforeach()
 
 # Reactions per support group (issue 12): a plate under pressure q = 1e-4 held by four groups in
 # different ways (clamped, pinned, u_z only, and u_x only on a group that also has u_z held):
@@ -76,15 +81,12 @@ endfunction()
 # load's total is q a^2 along z (the deflection is tiny: the normals barely turn).
 foreach(np 1 2)
   set(name equilibrium_groups_np${np})
-  add_test(NAME ${name}
-           COMMAND ${THINSHELL_MPIEXEC} -n ${np} $<TARGET_FILE:thinshell_exe>
-                   ${PROJECT_SOURCE_DIR}/examples/plate_clamped.yaml -bc_clamped left
-                   -bc_pinned right -bc_fix_z top,bottom -bc_fix_x bottom -output ${RUN}/${name})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS solver PROCESSORS ${np}
-                       FIXTURES_SETUP ${name})
-  add_test(NAME ${name}_check COMMAND ${CHECK_EQ} ${RUN}/${name} 1e-8
-                                      --groups left,right,top,bottom --load-force 0,0,1e-4)
-  set_tests_properties(${name}_check PROPERTIES TIMEOUT 60 LABELS solver FIXTURES_REQUIRED ${name})
+  thinshell_test(${name} NP ${np}
+    ARGS ${PROJECT_SOURCE_DIR}/examples/plate_clamped.yaml -bc_clamped left -bc_pinned right
+         -bc_fix_z top,bottom -bc_fix_x bottom
+    OUTPUT ${RUN}/${name} LABELS solver TIMEOUT 300
+    CHECK check ${CHECK_EQ} ${RUN}/${name} 1e-8 --groups left,right,top,bottom
+                --load-force 0,0,1e-4)
 endforeach()
 
 # A follower pressure without a potential (a free boundary): the energy is null with a note in
@@ -92,42 +94,36 @@ endforeach()
 # on the deformed surface; on 1 and 2 ranks.
 foreach(np 1 2)
   set(name follower_pressure_np${np})
-  add_test(NAME ${name}
-           COMMAND ${THINSHELL_MPIEXEC} -n ${np} $<TARGET_FILE:thinshell_exe>
-                   ${CMAKE_CURRENT_SOURCE_DIR}/cases/follower_pressure.yaml -output ${RUN}/${name})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS solver PROCESSORS ${np}
-                       FIXTURES_SETUP ${name}
-                       PASS_REGULAR_EXPRESSION "energy n/a \\(follower load without a potential\\)")
-  add_test(NAME ${name}_check COMMAND ${CHECK_EQ} ${RUN}/${name} 1e-8 --groups left --no-energy)
-  set_tests_properties(${name}_check PROPERTIES TIMEOUT 60 LABELS solver FIXTURES_REQUIRED ${name})
+  thinshell_test(${name} NP ${np} ARGS ${CMAKE_CURRENT_SOURCE_DIR}/cases/follower_pressure.yaml
+    OUTPUT ${RUN}/${name} LABELS solver TIMEOUT 300
+    PROPERTIES PASS_REGULAR_EXPRESSION "energy n/a \\(follower load without a potential\\)"
+    CHECK check ${CHECK_EQ} ${RUN}/${name} 1e-8 --groups left --no-energy)
 endforeach()
 set(EX ${PROJECT_SOURCE_DIR}/examples)
 
 # The thinnest plate of the stability range converges with the default tolerances (and the
 # default morley model: +0.06 %, as at t/a = 1e-2).
-solver_case(thin_plate_1e-5 solver 0.01 ${CMAKE_CURRENT_SOURCE_DIR}/cases/thin_plate_1e-5.yaml)
+solver_case(thin_plate_1e-5 solver 0.01 ARGS ${CMAKE_CURRENT_SOURCE_DIR}/cases/thin_plate_1e-5.yaml
+            WARNINGS)
 
 # Large rotations under a moment load: a quarter of the roll-up, against the elastica (3 %;
 # the hinge model is +1.5 % there), u_y free: the tip stays in the x-z plane (|u_y| below 0.5 %
 # of w_tip at every step; it is 0.12 %, and was 9.5 % before the moment's axis followed the
 # edge).
-solver_case(rollup_quarter solver 0.03 ${CMAKE_CURRENT_SOURCE_DIR}/cases/rollup_quarter.yaml)
-add_test(NAME rollup_quarter_drift
-         COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_drift.py
-                 ${RUN}/rollup_quarter tip 0.005)
-set_tests_properties(rollup_quarter_drift PROPERTIES TIMEOUT 60 LABELS solver
-                     FIXTURES_REQUIRED rollup_quarter)
+solver_case(rollup_quarter solver 0.03 ARGS ${CMAKE_CURRENT_SOURCE_DIR}/cases/rollup_quarter.yaml
+            WARNINGS hinge_nu_free_edge
+            CHECK drift ${CHECK_DRIFT} ${RUN}/rollup_quarter tip 0.005)
 
 # Shell and large-deflection references with the hinge model, at the tolerance it reaches on the
 # stated mesh (the hinge model's effective Poisson ratio -1/3 limits the others: see
 # docs/VERIFICATION.md). Pinched cylinder (octant, three symmetry planes), h = 5: 2 %.
 # Cantilever under end shear, h = 0.25, tip deflection at P L^2/EI = 4: 2 %.
 set(HINGE -model_bending hinge)
-solver_case(pinched_cylinder "solver;examples" 0.02 ${EX}/pinched_cylinder.yaml ${HINGE})
-solver_case(cantilever_shear "solver;examples" 0.02 ${EX}/cantilever_shear.yaml ${HINGE})
 # ... and the model advice says why (the cylinder is curved, the strip has free edges).
-thinshell_expect_warnings(pinched_cylinder ${RUN}/pinched_cylinder hinge_nu_curved)
-thinshell_expect_warnings(cantilever_shear ${RUN}/cantilever_shear hinge_nu_free_edge)
+solver_case(pinched_cylinder "solver;examples" 0.02 ARGS ${EX}/pinched_cylinder.yaml ${HINGE}
+            WARNINGS hinge_nu_curved)
+solver_case(cantilever_shear "solver;examples" 0.02 ARGS ${EX}/cantilever_shear.yaml ${HINGE}
+            WARNINGS hinge_nu_free_edge)
 
 # Symmetry supports: the Scordelis-Lo quarter model (two symmetry planes) and the full roof on
 # its own mesh give the same vertical free-edge deflection (1e-3; the meshes differ, and the full
@@ -140,76 +136,72 @@ foreach(model hinge morley)
   else()
     set(size 0.5)
   endif()
-  add_test(NAME scordelis_lo_quarter_${model}
-           COMMAND $<TARGET_FILE:thinshell_exe> ${EX}/scordelis_lo.yaml -mesh_size ${size}
-                   -model_bending ${model} -output ${RUN}/scordelis_lo_quarter_${model})
-  add_test(NAME scordelis_lo_full_${model}
-           COMMAND $<TARGET_FILE:thinshell_exe> ${EX}/scordelis_lo_full.yaml -mesh_size ${size}
-                   -model_bending ${model} -output ${RUN}/scordelis_lo_full_${model})
-  foreach(t scordelis_lo_quarter_${model} scordelis_lo_full_${model})
-    set_tests_properties(${t} PROPERTIES TIMEOUT 300 LABELS solver FIXTURES_SETUP ${t})
-  endforeach()
-  add_test(NAME scordelis_lo_symmetry_${model}
-           COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_probe.py
-                   ${RUN}/scordelis_lo_quarter_${model} ${RUN}/scordelis_lo_full_${model}
-                   free_mid z 1e-3)
-  set_tests_properties(scordelis_lo_symmetry_${model} PROPERTIES TIMEOUT 60 LABELS solver
-                       FIXTURES_REQUIRED "scordelis_lo_quarter_${model};scordelis_lo_full_${model}")
+  thinshell_test(scordelis_lo_quarter_${model}
+                 ARGS ${EX}/scordelis_lo.yaml -mesh_size ${size} -model_bending ${model}
+                 OUTPUT ${RUN}/scordelis_lo_quarter_${model} LABELS solver TIMEOUT 300
+                 FIXTURE scordelis_lo_quarter_${model})
+  thinshell_test(scordelis_lo_full_${model}
+                 ARGS ${EX}/scordelis_lo_full.yaml -mesh_size ${size} -model_bending ${model}
+                 OUTPUT ${RUN}/scordelis_lo_full_${model} LABELS solver TIMEOUT 300
+                 FIXTURE scordelis_lo_full_${model})
+  thinshell_test(scordelis_lo_symmetry_${model}
+                 COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_probe.py
+                         ${RUN}/scordelis_lo_quarter_${model} ${RUN}/scordelis_lo_full_${model}
+                         free_mid z 1e-3
+                 LABELS solver TIMEOUT 60
+                 REQUIRES scordelis_lo_quarter_${model} scordelis_lo_full_${model})
 endforeach()
 
 # Roll-up to a full circle under an end moment (u_y held: see the example): the tip returns to
 # the clamp within 3 % of the strip length.
-solver_case(rollup "solver;examples" 0.03 ${EX}/rollup.yaml ${HINGE})
+solver_case(rollup "solver;examples" 0.03 ARGS ${EX}/rollup.yaml ${HINGE}
+            WARNINGS hinge_nu_free_edge)
 
 # Slit annular plate under a lifting line force, h = 0.5: w_B at the full load within 4 % of the
 # published value (the hinge model reaches -2.9 % there; see docs/VERIFICATION.md).
-solver_case(slit_annulus "solver;examples" 0.04 ${EX}/slit_annulus.yaml ${HINGE})
-set_tests_properties(slit_annulus PROPERTIES TIMEOUT 600)
+solver_case(slit_annulus "solver;examples" 0.04 ARGS ${EX}/slit_annulus.yaml ${HINGE}
+            TIMEOUT 600 WARNINGS hinge_nu_free_edge)
 
 # The Scordelis-Lo roof with the mid-edge model on the full roof, h = 1: within 3 % of 0.3006
 # (the hinge model stalls about 10 % stiff).
-solver_case(scordelis_lo_full_midedge solver 0.03 ${EX}/scordelis_lo_full.yaml
-            -model_bending midedge)
+solver_case(scordelis_lo_full_midedge solver 0.03 ARGS ${EX}/scordelis_lo_full.yaml
+            -model_bending midedge WARNINGS linear_large_deflection)
 
 # The morley model (edge rotations as unknowns; the default, and the examples' model) against
-# the references of BENCHMARKS.md within 1 %, on the examples' meshes, including answers that
-# depend on nu (shells, free edges).
+# the references of docs/benchmarks.md (sections 2 and 3: the shells, large deflection) within
+# 1 %, on the examples' meshes, including answers that depend on nu (shells, free edges).
 # Measured (docs/VERIFICATION.md; (computed - reference)/|reference|): Scordelis-Lo quarter
 # h = 0.5 +0.28 %, pinched hemisphere quarter h = 0.25 -0.13 %, pinched cylinder octant h = 2.5
 # -0.74 %, cantilever under end shear h = 0.25 +0.03 %, quarter roll-up +0.009 % (u_y free).
 # The disks (clamped +0.27 %, point-loaded +0.81 %) are the verification tests disk_clamped*_np1.
 set(MORLEY -model_bending morley)
-solver_case(scordelis_lo_morley "solver;morley" 0.01 ${EX}/scordelis_lo.yaml ${MORLEY})
-solver_case(pinched_hemisphere_morley "solver;morley" 0.01 ${EX}/pinched_hemisphere.yaml ${MORLEY})
+solver_case(scordelis_lo_morley "solver;morley" 0.01 ARGS ${EX}/scordelis_lo.yaml ${MORLEY}
+            WARNINGS linear_large_deflection)
 # -model_linear reports the energy of the linear model: -f.u/2 of the two point loads (about
 # -0.0935), not the nonlinear energy at the linear solution (+0.90).
-add_test(NAME pinched_hemisphere_morley_energy
-         COMMAND ${CHECK_EQ} ${RUN}/pinched_hemisphere_morley 1e-8
-                 --work-energy load_x=1,0,0 load_y=0,-1,0)
-set_tests_properties(pinched_hemisphere_morley_energy PROPERTIES TIMEOUT 60 LABELS "solver;morley"
-                     FIXTURES_REQUIRED pinched_hemisphere_morley)
-solver_case(pinched_cylinder_morley "solver;morley" 0.01 ${EX}/pinched_cylinder.yaml ${MORLEY}
-            -mesh_size 2.5)
-solver_case(cantilever_shear_morley "solver;morley" 0.01 ${EX}/cantilever_shear.yaml ${MORLEY})
+solver_case(pinched_hemisphere_morley "solver;morley" 0.01
+            ARGS ${EX}/pinched_hemisphere.yaml ${MORLEY} WARNINGS linear_large_deflection
+            CHECK energy ${CHECK_EQ} ${RUN}/pinched_hemisphere_morley 1e-8
+                         --work-energy load_x=1,0,0 load_y=0,-1,0)
+solver_case(pinched_cylinder_morley "solver;morley" 0.01 ARGS ${EX}/pinched_cylinder.yaml ${MORLEY}
+            -mesh_size 2.5 WARNINGS)
+solver_case(cantilever_shear_morley "solver;morley" 0.01 ARGS ${EX}/cantilever_shear.yaml ${MORLEY}
+            WARNINGS)
 # The quarter roll-up with u_y free: the follower moment turns the tip about its edge (its wing
 # offset normal to the edge), so the tip does not drift sideways (u_y ~ 1e-5; before, the moment
 # had a torque of 0.6 M about the strip's axis: u_y -0.9, w_tip -3.8 %); w_tip +0.009 %.
 solver_case(rollup_quarter_morley "solver;morley" 0.001
-            ${CMAKE_CURRENT_SOURCE_DIR}/cases/rollup_quarter.yaml ${MORLEY})
-add_test(NAME rollup_quarter_morley_drift
-         COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_drift.py
-                 ${RUN}/rollup_quarter_morley tip 1e-3)
-set_tests_properties(rollup_quarter_morley_drift PROPERTIES TIMEOUT 60 LABELS "solver;morley"
-                     FIXTURES_REQUIRED rollup_quarter_morley)
+            ARGS ${CMAKE_CURRENT_SOURCE_DIR}/cases/rollup_quarter.yaml ${MORLEY} WARNINGS
+            CHECK drift ${CHECK_DRIFT} ${RUN}/rollup_quarter_morley tip 1e-3)
 # Large deflection with morley: the full roll-up (tip back at the clamp: 1e-4 of the length) and
 # the slit annular plate at h = 0.5 (-1.1 %; the hinge model -2.9 %; 1.5 % as the CI time allows:
 # about 25 s on one core).
-solver_case(rollup_morley "solver;morley" 0.01 ${EX}/rollup.yaml ${MORLEY})
-solver_case(slit_annulus_morley "solver;morley" 0.015 ${EX}/slit_annulus.yaml ${MORLEY})
-set_tests_properties(slit_annulus_morley PROPERTIES TIMEOUT 600)
+solver_case(rollup_morley "solver;morley" 0.01 ARGS ${EX}/rollup.yaml ${MORLEY} WARNINGS)
+solver_case(slit_annulus_morley "solver;morley" 0.015 ARGS ${EX}/slit_annulus.yaml ${MORLEY}
+            TIMEOUT 600 WARNINGS)
 # The mid-edge model with the quarter model's two symmetry planes (mirrored flaps): +0.69 %.
-solver_case(scordelis_lo_midedge "solver;morley" 0.01 ${EX}/scordelis_lo.yaml
-            -model_bending midedge)
+solver_case(scordelis_lo_midedge "solver;morley" 0.01 ARGS ${EX}/scordelis_lo.yaml
+            -model_bending midedge WARNINGS linear_large_deflection)
 
 # Structured meshes (meshes/square_structured.geo, n = 64, meshed by the gmsh CLI): the morley
 # model within 1 % on every diagonal pattern (measured SS +0.08/+0.08/+0.07 %, clamped
@@ -220,20 +212,19 @@ if(GMSH_EXE)
   file(MAKE_DIRECTORY ${RUN}) # gmsh writes its .msh there before any thinshell run creates it
   foreach(pattern 0 1 2)
     set(msh ${RUN}/square_structured_n64_p${pattern}.msh)
-    add_test(NAME mesh_structured_p${pattern}
-             COMMAND ${GMSH_EXE} -2 ${PROJECT_SOURCE_DIR}/meshes/square_structured.geo
-                     -setnumber n 64 -setnumber pattern ${pattern} -o ${msh})
-    set_tests_properties(mesh_structured_p${pattern} PROPERTIES TIMEOUT 120 LABELS "solver;morley"
-                         FIXTURES_SETUP mesh_structured_p${pattern})
+    thinshell_test(mesh_structured_p${pattern}
+                   COMMAND ${GMSH_EXE} -2 ${PROJECT_SOURCE_DIR}/meshes/square_structured.geo
+                           -setnumber n 64 -setnumber pattern ${pattern} -o ${msh}
+                   LABELS solver morley TIMEOUT 120 FIXTURE mesh_structured_p${pattern})
     foreach(plate plate_simply_supported plate_clamped)
       set(name ${plate}_structured_p${pattern}_morley)
-      solver_case(${name} "solver;morley" 0.01 ${EX}/${plate}.yaml -mesh_file ${msh} ${MORLEY})
-      set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED mesh_structured_p${pattern})
+      solver_case(${name} "solver;morley" 0.01 ARGS ${EX}/${plate}.yaml -mesh_file ${msh} ${MORLEY}
+                  REQUIRES mesh_structured_p${pattern} WARNINGS)
     endforeach()
   endforeach()
 endif()
 
-# Stress resultants (README "Stress resultants"). The bending moment of the square plates with the
+# Stress resultants (docs/guide/resultants.md). The bending moment of the square plates with the
 # morley model (nu = 0.3, q a^2 = 1e-4), from the probes' "moment" (the triangle under the point),
 # at the examples' mesh h = a/64: within MOMENT_TOL of Timoshenko's tabulated values (simply
 # supported M_x = M_y = 0.0479 q a^2 at the center, the example's morley run above; clamped
@@ -245,129 +236,88 @@ endif()
 set(MOMENT_TOL 0.03)
 set(CHECK_M ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_moments.py)
 set(EDGE_PROBE -probe center,edge -probe_edge 0,0.5,0)
-add_test(NAME moments_ss_h32
-         COMMAND $<TARGET_FILE:thinshell_exe> ${EX}/plate_simply_supported.yaml ${MORLEY}
-                 -mesh_size 0.03125 -output ${RUN}/moments_ss_h32)
-set_tests_properties(moments_ss_h32 PROPERTIES TIMEOUT 300 LABELS "solver;resultants"
-                     FIXTURES_SETUP moments_ss_h32)
+set(RESULTANTS LABELS solver resultants)
+thinshell_test(moments_ss_h32 ARGS ${EX}/plate_simply_supported.yaml ${MORLEY} -mesh_size 0.03125
+               OUTPUT ${RUN}/moments_ss_h32 ${RESULTANTS} TIMEOUT 300 FIXTURE moments_ss_h32)
 foreach(h 32 64)
   if(h EQUAL 32)
     set(size 0.03125)
   else()
     set(size 0.015625)
   endif()
-  add_test(NAME moments_clamped_h${h}
-           COMMAND $<TARGET_FILE:thinshell_exe> ${EX}/plate_clamped.yaml ${MORLEY} -mesh_size ${size}
-                   ${EDGE_PROBE} -output ${RUN}/moments_clamped_h${h})
-  set_tests_properties(moments_clamped_h${h} PROPERTIES TIMEOUT 300 LABELS "solver;resultants"
-                       FIXTURES_SETUP moments_clamped_h${h})
+  thinshell_test(moments_clamped_h${h}
+                 ARGS ${EX}/plate_clamped.yaml ${MORLEY} -mesh_size ${size} ${EDGE_PROBE}
+                 OUTPUT ${RUN}/moments_clamped_h${h} ${RESULTANTS} TIMEOUT 300
+                 FIXTURE moments_clamped_h${h})
 endforeach()
 foreach(comp xx yy)
-  add_test(NAME moments_ss_center_${comp}
-           COMMAND ${CHECK_M} ${RUN}/plate_simply_supported_morley_np1 ${RUN}/moments_ss_h32 center
-                   ${comp} simply_supported 0.3 1e-4 0.0479 ${MOMENT_TOL})
-  set_tests_properties(moments_ss_center_${comp} PROPERTIES TIMEOUT 120 LABELS "solver;resultants"
-                       FIXTURES_REQUIRED "plate_simply_supported_morley_np1;moments_ss_h32")
+  thinshell_test(moments_ss_center_${comp}
+                 COMMAND ${CHECK_M} ${RUN}/plate_simply_supported_morley_np1 ${RUN}/moments_ss_h32
+                         center ${comp} simply_supported 0.3 1e-4 0.0479 ${MOMENT_TOL}
+                 ${RESULTANTS} TIMEOUT 120
+                 REQUIRES plate_simply_supported_morley_np1 moments_ss_h32)
 endforeach()
-add_test(NAME moments_clamped_center
-         COMMAND ${CHECK_M} ${RUN}/moments_clamped_h64 ${RUN}/moments_clamped_h32 center xx clamped
-                 0.3 1e-4 0.0231 ${MOMENT_TOL})
-add_test(NAME moments_clamped_edge
-         COMMAND ${CHECK_M} ${RUN}/moments_clamped_h64 ${RUN}/moments_clamped_h32 edge xx clamped
-                 0.3 1e-4 -0.0513 ${MOMENT_TOL})
-set_tests_properties(moments_clamped_center moments_clamped_edge PROPERTIES TIMEOUT 120
-                     LABELS "solver;resultants"
-                     FIXTURES_REQUIRED "moments_clamped_h32;moments_clamped_h64")
-add_test(NAME moments_clamped_output COMMAND ${CHECK_OUT} ${RUN}/moments_clamped_h64)
-set_tests_properties(moments_clamped_output PROPERTIES TIMEOUT 120 LABELS "solver;resultants"
-                     FIXTURES_REQUIRED moments_clamped_h64)
+thinshell_test(moments_clamped_center
+               COMMAND ${CHECK_M} ${RUN}/moments_clamped_h64 ${RUN}/moments_clamped_h32 center xx
+                       clamped 0.3 1e-4 0.0231 ${MOMENT_TOL}
+               ${RESULTANTS} TIMEOUT 120 REQUIRES moments_clamped_h32 moments_clamped_h64)
+thinshell_test(moments_clamped_edge
+               COMMAND ${CHECK_M} ${RUN}/moments_clamped_h64 ${RUN}/moments_clamped_h32 edge xx
+                       clamped 0.3 1e-4 -0.0513 ${MOMENT_TOL}
+               ${RESULTANTS} TIMEOUT 120 REQUIRES moments_clamped_h32 moments_clamped_h64)
+thinshell_test(moments_clamped_output COMMAND ${CHECK_OUT} ${RUN}/moments_clamped_h64
+               ${RESULTANTS} TIMEOUT 120 REQUIRES moments_clamped_h64)
 
 # The membrane force of a plate in uniform biaxial tension, exact (1e-10) with the StVK membrane
 # (Cauchy force per deformed length at strains of 5 %) and the small-strain one (t S).
 foreach(membrane stvk linear)
   set(name tension_${membrane})
-  add_test(NAME ${name}
-           COMMAND $<TARGET_FILE:thinshell_exe> ${CMAKE_CURRENT_SOURCE_DIR}/cases/tension.yaml
-                   -model_membrane ${membrane} -output ${RUN}/${name})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;resultants"
-                       FIXTURES_SETUP ${name})
-  add_test(NAME ${name}_exact
-           COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_tension.py
-                   ${RUN}/${name} 1e4 0.3 0.01 5 2 ${membrane})
-  add_test(NAME ${name}_output COMMAND ${CHECK_OUT} ${RUN}/${name})
-  set_tests_properties(${name}_exact ${name}_output PROPERTIES TIMEOUT 60
-                       LABELS "solver;resultants" FIXTURES_REQUIRED ${name})
+  thinshell_test(${name}
+    ARGS ${CMAKE_CURRENT_SOURCE_DIR}/cases/tension.yaml -model_membrane ${membrane}
+    OUTPUT ${RUN}/${name} ${RESULTANTS} TIMEOUT 300
+    CHECK exact ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_tension.py
+                ${RUN}/${name} 1e4 0.3 0.01 5 2 ${membrane}
+    CHECK output ${CHECK_OUT} ${RUN}/${name})
 endforeach()
 
 # -output_resultants false: no fields in the files, the probes still report them.
-add_test(NAME tension_no_fields
-         COMMAND $<TARGET_FILE:thinshell_exe> ${CMAKE_CURRENT_SOURCE_DIR}/cases/tension.yaml
-                 -output_resultants false -output ${RUN}/tension_no_fields)
-set_tests_properties(tension_no_fields PROPERTIES TIMEOUT 300 LABELS "solver;resultants"
-                     FIXTURES_SETUP tension_no_fields)
-add_test(NAME tension_no_fields_output COMMAND ${CHECK_OUT} ${RUN}/tension_no_fields)
-add_test(NAME tension_no_fields_absent
-         COMMAND ${THINSHELL_PYTHON} -c
-                 "import h5py, json, sys; f = h5py.File(sys.argv[1] + '/solution.h5', 'r'); s = json.load(open(sys.argv[1] + '/summary.json')); sys.exit('moment' in f['/steps/0'] or 'moment' not in s['steps'][0]['probes']['inside'])"
-                 ${RUN}/tension_no_fields)
-set_tests_properties(tension_no_fields_output tension_no_fields_absent PROPERTIES TIMEOUT 60
-                     LABELS "solver;resultants" FIXTURES_REQUIRED tension_no_fields)
+thinshell_test(tension_no_fields
+  ARGS ${CMAKE_CURRENT_SOURCE_DIR}/cases/tension.yaml -output_resultants false
+  OUTPUT ${RUN}/tension_no_fields ${RESULTANTS} TIMEOUT 300
+  CHECK output ${CHECK_OUT} ${RUN}/tension_no_fields
+  CHECK absent ${THINSHELL_PYTHON} -c
+               "import h5py, json, sys; f = h5py.File(sys.argv[1] + '/solution.h5', 'r'); s = json.load(open(sys.argv[1] + '/summary.json')); sys.exit('moment' in f['/steps/0'] or 'moment' not in s['steps'][0]['probes']['inside'])"
+               ${RUN}/tension_no_fields)
 
 # tools/check_output.py rejects broken stress resultants and edge rotations of a morley run.
-add_test(NAME resultants_check_detects_errors
-         COMMAND ${THINSHELL_PYTHON} ${PROJECT_SOURCE_DIR}/tests/io/check_detects_errors.py
-                 ${PROJECT_SOURCE_DIR}/tools/check_output.py
-                 ${RUN}/plate_simply_supported_morley_np1 ${RUN}/resultants_broken --resultants)
-set_tests_properties(resultants_check_detects_errors PROPERTIES TIMEOUT 300
-                     LABELS "solver;resultants;io"
-                     FIXTURES_REQUIRED plate_simply_supported_morley_np1)
+thinshell_test(resultants_check_detects_errors
+               COMMAND ${THINSHELL_PYTHON} ${PROJECT_SOURCE_DIR}/tests/io/check_detects_errors.py
+                       ${PROJECT_SOURCE_DIR}/tools/check_output.py
+                       ${RUN}/plate_simply_supported_morley_np1 ${RUN}/resultants_broken
+                       --resultants
+               ${RESULTANTS} io TIMEOUT 300 REQUIRES plate_simply_supported_morley_np1)
 
 # ParaView itself, where it is installed: its XDMF reader sees the resultants and the morley
 # edge rotations of a 2-rank run (cell arrays identical to solution.h5).
 if(THINSHELL_PVBATCH)
-  add_test(NAME resultants_paraview
-           COMMAND ${THINSHELL_PVBATCH} --force-offscreen-rendering
-                   ${PROJECT_SOURCE_DIR}/tests/io/paraview_check.py
-                   ${RUN}/plate_simply_supported_morley_np2)
-  set_tests_properties(resultants_paraview PROPERTIES TIMEOUT 120 LABELS "io;resultants"
-                       FIXTURES_REQUIRED plate_simply_supported_morley_np2)
+  thinshell_test(resultants_paraview
+                 COMMAND ${THINSHELL_PVBATCH} --force-offscreen-rendering
+                         ${PROJECT_SOURCE_DIR}/tests/io/paraview_check.py
+                         ${RUN}/plate_simply_supported_morley_np2
+                 LABELS io resultants TIMEOUT 120 REQUIRES plate_simply_supported_morley_np2)
 endif()
 
-# Model advice on these runs: the warnings each should give, and no other (tests/advice has the
-# cases made to trigger each). The linear shells' deflection exceeds t/10 (Scordelis-Lo w = 1.3 t,
-# hemisphere 2.4 t: their benchmarks are the linear answers; the nonlinear path gives 16 % and
-# 0.6 % less); the hinge model is warned where nu matters (free edges); morley nowhere else.
-thinshell_expect_warnings(thin_plate_1e-5 ${RUN}/thin_plate_1e-5)
-thinshell_expect_warnings(rollup_quarter ${RUN}/rollup_quarter hinge_nu_free_edge)
-thinshell_expect_warnings(rollup ${RUN}/rollup hinge_nu_free_edge)
-thinshell_expect_warnings(slit_annulus ${RUN}/slit_annulus hinge_nu_free_edge)
-foreach(t scordelis_lo_morley pinched_hemisphere_morley scordelis_lo_midedge
-          scordelis_lo_full_midedge)
-  thinshell_expect_warnings(${t} ${RUN}/${t} linear_large_deflection)
-endforeach()
-foreach(t pinched_cylinder_morley cantilever_shear_morley rollup_quarter_morley rollup_morley
-          slit_annulus_morley)
-  thinshell_expect_warnings(${t} ${RUN}/${t})
-endforeach()
-if(GMSH_EXE)
-  foreach(pattern 0 1 2)
-    foreach(plate plate_simply_supported plate_clamped)
-      set(name ${plate}_structured_p${pattern}_morley)
-      thinshell_expect_warnings(${name} ${RUN}/${name})
-    endforeach()
-  endforeach()
-endif()
-
-# The linear-solver paths (README "Linear solvers", src/solver/linear_solver.cpp) give the answer
-# of MUMPS LU (the reference: -solver direct with LU forced through the PETSc options) to 1e-8,
-# on a plate and a shell, hinge and morley, on 1 and 2 ranks: `direct` (MUMPS Cholesky, the
-# factor reused under GMRES across Newton iterations), `iterative` (CG + BoomerAMG with the
-# rigid-body modes, Eisenstat-Walker), `auto` and `bddc` (CG + PCBDDC on the subdomain matrix of
-# each rank's own elements), through the nonlinear path. Newton is run to 1e-12 so that the comparison
-# sees the solvers, not the tolerance (at the default 1e-8 two paths differ by up to the Newton
+# The linear-solver paths (docs/guide/solvers.md, section "Linear solvers";
+# src/solver/linear_solver.cpp) give the answer of MUMPS LU (the reference: -solver direct with
+# LU forced through the PETSc options) to 1e-8, on a plate and a shell, hinge and morley, on 1
+# and 2 ranks: `direct` (MUMPS Cholesky, the factor reused under GMRES across Newton iterations),
+# `iterative` (CG + BoomerAMG with the rigid-body modes, Eisenstat-Walker), `auto` and `bddc`
+# (CG + PCBDDC on the subdomain matrix of each rank's own elements), through the nonlinear path.
+# Newton is run to 1e-12 so that the comparison sees the solvers, not the tolerance (at the default 1e-8 two paths differ by up to the Newton
 # tolerance). Each run is also checked for equilibrium (reactions balance the loads to 1e-8).
 set(SOLVER_LU -solver direct -ksp_type preonly -pc_type lu -pc_factor_mat_solver_type mumps)
 set(SOLVER_TIGHT -snes_rtol 1e-12)
+set(SOLVERS LABELS solver solvers)
 foreach(scene plate shell)
   if(scene STREQUAL "plate")
     # w = 1.3 t: nonlinear, 4-6 Newton iterations per step (factor reuse and EW at work).
@@ -384,37 +334,30 @@ foreach(scene plate shell)
         else()
           set(path_args -solver ${path})
         endif()
-        add_test(NAME ${name}
-                 COMMAND ${THINSHELL_MPIEXEC} -n ${np} $<TARGET_FILE:thinshell_exe> ${scene_args}
-                         -model_bending ${model} ${SOLVER_TIGHT} ${path_args} -output ${RUN}/${name})
-        set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers"
-                             PROCESSORS ${np} FIXTURES_SETUP ${name})
+        set(checks "")
+        if(path STREQUAL "iterative")
+          set(checks CHECK equilibrium ${CHECK_EQ} ${RUN}/${name} 1e-8)
+        endif()
+        thinshell_test(${name} NP ${np}
+                       ARGS ${scene_args} -model_bending ${model} ${SOLVER_TIGHT} ${path_args}
+                       OUTPUT ${RUN}/${name} ${SOLVERS} TIMEOUT 300 FIXTURE ${name} ${checks})
         if(NOT path STREQUAL "lu")
           set(ref solver_${scene}_${model}_lu_np1)
-          add_test(NAME ${name}_same_as_lu
-                   COMMAND ${CHECK_OUT} ${RUN}/${ref} --compare ${RUN}/${name} --rtol 1e-8)
-          set_tests_properties(${name}_same_as_lu PROPERTIES TIMEOUT 120 LABELS "solver;solvers"
-                               FIXTURES_REQUIRED "${ref};${name}")
+          thinshell_test(${name}_same_as_lu
+                         COMMAND ${CHECK_OUT} ${RUN}/${ref} --compare ${RUN}/${name} --rtol 1e-8
+                         ${SOLVERS} TIMEOUT 120 REQUIRES ${ref} ${name})
         endif()
       endforeach()
-      add_test(NAME solver_${scene}_${model}_iterative_np${np}_equilibrium
-               COMMAND ${CHECK_EQ} ${RUN}/solver_${scene}_${model}_iterative_np${np} 1e-8)
-      set_tests_properties(solver_${scene}_${model}_iterative_np${np}_equilibrium PROPERTIES TIMEOUT 60
-                           LABELS "solver;solvers"
-                           FIXTURES_REQUIRED solver_${scene}_${model}_iterative_np${np})
     endforeach()
     # bddc on 3 ranks: subdomains that meet at cross points (primal vertices of their own).
     set(name solver_${scene}_${model}_bddc_np3)
-    add_test(NAME ${name}
-             COMMAND ${THINSHELL_MPIEXEC} -n 3 $<TARGET_FILE:thinshell_exe> ${scene_args}
-                     -model_bending ${model} ${SOLVER_TIGHT} -solver bddc -output ${RUN}/${name})
-    set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 3
-                         FIXTURES_SETUP ${name})
+    thinshell_test(${name} NP 3
+                   ARGS ${scene_args} -model_bending ${model} ${SOLVER_TIGHT} -solver bddc
+                   OUTPUT ${RUN}/${name} ${SOLVERS} TIMEOUT 300 FIXTURE ${name})
     set(ref solver_${scene}_${model}_lu_np1)
-    add_test(NAME ${name}_same_as_lu
-             COMMAND ${CHECK_OUT} ${RUN}/${ref} --compare ${RUN}/${name} --rtol 1e-8)
-    set_tests_properties(${name}_same_as_lu PROPERTIES TIMEOUT 120 LABELS "solver;solvers"
-                         FIXTURES_REQUIRED "${ref};${name}")
+    thinshell_test(${name}_same_as_lu
+                   COMMAND ${CHECK_OUT} ${RUN}/${ref} --compare ${RUN}/${name} --rtol 1e-8
+                   ${SOLVERS} TIMEOUT 120 REQUIRES ${ref} ${name})
   endforeach()
 endforeach()
 
@@ -435,12 +378,10 @@ foreach(model hinge morley)
   foreach(thick 2.5e-1 2.5e-3 2.5e-4)
     foreach(path direct bddc)
       set(name roof_thickness_${model}_t${thick}_${path}_np2)
-      add_test(NAME ${name}
-               COMMAND ${THINSHELL_MPIEXEC} -n 2 $<TARGET_FILE:thinshell_exe>
-                       ${EX}/scordelis_lo.yaml -mesh_size ${h} -model_bending ${model}
-                       -material_thickness ${thick} -solver ${path} -output ${RUN}/${name})
-      set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2
-                           FIXTURES_SETUP ${name})
+      thinshell_test(${name} NP 2
+                     ARGS ${EX}/scordelis_lo.yaml -mesh_size ${h} -model_bending ${model}
+                          -material_thickness ${thick} -solver ${path}
+                     OUTPUT ${RUN}/${name} ${SOLVERS} TIMEOUT 300 FIXTURE ${name})
     endforeach()
     set(ref roof_thickness_${model}_t${thick}_direct_np2)
     set(name roof_thickness_${model}_t${thick}_bddc_np2)
@@ -449,17 +390,15 @@ foreach(model hinge morley)
     else()
       set(tol 1e-8)
     endif()
-    add_test(NAME ${name}_same_as_direct
-             COMMAND ${CHECK_OUT} ${RUN}/${ref} --compare ${RUN}/${name} --rtol ${tol})
-    set_tests_properties(${name}_same_as_direct PROPERTIES TIMEOUT 120 LABELS "solver;solvers"
-                         FIXTURES_REQUIRED "${ref};${name}")
+    thinshell_test(${name}_same_as_direct
+                   COMMAND ${CHECK_OUT} ${RUN}/${ref} --compare ${RUN}/${name} --rtol ${tol}
+                   ${SOLVERS} TIMEOUT 120 REQUIRES ${ref} ${name})
   endforeach()
   set(thin roof_thickness_${model}_t2.5e-3_bddc_np2)
   set(thick roof_thickness_${model}_t2.5e-1_bddc_np2)
-  add_test(NAME roof_thickness_${model}_bddc_iterations
-           COMMAND ${CHECK_GROWTH} ${RUN}/${thick} ${RUN}/${thin} --max-ratio 2)
-  set_tests_properties(roof_thickness_${model}_bddc_iterations PROPERTIES TIMEOUT 60
-                       LABELS "solver;solvers" FIXTURES_REQUIRED "${thick};${thin}")
+  thinshell_test(roof_thickness_${model}_bddc_iterations
+                 COMMAND ${CHECK_GROWTH} ${RUN}/${thick} ${RUN}/${thin} --max-ratio 2
+                 ${SOLVERS} TIMEOUT 60 REQUIRES ${thick} ${thin})
 endforeach()
 
 # PETSc's options take over from the policy: a Krylov method the user names keeps PETSc's norm
@@ -471,17 +410,14 @@ foreach(user cg_hypre cg_bddc)
   else()
     set(user_args -ksp_type cg -pc_type bddc -ksp_rtol 1e-12)
   endif()
-  add_test(NAME ${name}
-           COMMAND ${THINSHELL_MPIEXEC} -n 2 $<TARGET_FILE:thinshell_exe>
-                   ${EX}/plate_clamped.yaml -mesh_size 0.04 -load_pressure 1 -load_steps 2
-                   -model_bending hinge ${SOLVER_TIGHT} ${user_args} -output ${RUN}/${name})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2
-                       FIXTURES_SETUP ${name})
-  add_test(NAME ${name}_same_as_lu
-           COMMAND ${CHECK_OUT} ${RUN}/solver_plate_hinge_lu_np1 --compare ${RUN}/${name}
-                   --rtol 1e-8)
-  set_tests_properties(${name}_same_as_lu PROPERTIES TIMEOUT 120 LABELS "solver;solvers"
-                       FIXTURES_REQUIRED "solver_plate_hinge_lu_np1;${name}")
+  thinshell_test(${name} NP 2
+                 ARGS ${EX}/plate_clamped.yaml -mesh_size 0.04 -load_pressure 1 -load_steps 2
+                      -model_bending hinge ${SOLVER_TIGHT} ${user_args}
+                 OUTPUT ${RUN}/${name} ${SOLVERS} TIMEOUT 300 FIXTURE ${name})
+  thinshell_test(${name}_same_as_lu
+                 COMMAND ${CHECK_OUT} ${RUN}/solver_plate_hinge_lu_np1 --compare ${RUN}/${name}
+                         --rtol 1e-8
+                 ${SOLVERS} TIMEOUT 120 REQUIRES solver_plate_hinge_lu_np1 ${name})
 endforeach()
 
 # Preconditioner reuse on the iterative path (-solver_pc_reuse): the multigrid setup of a load
@@ -497,28 +433,18 @@ foreach(reuse on off)
   else()
     set(reuse_arg 0)
   endif()
-  add_test(NAME ${name}
-           COMMAND ${THINSHELL_MPIEXEC} -n 2 $<TARGET_FILE:thinshell_exe> ${EX}/plate_clamped.yaml
-                   -mesh_size 0.02 -load_pressure 300 -load_steps 1 -model_bending hinge
-                   -solver iterative -solver_pc_reuse ${reuse_arg} ${SOLVER_TIGHT}
-                   -output ${RUN}/${name})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2
-                       FIXTURES_SETUP ${name})
-  add_test(NAME ${name}_setups COMMAND ${CHECK_SETUPS} ${RUN}/${name} --reuse ${reuse}
-                                       --min-setups 2)
-  set_tests_properties(${name}_setups PROPERTIES TIMEOUT 60 LABELS "solver;solvers"
-                       FIXTURES_REQUIRED ${name})
+  thinshell_test(${name} NP 2
+                 ARGS ${EX}/plate_clamped.yaml -mesh_size 0.02 -load_pressure 300 -load_steps 1
+                      -model_bending hinge -solver iterative -solver_pc_reuse ${reuse_arg}
+                      ${SOLVER_TIGHT}
+                 OUTPUT ${RUN}/${name} ${SOLVERS} TIMEOUT 300
+                 CHECK setups ${CHECK_SETUPS} ${RUN}/${name} --reuse ${reuse} --min-setups 2)
 endforeach()
-# solver_expect(name MATCH re ARGS case-file options...): thinshell on 2 ranks (output in
-# ${RUN}/name), exit 0 and its output matching re (tests/e2e/expect.cmake).
+# solver_expect(NAME MATCH re ARGS case-file options...): thinshell on 2 ranks (output in
+# ${RUN}/NAME), exit 0 and its output matching re.
 function(solver_expect name)
-  cmake_parse_arguments(E "" "MATCH" "ARGS" ${ARGN})
-  set(cmd ${THINSHELL_MPIEXEC} -n 2 $<TARGET_FILE:thinshell_exe> ${E_ARGS} -output ${RUN}/${name})
-  string(REPLACE ";" "|" cmd "${cmd}")
-  add_test(NAME ${name}
-           COMMAND ${CMAKE_COMMAND} -DCMD=${cmd} -DEXIT_CODE=0 -DWORKDIR=${CMAKE_BINARY_DIR}
-                   "-DMATCH=${E_MATCH}" -P ${PROJECT_SOURCE_DIR}/tests/e2e/expect.cmake)
-  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "solver;solvers" PROCESSORS 2)
+  thinshell_test(${name} NP 2 OUTPUT ${RUN}/${name} WORKDIR ${CMAKE_BINARY_DIR} ${SOLVERS}
+                 TIMEOUT 300 ${ARGN})
 endfunction()
 # Inexact Newton on the iterative and bddc paths: every Newton solve's Krylov tolerance is
 # Eisenstat-Walker's (PETSc computes it in the KSP's pre-solve, which thinshell's reuse hooks
@@ -569,22 +495,16 @@ foreach(c "plate_clamped|hinge|W" "plate_clamped|morley|V" "scordelis_lo|hinge|V
 endforeach()
 # The user's -snes_lag_preconditioner replaces thinshell's reuse (PETSc options override the
 # policy): lag 1 is a setup per solve.
-add_test(NAME solver_plate_user_lag_np2
-         COMMAND ${THINSHELL_MPIEXEC} -n 2 $<TARGET_FILE:thinshell_exe> ${EX}/plate_clamped.yaml
-                 -mesh_size 0.02 -load_pressure 300 -load_steps 1 -model_bending hinge
-                 -solver iterative -snes_lag_preconditioner 1 -output ${RUN}/solver_plate_user_lag_np2)
-set_tests_properties(solver_plate_user_lag_np2 PROPERTIES TIMEOUT 300 LABELS "solver;solvers"
-                     PROCESSORS 2 FIXTURES_SETUP solver_plate_user_lag_np2)
-add_test(NAME solver_plate_user_lag_np2_setups
-         COMMAND ${CHECK_SETUPS} ${RUN}/solver_plate_user_lag_np2 --reuse off)
-set_tests_properties(solver_plate_user_lag_np2_setups PROPERTIES TIMEOUT 60
-                     LABELS "solver;solvers" FIXTURES_REQUIRED solver_plate_user_lag_np2)
-add_test(NAME solver_plate_pc_reuse_same_answer
-         COMMAND ${CHECK_OUT} ${RUN}/solver_plate_pc_reuse_off_np2
-                 --compare ${RUN}/solver_plate_pc_reuse_on_np2 --rtol 1e-8)
-set_tests_properties(solver_plate_pc_reuse_same_answer PROPERTIES TIMEOUT 120
-                     LABELS "solver;solvers"
-                     FIXTURES_REQUIRED "solver_plate_pc_reuse_on_np2;solver_plate_pc_reuse_off_np2")
+thinshell_test(solver_plate_user_lag_np2 NP 2
+               ARGS ${EX}/plate_clamped.yaml -mesh_size 0.02 -load_pressure 300 -load_steps 1
+                    -model_bending hinge -solver iterative -snes_lag_preconditioner 1
+               OUTPUT ${RUN}/solver_plate_user_lag_np2 ${SOLVERS} TIMEOUT 300
+               CHECK setups ${CHECK_SETUPS} ${RUN}/solver_plate_user_lag_np2 --reuse off)
+thinshell_test(solver_plate_pc_reuse_same_answer
+               COMMAND ${CHECK_OUT} ${RUN}/solver_plate_pc_reuse_off_np2
+                       --compare ${RUN}/solver_plate_pc_reuse_on_np2 --rtol 1e-8
+               ${SOLVERS} TIMEOUT 120
+               REQUIRES solver_plate_pc_reuse_on_np2 solver_plate_pc_reuse_off_np2)
 
 # The near null space of the iterative path: the rigid-body modes are zero-energy modes of a
 # free shell's tangent stiffness, for every bending model.
@@ -594,8 +514,6 @@ target_link_libraries(test_near_null_space PRIVATE thinshell GTest::gtest)
 target_compile_definitions(test_near_null_space PRIVATE
                            THINSHELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 foreach(np 1 2)
-  add_test(NAME near_null_space_np${np}
-           COMMAND ${THINSHELL_MPIEXEC} -n ${np} $<TARGET_FILE:test_near_null_space>)
-  set_tests_properties(near_null_space_np${np} PROPERTIES TIMEOUT 120 LABELS "solver;solvers"
-                       PROCESSORS ${np})
+  thinshell_test(near_null_space_np${np} NP ${np} PROGRAM $<TARGET_FILE:test_near_null_space>
+                 ${SOLVERS} TIMEOUT 120)
 endforeach()

@@ -1,5 +1,6 @@
-# Verification against published answers (BENCHMARKS.md section 1) and stability at the
-# extremes (issue 5 item 4). Each run writes into runs/<name>; a checker reads its summary.json.
+# Verification against published answers (docs/benchmarks.md, section 1 for the plates) and
+# stability at the extremes (issue 5 item 4). Each run writes into runs/<name>; a checker reads its
+# summary.json, and the model advice's check its warnings.
 set(RUN ${CMAKE_CURRENT_BINARY_DIR}/runs)
 set(CASES ${CMAKE_CURRENT_SOURCE_DIR}/cases)
 set(EX ${PROJECT_SOURCE_DIR}/examples)
@@ -7,27 +8,17 @@ set(MESHES ${PROJECT_SOURCE_DIR}/meshes)
 set(CHECK_REF ${THINSHELL_PYTHON} ${PROJECT_SOURCE_DIR}/tests/solver/check_reference.py)
 set(CHECK_VER ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_verification.py)
 
-# verify_run(NAME NP ARGS...) runs thinshell on NP ranks into ${RUN}/NAME (a fixture NAME).
-function(verify_run name np)
-  if(np GREATER 1)
-    set(launcher ${THINSHELL_MPIEXEC} -n ${np})
-  else()
-    set(launcher "")
-  endif()
-  add_test(NAME ${name} COMMAND ${launcher} $<TARGET_FILE:thinshell_exe> ${ARGN}
-                                -output ${RUN}/${name})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS verification PROCESSORS ${np}
-                       FIXTURES_SETUP ${name})
+# verify_run(NAME NP n ARGS ... [WARNINGS code...] [CHECK suffix command...]...): thinshell on n
+# ranks (alone on 1, under mpiexec on more) into ${RUN}/NAME, the fixture NAME, and its checkers
+# (thinshell_test(), tests/cmake/ThinshellTest.cmake). Model advice on these runs: none but where
+# the hinge model meets what it lacks (slivers; the V's Transfinite right triangles and free
+# side edges).
+function(verify_run name)
+  thinshell_test(${name} SINGLETON OUTPUT ${RUN}/${name} FIXTURE ${name} LABELS verification
+                 TIMEOUT 300 ${ARGN})
 endfunction()
-
-# check(NAME FIXTURES COMMAND...) a checker that needs the fixtures.
-function(verify_check name fixtures)
-  if(THINSHELL_PYTHON)
-    add_test(NAME ${name} COMMAND ${ARGN})
-    set_tests_properties(${name} PROPERTIES TIMEOUT 60 LABELS verification
-                         FIXTURES_REQUIRED "${fixtures}")
-  endif()
-endfunction()
+# The checkers that compare runs.
+set(VERIFY_CHECK LABELS verification TIMEOUT 60)
 
 # 1. Section 1 plates, within 1 % of the series / closed-form center deflection.
 #    Squares at h = 1/64 (the examples' size), disks at h = 1/32. The examples' (and the default)
@@ -42,27 +33,26 @@ foreach(c plate_ss_point plate_clamped_point disk_clamped disk_clamped_point)
   if(c STREQUAL plate_clamped_point)
     set(tol 0.015)
   endif()
-  verify_run(${c}_np1 1 ${EX}/${c}.yaml)
-  verify_check(${c}_np1_reference ${c}_np1 ${CHECK_REF} ${RUN}/${c}_np1 ${tol})
-  verify_run(${c}_linear_np2 2 ${EX}/${c}.yaml -model_linear)
-  verify_check(${c}_linear_np2_reference ${c}_linear_np2 ${CHECK_REF} ${RUN}/${c}_linear_np2
-               ${tol})
-  verify_run(${c}_hinge_np1 1 ${EX}/${c}.yaml -model_bending hinge)
-  verify_check(${c}_hinge_np1_reference ${c}_hinge_np1 ${CHECK_REF} ${RUN}/${c}_hinge_np1 0.01)
+  verify_run(${c}_np1 NP 1 ARGS ${EX}/${c}.yaml WARNINGS
+             CHECK reference ${CHECK_REF} ${RUN}/${c}_np1 ${tol})
+  verify_run(${c}_linear_np2 NP 2 ARGS ${EX}/${c}.yaml -model_linear WARNINGS
+             CHECK reference ${CHECK_REF} ${RUN}/${c}_linear_np2 ${tol})
+  verify_run(${c}_hinge_np1 NP 1 ARGS ${EX}/${c}.yaml -model_bending hinge WARNINGS
+             CHECK reference ${CHECK_REF} ${RUN}/${c}_hinge_np1 0.01)
 endforeach()
 
 # 4a. Thickness sweep t/a = 1e-1 .. 1e-4 (1e-5 is tests/solver thin_plate_1e-5): simply
 #     supported square, h = 1/64, load scaled so that w = 4e-4 t (D = 1e5 t^3,
 #     q = 4e-4 t D / 0.00406235 = 9846.5174 t^4). Default Newton tolerances and bending model
-#     (morley: +0.063 % at every t); within 1 %.
+#     (morley: +0.063 % at every t); within 1 %. No warning (t = span/10 is still thin).
 foreach(pair "1e-1;0.98465174;4e-5" "1e-2;9.8465174e-5;4e-6" "1e-3;9.8465174e-9;4e-7"
              "1e-4;9.8465174e-13;4e-8")
   list(GET pair 0 t)
   list(GET pair 1 q)
   list(GET pair 2 w)
-  verify_run(thickness_${t} 1 ${EX}/plate_simply_supported.yaml -material_thickness ${t}
-             -load_pressure ${q} -reference_value ${w} -reference_source t/a=${t})
-  verify_check(thickness_${t}_reference thickness_${t} ${CHECK_REF} ${RUN}/thickness_${t} 0.01)
+  verify_run(thickness_${t} NP 1 ARGS ${EX}/plate_simply_supported.yaml -material_thickness ${t}
+             -load_pressure ${q} -reference_value ${w} -reference_source t/a=${t} WARNINGS
+             CHECK reference ${CHECK_REF} ${RUN}/thickness_${t} 0.01)
 endforeach()
 
 # 4b. Large deflection, membrane dominated: clamped disk (in-plane fixed edge), t = 1e-3,
@@ -74,54 +64,37 @@ endforeach()
 #     Membrane dominated, so the bending model hardly matters: the hinge model, 2.2 times faster
 #     than morley, which gives the same deflections to 1e-4.
 foreach(q 0.39072 3.12576)
-  verify_run(large_deflection_q${q} 1 ${EX}/disk_clamped.yaml -model_bending hinge -mesh_size 0.05
-             -material_thickness 1e-3 -load_pressure ${q} -load_steps 10 -reference_value 1)
+  verify_run(large_deflection_q${q} NP 1 ARGS ${EX}/disk_clamped.yaml -model_bending hinge
+             -mesh_size 0.05 -material_thickness 1e-3 -load_pressure ${q} -load_steps 10
+             -reference_value 1 WARNINGS)
 endforeach()
-verify_check(large_deflection_ratio "large_deflection_q3.12576;large_deflection_q0.39072"
-             ${CHECK_VER} ratio ${RUN}/large_deflection_q3.12576 ${RUN}/large_deflection_q0.39072
-             center z 2 0.01)
-verify_check(large_deflection_hencky large_deflection_q3.12576
-             ${CHECK_VER} value ${RUN}/large_deflection_q3.12576 center z 0.09400 0.02)
+thinshell_test(large_deflection_ratio ${VERIFY_CHECK}
+               REQUIRES large_deflection_q3.12576 large_deflection_q0.39072
+               COMMAND ${CHECK_VER} ratio ${RUN}/large_deflection_q3.12576
+                       ${RUN}/large_deflection_q0.39072 center z 2 0.01)
+thinshell_test(large_deflection_hencky ${VERIFY_CHECK} REQUIRES large_deflection_q3.12576
+               COMMAND ${CHECK_VER} value ${RUN}/large_deflection_q3.12576 center z 0.09400 0.02)
 
 # 4c. Sliver triangles (aspect ratio h/w ~ 1e3 at h = 1/64) in a strip of width 1.5e-5 along
 #     the left edge (meshes/square_sliver.geo). Clamped: within 1 % (computed +0.31 %).
 #     Simply supported: converges, but the slivers' hinges (weight 3|e|^2/A_e ~ h/w) lock the
 #     twist along the pinned edge and the plate is 30 % too stiff: checked for convergence only
 #     (tolerance 0.35, documented in docs/VERIFICATION.md as a limitation of the hinge model).
-#     The morley model is unaffected (+0.064 %, as without the slivers): within 1 %.
+#     The morley model is unaffected (+0.064 %, as without the slivers): within 1 %, unwarned.
 set(SLIVER -mesh_file ${MESHES}/square_sliver.geo)
-verify_run(sliver_clamped 1 ${EX}/plate_clamped.yaml ${SLIVER} -model_bending hinge)
-verify_check(sliver_clamped_reference sliver_clamped ${CHECK_REF} ${RUN}/sliver_clamped 0.01)
-verify_run(sliver_ss 1 ${EX}/plate_simply_supported.yaml ${SLIVER} -model_bending hinge)
-verify_check(sliver_ss_converges sliver_ss ${CHECK_REF} ${RUN}/sliver_ss 0.35)
-verify_run(sliver_ss_morley 1 ${EX}/plate_simply_supported.yaml ${SLIVER} -model_bending morley)
-verify_check(sliver_ss_morley_reference sliver_ss_morley ${CHECK_REF} ${RUN}/sliver_ss_morley
-             0.01)
+verify_run(sliver_clamped NP 1 ARGS ${EX}/plate_clamped.yaml ${SLIVER} -model_bending hinge
+           WARNINGS sliver CHECK reference ${CHECK_REF} ${RUN}/sliver_clamped 0.01)
+verify_run(sliver_ss NP 1 ARGS ${EX}/plate_simply_supported.yaml ${SLIVER} -model_bending hinge
+           WARNINGS sliver CHECK converges ${CHECK_REF} ${RUN}/sliver_ss 0.35)
+verify_run(sliver_ss_morley NP 1 ARGS ${EX}/plate_simply_supported.yaml ${SLIVER}
+           -model_bending morley WARNINGS
+           CHECK reference ${CHECK_REF} ${RUN}/sliver_ss_morley 0.01)
 
 # 4d. Nearly folded hinges: a V folded by 179 deg (meshes/v_fold.geo), far edges clamped,
 #     flaps pushed apart; converges, and the answer is mirror-symmetric to 1e-6, on 1 and 2 ranks.
 foreach(np 1 2)
-  verify_run(v_fold_np${np} ${np} ${CASES}/v_fold.yaml)
-  verify_check(v_fold_np${np}_mirror v_fold_np${np}
-               ${CHECK_VER} mirror ${RUN}/v_fold_np${np} a b foldmid --axis z --rtol 1e-6)
-endforeach()
-
-# Model advice on these runs: none but where the hinge model meets what it lacks (slivers; the V's
-# Transfinite right triangles and free side edges).
-foreach(c plate_ss_point plate_clamped_point disk_clamped disk_clamped_point)
-  foreach(r ${c}_np1 ${c}_linear_np2 ${c}_hinge_np1)
-    thinshell_expect_warnings(${r} ${RUN}/${r})
-  endforeach()
-endforeach()
-foreach(q 0.39072 3.12576)
-  thinshell_expect_warnings(large_deflection_q${q} ${RUN}/large_deflection_q${q})
-endforeach()
-foreach(t 1e-1 1e-2 1e-3 1e-4)
-  thinshell_expect_warnings(thickness_${t} ${RUN}/thickness_${t}) # t = span/10 is still thin
-endforeach()
-thinshell_expect_warnings(sliver_clamped ${RUN}/sliver_clamped sliver)
-thinshell_expect_warnings(sliver_ss ${RUN}/sliver_ss sliver)
-thinshell_expect_warnings(sliver_ss_morley ${RUN}/sliver_ss_morley)
-foreach(np 1 2)
-  thinshell_expect_warnings(v_fold_np${np} ${RUN}/v_fold_np${np} structured_mesh hinge_nu_free_edge)
+  verify_run(v_fold_np${np} NP ${np} ARGS ${CASES}/v_fold.yaml
+             WARNINGS structured_mesh hinge_nu_free_edge
+             CHECK mirror ${CHECK_VER} mirror ${RUN}/v_fold_np${np} a b foldmid --axis z
+                          --rtol 1e-6)
 endforeach()
