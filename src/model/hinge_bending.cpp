@@ -25,10 +25,6 @@ namespace {
 using kernels::Mat12;
 using kernels::Vec12;
 
-double triangle_area(const Eigen::Vector3d &a, const Eigen::Vector3d &b, const Eigen::Vector3d &c) {
-  return 0.5 * (b - a).cross(c - a).norm();
-}
-
 class HingeBending : public BendingTerm {
 public:
   HingeBending(const BendingSetup &s, std::unique_ptr<BendingTerm> curvature)

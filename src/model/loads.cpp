@@ -27,14 +27,6 @@ using kernels::Mat9;
 using kernels::Vec12;
 using kernels::Vec9;
 
-Eigen::Vector3d vec(const std::array<double, 3> &a) {
-  return {a[0], a[1], a[2]};
-}
-
-double triangle_area(const Eigen::Vector3d &a, const Eigen::Vector3d &b, const Eigen::Vector3d &c) {
-  return 0.5 * (b - a).cross(c - a).norm();
-}
-
 // Sign between the hinge angle against the flat continuation and the rotation of a boundary
 // triangle about its edge a -> b (right-hand rule).
 constexpr double kMomentSign = -1.0;

@@ -20,10 +20,6 @@ namespace thinshell {
 
 namespace {
 
-Eigen::Vector3d vec(const std::array<double, 3> &a) {
-  return {a[0], a[1], a[2]};
-}
-
 class MidedgeBending : public BendingTerm {
 public:
   MidedgeBending(const Case &c, const LocalMesh &mesh, bool edge_unknowns)
@@ -349,19 +345,11 @@ void advise_midedge(const Case &, const SceneGeometry &g, std::vector<Finding> &
   if (g.slivers > 0) out.push_back(sliver_finding(g, "averaged mid-edge"));
 }
 
-PetscErrorCode make_midedge_model(const BendingSetup &s, BendingTerms &out) {
+// The factory of the midedge (no edge unknowns) and morley (edge unknowns) models.
+template <bool EdgeUnknowns> PetscErrorCode make_model(const BendingSetup &s, BendingTerms &out) {
   std::unique_ptr<BendingTerm> t;
   PetscFunctionBeginUser;
-  PetscCall(make_midedge(s, false, &t));
-  out.curvature = t.get();
-  out.terms.push_back(std::move(t));
-  PetscFunctionReturn(PETSC_SUCCESS);
-}
-
-PetscErrorCode make_morley_model(const BendingSetup &s, BendingTerms &out) {
-  std::unique_ptr<BendingTerm> t;
-  PetscFunctionBeginUser;
-  PetscCall(make_midedge(s, true, &t));
+  PetscCall(make_midedge(s, EdgeUnknowns, &t));
   out.curvature = t.get();
   out.terms.push_back(std::move(t));
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -385,7 +373,7 @@ BendingModelInfo midedge_bending_model() {
           true,
           false,
           2.0, // on unstructured meshes (docs/VERIFICATION.md)
-          make_midedge_model,
+          make_model<false>,
           advise_midedge};
 }
 
@@ -397,7 +385,7 @@ BendingModelInfo morley_bending_model() {
           true,
           true,
           2.0, // Morley's element
-          make_morley_model,
+          make_model<true>,
           nullptr};
 }
 

@@ -17,13 +17,22 @@
 #include "thinshell/model/supports.hpp"
 #include "thinshell/model/term.hpp"
 
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <array>
 #include <memory>
 #include <vector>
 
 namespace thinshell {
+
+inline Eigen::Vector3d vec(const std::array<double, 3> &a) {
+  return {a[0], a[1], a[2]};
+}
+
+inline double triangle_area(const Eigen::Vector3d &a, const Eigen::Vector3d &b,
+                            const Eigen::Vector3d &c) {
+  return 0.5 * (b - a).cross(c - a).norm();
+}
 
 /// The rest coordinates of local vertices v[0..N-1] as one stencil vector.
 template <int N>
