@@ -109,6 +109,11 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/stability/CMakeLists.txt)
   add_subdirectory(stability)
 endif()
 
+# Sections, laminates, temperature, junctions (issue 24; tests/sections).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sections/CMakeLists.txt)
+  add_subdirectory(sections)
+endif()
+
 # Documentation: the links of README.md and docs/, no references outside the repository.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/docs/CMakeLists.txt)
   add_subdirectory(docs)

@@ -509,9 +509,18 @@ class Output:
             err = float(np.abs(vm - von_mises(s)).max())
             if err > 1e-12 * max(float(np.abs(vm).max()), 1e-300):
                 fail(f"{where}: {n} differs from the von Mises stress of its face by {err:.3g}")
-        # (top + bottom) / 2 = N / t and (top - bottom) / 2 = 6 M / t^2, one t for the mesh, to
-        # the round-off of the faces (N / t may be tiny beside 6 M / t^2).
+        # (top + bottom) / 2 = N / t and (top - bottom) / 2 = 6 M / t^2, to the round-off of the
+        # faces (N / t may be tiny beside 6 M / t^2): with sections, t is each triangle's own
+        # (the cell field "thickness"), otherwise one t for the mesh.
         faces = max(float(np.abs(top).max()), float(np.abs(bot).max()))
+        if "thickness" in f:
+            t = f["thickness"]["array"].reshape(-1, 1, 1)
+            e1 = float(np.abs(0.5 * (top + bot) - N / t).max())
+            e2 = float(np.abs(0.5 * (top - bot) - 6 * M / (t * t)).max())
+            if not max(e1, e2) <= 1e-9 * max(faces, 1e-300):
+                fail(f"{where}: stress_top and stress_bottom are not N/t +- 6 M/t^2 with each "
+                     f"triangle's thickness ({e1:.3g}, {e2:.3g}, faces {faces:.3g})")
+            return
         c1 = proportional(0.5 * (top + bot), N, 1e-9, faces)
         c2 = proportional(0.5 * (top - bot), M, 1e-9, faces)
         if c1 is False or c2 is False or (c1 is not None and c1 <= 0) or (
@@ -597,14 +606,17 @@ def resultant_floor(fields, name):
     m = fields["moment"]["array"]
     half = 0.5 * (fields["stress_bottom"]["array"] - fields["stress_top"]["array"])
     i = np.unravel_index(int(np.abs(m).argmax()), m.shape)
-    if not abs(half[i]) > 0 or not abs(m[i]) > 0:
+    if "thickness" in fields:
+        t = float(fields["thickness"]["array"].max())
+    elif not abs(half[i]) > 0 or not abs(m[i]) > 0:
         return 0.0
-    t = math.sqrt(6.0 * abs(m[i]) / abs(half[i]))
+    else:
+        t = math.sqrt(6.0 * abs(m[i]) / abs(half[i]))
     sigma = max(float(np.abs(fields[f]["array"]).max()) for f in ("stress_top", "stress_bottom"))
     return sigma * (t if name == "membrane_force" else t * t / 6.0)
 
 
-def compare(a, b, rtol, log):
+def compare(a, b, rtol, log, floors=None):
     where = f"{a.folder} vs {b.folder}"
     for name in ("x", "tri", "node_tags", "tri_tags"):
         if not np.array_equal(getattr(a, name), getattr(b, name)):
@@ -626,13 +638,15 @@ def compare(a, b, rtol, log):
             fail(f"{where}: {what} differs by {err:.3g} (relative {err / scale:.3g} > {rtol:g})")
         return err / scale
 
+    floors = floors or {}
     for k, (ua, ub) in enumerate(zip(a.disp, b.disp)):
-        worst = max(worst, agree(ua, ub, f"step {k} displacement"))
+        worst = max(worst, agree(ua, ub, f"step {k} displacement", floors.get("displacement", 0)))
     if (a.edges is None) != (b.edges is None) or (
             a.edges is not None and not np.array_equal(a.edges, b.edges)):
         fail(f"{where}: /topology/edges differ (or only one has edge unknowns)")
     for k, (ra, rb) in enumerate(zip(a.rotations, b.rotations)):
-        worst = max(worst, agree(ra, rb, f"step {k} edge_rotation"))
+        worst = max(worst, agree(ra, rb, f"step {k} edge_rotation",
+                                 floors.get("edge_rotation", 0)))
     for k, (fa, fb) in enumerate(zip(a.fields, b.fields)):
         if set(fa) != set(fb):
             fail(f"{where}: step {k} fields differ: {sorted(fa)} vs {sorted(fb)}")
@@ -640,8 +654,8 @@ def compare(a, b, rtol, log):
             xa, xb = fa[name]["array"], fb[name]["array"]
             if fa[name]["center"] != fb[name]["center"] or xa.shape != xb.shape:
                 fail(f"{where}: step {k} field {name}: center or shape differs")
-            worst = max(worst, agree(xa, xb, f"step {k} field {name}",
-                                     resultant_floor(fa, name)))
+            floor = max(resultant_floor(fa, name), (floors or {}).get(name, 0.0))
+            worst = max(worst, agree(xa, xb, f"step {k} field {name}", floor))
     sa, sb = a.summary, b.summary
     for key in ("vertices", "triangles", "hinges", "unknowns"):
         if sa["mesh"][key] != sb["mesh"][key]:
@@ -656,13 +670,14 @@ def compare(a, b, rtol, log):
             fail(f"{where}: summary step {k}: load factor / converged differ")
         ea, eb = ta["energy"], tb["energy"]
         if (ea is None) != (eb is None) or (ea is not None and not abs(ea - eb) <= rtol * max(
-                abs(ea), abs(eb))):
+                abs(ea), abs(eb), floors.get("energy", 0.0))):
             fail(f"{where}: summary step {k}: energy {ea!r} vs {eb!r}")
         if set(ta["probes"]) != set(tb["probes"]):
             fail(f"{where}: summary step {k}: probe names differ")
         pa = {n: np.array(p["displacement"], dtype=float) for n, p in ta["probes"].items()}
         pb = {n: np.array(p["displacement"], dtype=float) for n, p in tb["probes"].items()}
-        scale = max([1e-300] + [float(np.abs(v).max()) for v in list(pa.values()) + list(pb.values())])
+        scale = max([1e-300, floors.get("displacement", 0.0)] +
+                    [float(np.abs(v).max()) for v in list(pa.values()) + list(pb.values())])
         for n in pa:
             err = float(np.abs(pa[n] - pb[n]).max())
             if not err <= rtol * scale:
@@ -680,6 +695,7 @@ def compare(a, b, rtol, log):
                 field = a.fields[j][key]["array"] if 0 <= j < len(a.fields) and key in a.fields[
                     j] else va
                 floor = resultant_floor(a.fields[j], key) if 0 <= j < len(a.fields) else 0.0
+                floor = max(floor, (floors or {}).get(key, 0.0))
                 fscale = max(float(np.abs(field).max()), floor, 1e-300)
                 if va.shape != vb.shape or not float(np.abs(va - vb).max()) <= rtol * fscale:
                     fail(f"{where}: summary step {k} probe {n} {key}: {va.tolist()} vs "
@@ -700,13 +716,21 @@ def main():
                     help="tolerance of the probe interpolation check, relative to the largest "
                          "displacement component of the step")
     ap.add_argument("--quiet", action="store_true", help="print only failures")
+    ap.add_argument("--floor", action="append", default=[], metavar="FIELD=VALUE",
+                    help="with --compare: compare FIELD relative to at least VALUE (a field whose "
+                         "values are all round-off, such as the moments of a free plate under a "
+                         "temperature change, against the scale they would have)")
     args = ap.parse_args()
+    floors = {}
+    for item in args.floor:
+        name, _, value = item.partition("=")
+        floors[name] = float(value)
     log = (lambda m: None) if args.quiet else (lambda m: print(m, flush=True))
     try:
         a = Output(args.dir, args.probe_tol, log)
         if args.compare:
             b = Output(args.compare, args.probe_tol, log)
-            compare(a, b, args.rtol, log)
+            compare(a, b, args.rtol, log, floors)
     except CheckError as e:
         print(f"check_output.py: FAILED: {e}", file=sys.stderr)
         return 1

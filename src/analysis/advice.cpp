@@ -26,7 +26,9 @@ std::vector<Finding> advise_scene(const Case &c, const SceneGeometry &g) {
   using namespace advice;
   std::vector<Finding> out;
   const BendingModelInfo &model = bending_model(c.model.bending);
-  const double t = c.material.thickness;
+  // The thickest section for thin-shell theory, the thinnest for the boundary layer.
+  const double t = g.t_max > 0 ? g.t_max : c.material.thickness;
+  const double t_thin = g.t_min > 0 ? g.t_min : c.material.thickness;
   // The bending model's own rules (its file), then those of thin-shell theory.
   if (model.advise) model.advise(c, g, out);
   if (!model.make) return out; // no bending (membrane only)
@@ -55,8 +57,9 @@ std::vector<Finding> advise_scene(const Case &c, const SceneGeometry &g) {
   // Scordelis-Lo roof with morley was 3.5 % off at h = 0.8 sqrt(R t), 1.2 % at 0.4 and 0.3 % at
   // 0.2 (the pinched cylinder, whose point load adds its own scale, 15 % at 0.67 and 5.6 % at
   // 0.33). The boundary edges' mean length is the mesh size where the layer is.
-  if (g.curved(t) && g.mean_boundary_edge > kBoundaryLayerRatio * std::sqrt(g.radius * t)) {
-    const double l = std::sqrt(g.radius * t);
+  if (g.curved(t_thin) &&
+      g.mean_boundary_edge > kBoundaryLayerRatio * std::sqrt(g.radius * t_thin)) {
+    const double l = std::sqrt(g.radius * t_thin);
     out.push_back(
         {"boundary_layer",
          format_text("the mesh is too coarse for the shell's bending boundary layer: its "
@@ -64,7 +67,7 @@ std::vector<Finding> advise_scene(const Case &c, const SceneGeometry &g) {
                      "bending decays over about sqrt(R t) = %.3g (R = %.3g, t = %g), which "
                      "needs h at most sqrt(R t)/2 (the Scordelis-Lo roof: 3.5 %% off at "
                      "h = 0.8 sqrt(R t), 1.2 %% at 0.4)",
-                     g.mean_boundary_edge, l, g.radius, t),
+                     g.mean_boundary_edge, l, g.radius, t_thin),
          format_text("refine to h = %.3g or finer (-mesh_size for a .geo), at least near "
                      "the supports and free edges",
                      kBoundaryLayerRatio * l)});
@@ -84,8 +87,11 @@ PetscErrorCode measure_solution(Assembler &assembler, Vec u, double lambda, Solu
   std::vector<double> local;
   PetscFunctionBeginUser;
   PetscCall(assembler.local_values(u, lambda, local));
-  double mx[2] = {0, 0};
-  for (const auto &t : m.tri) {
+  double mx[3] = {0, 0, 0};
+  const SectionMap &sections = assembler.model().sections();
+  for (std::size_t ti = 0; ti < m.tri.size(); ++ti) {
+    const auto &t = m.tri[ti];
+    const double th = sections.section(static_cast<int>(ti)).thickness;
     V3 X[3], x[3];
     for (int k = 0; k < 3; ++k) {
       X[k] = vec(m.x[t[k]]);
@@ -94,29 +100,35 @@ PetscErrorCode measure_solution(Assembler &assembler, Vec u, double lambda, Solu
     const V3 n0 = (X[1] - X[0]).cross(X[2] - X[0]).normalized();
     const V3 n1 = (x[1] - x[0]).cross(x[2] - x[0]).normalized();
     mx[1] = std::max(mx[1], std::atan2(n0.cross(n1).norm(), n0.dot(n1)));
-    for (int k = 0; k < 3; ++k)
-      mx[0] = std::max(mx[0], std::abs((x[k] - X[k]).dot(n0)));
+    for (int k = 0; k < 3; ++k) {
+      const double w = std::abs((x[k] - X[k]).dot(n0));
+      mx[0] = std::max(mx[0], w);
+      mx[2] = std::max(mx[2], w / th);
+    }
   }
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, mx, 2, MPI_DOUBLE, MPI_MAX, m.comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, mx, 3, MPI_DOUBLE, MPI_MAX, m.comm));
   s.max_deflection = mx[0];
   s.max_rotation = mx[1];
+  s.max_deflection_ratio = mx[2];
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 std::vector<Finding> advise_solution(const Case &c, const SolutionMeasures &s) {
   using namespace advice;
   std::vector<Finding> out;
-  const double t = c.material.thickness;
   // Small-deflection theory: a clamped plate stiffens by 0.488 (w/t)^2 of its linear stiffness
   // (Timoshenko, w/t + 0.488 (w/t)^3 = q a^4/(64 D t)): 0.5 % at w = t/10; a rotation of 0.05
   // rad changes the normals' direction by 0.1 % (1 - cos) and the loads' by 5 %.
   if (c.model.linear && c.analysis == AnalysisKind::Static) {
-    const bool w = s.max_deflection > kDeflectionRatio * t, rot = s.max_rotation > kMaxRotation;
+    // |w| against its own triangle's thickness (not measured: against -material_thickness).
+    const double ratio = s.max_deflection_ratio > 0 ? s.max_deflection_ratio
+                                                    : s.max_deflection / c.material.thickness;
+    const bool w = ratio > kDeflectionRatio, rot = s.max_rotation > kMaxRotation;
     if (w || rot) {
       std::string what;
       if (w)
-        what = format_text("a deflection |w| of %.3g = %.3g t (above t/10)", s.max_deflection,
-                           s.max_deflection / t);
+        what =
+            format_text("a deflection |w| of %.3g = %.3g t (above t/10)", s.max_deflection, ratio);
       if (rot)
         what += format_text("%snormals turning by %.3g rad (above %g)", w ? " and " : "",
                             s.max_rotation, kMaxRotation);

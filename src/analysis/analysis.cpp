@@ -41,6 +41,11 @@ PetscErrorCode Analysis::setup(const Case &c, Model &model, Assembler &assembler
   // The scene, measured once: the advice reads it, and the linear-solver policy what it needs
   // of it (a flat plate, its loads transverse).
   PetscCall(measure_scene(model.mesh(), model.scene_supports(), scene_));
+  for (const SectionData &d : model.sections().sections())
+    if (d.triangles > 0) {
+      scene_.t_min = scene_.t_min > 0 ? std::min(scene_.t_min, d.thickness) : d.thickness;
+      scene_.t_max = std::max(scene_.t_max, d.thickness);
+    }
   SolverScene scene;
   scene.plate = scene_.flat;
   scene.transverse = scene_.flat && in_plane_loads(c, scene_).empty();
@@ -114,7 +119,7 @@ PetscErrorCode Analysis::record_step(Vec u, double lambda, const NewtonResult &n
   std::vector<double> local;
   PetscCall(assembler_->local_values(u, lambda, local));
   // The stress resultants of the state: written with the step, and reported by the probes.
-  rec.fields = std::make_shared<const std::vector<Field>>(model_->fields(local.data()));
+  rec.fields = std::make_shared<const std::vector<Field>>(model_->fields(local.data(), lambda));
   std::vector<const Field *> probe_fields;
   for (const Field &f : *rec.fields)
     if (f.probe) probe_fields.push_back(&f);

@@ -16,7 +16,26 @@ public:
 
 private:
   const char *name() const override { return "load control"; }
+  /// u_ = u + dlambda J(u, lambda)^-1 q(u, lambda), the tangent of the path at the converged
+  /// state (u, lambda); u_ unchanged where that solve fails (Newton then starts from u).
+  PetscErrorCode tangent_predictor(Vec u, double lambda, double dlambda);
 };
+
+PetscErrorCode LoadControlAnalysis::tangent_predictor(Vec u, double lambda, double dlambda) {
+  Vec q, du;
+  KSPConvergedReason kr;
+  PetscFunctionBeginUser;
+  PetscCall(VecDuplicate(u, &q));
+  PetscCall(VecDuplicate(u, &du));
+  PetscCall(factor_tangent(u, lambda));
+  PetscCall(assembler_->load_vector(u, lambda, q));
+  PetscCall(KSPSolve(ksp(), q, du));
+  PetscCall(KSPGetConvergedReason(ksp(), &kr));
+  if (kr > 0) PetscCall(VecWAXPY(u_, dlambda, du, u));
+  PetscCall(VecDestroy(&q));
+  PetscCall(VecDestroy(&du));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
 
 PetscErrorCode LoadControlAnalysis::run(ResultWriter *writer, SolveOutcome &out,
                                         const RestartReader *restart, const StepCallback &on_step) {
@@ -51,6 +70,7 @@ PetscErrorCode LoadControlAnalysis::run(ResultWriter *writer, SolveOutcome &out,
     PetscCall(restart->read_step(static_cast<int>(saved.size()) - 1, u_));
   }
   const std::string saved_in = writer ? " in " + writer->dir() : std::string();
+  const bool thermal_start = model_->sections().thermal() && !case_->model.linear;
   bool stopped = false;
   PetscCall(check_interrupt(done, writer, out, &stopped));
   for (int k = 1; k <= nsteps && !stopped; ++k) {
@@ -75,6 +95,14 @@ PetscErrorCode LoadControlAnalysis::run(ResultWriter *writer, SolveOutcome &out,
       if (case_->steps.secant_predictor && lambda_last >= 0 && from > lambda_last + 1e-14) {
         const double s = (lam - from) / (from - lambda_last);
         PetscCall(VecAXPBYPCZ(u_, s, -s, 1.0, u_prev, u_last));
+      } else if (case_->steps.secant_predictor && thermal_start) {
+        // No secant yet, and a temperature: the thermal prestress grows with the load factor,
+        // so at the new load the start state is a heated shell not yet expanded, whose tangent
+        // (compressed by the whole prestress) sends Newton's first step far off the path (a
+        // free bimetal strip: 21 iterations for a fifth of its curl, and no convergence for
+        // all of it in one step). The tangent at the start load has no such error: step along
+        // it, du/dlambda = J^-1 q.
+        PetscCall(tangent_predictor(u_prev, from, lam - from));
       }
       PetscCall(assembler_->impose_constraints(u_, lam));
       NewtonResult nr;

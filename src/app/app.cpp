@@ -49,6 +49,24 @@ std::string help_text() {
        "Model advice: before and after the solve, 'thinshell: warning: <why>; <what instead>' "
        "where\n"
        "the case needs what the bending model or -model_linear lacks (also in summary.json).\n";
+  // Named materials and sections are found among the options given, so they are not listed
+  // below unless given.
+  auto keys = [&h](const char *prefix, const auto &list) {
+    bool first = true;
+    for (const char *k : list) {
+      h << (first ? "" : ", ") << prefix << k;
+      first = false;
+    }
+  };
+  h << "Materials and sections (docs/guide/sections.md), listed below only when given:\n  ";
+  keys("-material_NAME_", NamedMaterial::kIsotropicKeys);
+  h << " (an isotropic material), or\n  ";
+  keys("_", NamedMaterial::kOrthotropicKeys);
+  h << "\n  (an orthotropic ply, in its axes); -section_GROUP_thickness and _material (a\n"
+       "  homogeneous section), or _plies, _ply_thickness, _ply_angle (a laminate, bottom to top,\n"
+       "  angles in degrees), and _orientation x,y,z, _temperature, _temperature_gradient, for\n"
+       "  a physical surface GROUP; -material_E, _nu, _thickness, _alpha make the section of\n"
+       "  every triangle no section names.\n";
   return h.str();
 }
 
@@ -128,6 +146,30 @@ std::string memory_json(MPI_Comm comm) {
   const auto [largest, all] = peak_rss_gb(comm);
   return json::object({{"peak_rss_largest_rank_gb", json::number(largest)},
                        {"peak_rss_all_ranks_gb", json::number(all)}});
+}
+
+// summary.json's "sections": each section with triangles, its A, B, D in its material frame.
+std::string sections_json(const SectionMap &map) {
+  std::vector<std::pair<std::string, std::string>> out;
+  auto mat = [](const kernels::Mat3 &M) {
+    std::array<double, 9> a;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        a[3 * i + j] = M(i, j);
+    return json::mat3(a);
+  };
+  for (const SectionData &d : map.sections()) {
+    if (d.triangles == 0 && d.group.empty()) continue;
+    out.emplace_back(d.group.empty() ? "default" : d.group,
+                     json::object({{"description", json::string(d.summary)},
+                                   {"triangles", json::integer(d.triangles)},
+                                   {"area", json::number(d.area)},
+                                   {"thickness", json::number(d.thickness)},
+                                   {"A", mat(d.stiffness.A)},
+                                   {"B", mat(d.stiffness.B)},
+                                   {"D", mat(d.stiffness.D)}}));
+  }
+  return json::object(out);
 }
 
 std::string events_json(const std::vector<StabilityEvent> &events) {
@@ -260,6 +302,7 @@ PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &re
     info.timing.total_s = MPI_Wtime() - t_start;
     info.sections = analysis->summary_sections();
     info.sections.emplace_back("memory", memory_json(comm));
+    info.sections.emplace_back("sections", sections_json(model.sections()));
     info.sections.emplace_back("events", events_json(out.events));
     info.sections.emplace_back("warnings", advice.json());
     for (const auto &sec : out.sections)

@@ -35,7 +35,7 @@ void take_sample(const Model &model, const std::vector<double> &ul, double lambd
   model.load_forces(ul.data(), lambda, s.f.data(), &s.magnitude);
   for (int i = 0; i < nv; ++i)
     s.q[i] -= s.f[i];
-  model.support_point_forces(ul.data(), s.points);
+  model.support_point_forces(ul.data(), lambda, s.points);
 }
 
 // s0 + ds/dt, ds/dt = (8 (s(h) - s(-h)) - (s(2h) - s(-2h))) / (12 h) (fourth order): the

@@ -36,10 +36,10 @@ std::string resolve(const std::string &path, const std::string &case_file, bool 
   return dirname_of(case_file) + "/" + path;
 }
 
-const char *const kPrefixes[] = {"mesh_",      "model_",   "material_", "bc_",      "load_",
-                                 "probe",      "output",   "partition", "restart",  "reference_",
-                                 "memory_",    "analysis", "arclength", "buckling", "imperfection",
-                                 "stability_", "solver",   "accuracy"};
+const char *const kPrefixes[] = {"section_",     "mesh_",      "model_",   "material_", "bc_",
+                                 "load_",        "probe",      "output",   "partition", "restart",
+                                 "reference_",   "memory_",    "analysis", "arclength", "buckling",
+                                 "imperfection", "stability_", "solver",   "accuracy"};
 
 // -accuracy remeshes the .geo at smaller and smaller sizes and estimates the probes' errors.
 PetscErrorCode check_accuracy_case(MPI_Comm comm, const Case &c) {
@@ -129,6 +129,7 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
     PetscFunctionBeginUser;
     PetscCall(c.model.read(o, bending_models));
     PetscCall(c.material.read(o));
+    PetscCall(c.sections.read(o));
     PetscFunctionReturn(PETSC_SUCCESS);
   }));
   PetscCall(options_section(comm, "thinshell: supports (comma-separated physical groups)",

@@ -10,7 +10,7 @@ namespace thinshell {
 
 bool Loads::any() const {
   return pressure != 0 || traction[0] != 0 || traction[1] != 0 || traction[2] != 0 ||
-         !force.empty() || !moment.empty();
+         !force.empty() || !moment.empty() || temperature != 0 || temperature_gradient != 0;
 }
 
 PetscErrorCode MeshSettings::read(OptionReader &o) {
@@ -66,6 +66,10 @@ PetscErrorCode Material::read(OptionReader &o) {
       {[](double v) { return v > -1 && v < 0.5; }, "the Poisson ratio must lie in (-1, 0.5)"}));
   PetscCall(o.real("-material_thickness", "shell thickness (> 0)", thickness,
                    RealCheck::positive("the thickness must be positive")));
+  PetscBool set = PETSC_FALSE;
+  PetscCall(o.real("-material_alpha", "thermal expansion (needed under a temperature load)", alpha,
+                   RealCheck::any(), &set));
+  alpha_set = set;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -97,6 +101,13 @@ PetscErrorCode Loads::read(OptionReader &o) {
   std::vector<std::string> forces, moments;
   PetscFunctionBeginUser;
   PetscCall(o.real("-load_pressure", "pressure along the deformed normal", pressure));
+  PetscCall(o.real("-load_temperature",
+                   "uniform temperature change of every section (a section's own "
+                   "-section_GROUP_temperature replaces it)",
+                   temperature));
+  PetscCall(o.real("-load_temperature_gradient",
+                   "temperature change of the top face (the normals' side) minus the bottom's",
+                   temperature_gradient));
   PetscCall(o.vec3("-load_traction", "dead load per unit rest area gx,gy,gz", traction));
   PetscCall(o.list("-load_force",
                    "groups G carrying a total dead force (each with -load_force_G fx,fy,fz)",
@@ -126,7 +137,8 @@ PetscErrorCode StepSettings::read(OptionReader &o) {
                       max_cutbacks, 0));
   PetscCall(o.choice<bool>("-load_predictor",
                            "first guess of a load step under load control: secant extrapolation "
-                           "of the last two converged states, or the last state",
+                           "of the last two converged states (a case with a temperature starts "
+                           "along the path's tangent), or the last state",
                            {{"secant", true}, {"none", false}}, secant_predictor));
   PetscCall(o.choice<LoadControl>(
       "-load_control",
@@ -221,7 +233,8 @@ PetscErrorCode OutputSettings::read(OptionReader &o, const std::string &case_nam
   const std::string resultants_help =
       "write the stress resultants of every step to solution.h5 and solution.xdmf (" +
       std::to_string(kResultantValuesPerTriangle) +
-      " values per triangle and step; the probes report them either way)";
+      " values per triangle and step, more with sections: strains, curvatures, plies' stresses; "
+      "the probes report them either way)";
   PetscCall(o.boolean("-output_resultants", resultants_help.c_str(), resultants));
   PetscCall(o.list("-probe", "probe names N (each with -probe_N x,y,z: a rest point)", names));
   probes.clear();

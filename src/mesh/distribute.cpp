@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <initializer_list>
+#include <map>
 #include <numeric>
 #include <thread>
 #include <type_traits>
@@ -139,6 +140,7 @@ PetscErrorCode recv_buffer(MPI_Comm comm, std::vector<char> &buf) {
 
 struct GlobalInfo {
   PetscInt counts[6]; // vertices, triangles, hinges, boundary, edges, edge_cut
+  PetscInt junctions;
   int components, reoriented;
 };
 
@@ -216,8 +218,8 @@ void pack_rank(const SurfaceMesh &mesh, const Topology &topo, const std::vector<
                const std::vector<int> &vertex_owner, const std::vector<PetscInt> &global_number,
                const std::vector<PetscInt> &rank_begin, const std::vector<int> &edge_owner,
                const std::vector<PetscInt> &edge_number, const std::vector<PetscInt> &edge_begin,
-               const std::vector<int> &tri_order, const std::vector<int> &hinge_order, int r,
-               bool flaps, Packer &pk) {
+               const std::vector<int> &tri_order, const std::vector<int> &hinge_order,
+               const std::vector<int> &tri_set, int r, bool flaps, Packer &pk) {
   const int nv = mesh.num_vertices();
   // Triangles and hinges in the spatial order (the element loops walk the memory in order).
   std::vector<int> tris, hinges, bnd;
@@ -246,14 +248,20 @@ void pack_rank(const SurfaceMesh &mesh, const Topology &topo, const std::vector<
   for (int h : hinges)
     for (int v : topo.hinges[h].v)
       need(v);
-  // Flaps: the vertex across each edge of a local triangle (stencils of triangle-based bending).
+  // Flaps: the vertex across each edge of a local triangle (stencils of triangle-based bending);
+  // at a junction the reference triangle's far vertex (none for the reference itself).
   std::vector<std::array<int, 3>> flap(tris.size(), {-1, -1, -1});
+  std::vector<std::array<signed char, 3>> joint(tris.size(), {0, 0, 0});
   if (flaps)
     for (std::size_t i = 0; i < tris.size(); ++i) {
       const int t = tris[i];
       for (int k = 0; k < 3; ++k) {
         const auto &et = topo.edge_tris[topo.tri_edges[t][k]];
-        const int other = et[0] == t ? et[1] : et[0];
+        int other = et[0] == t ? et[1] : et[0];
+        if (et[1] == Topology::kJunction) {
+          joint[i][k] = et[0] == t ? 2 : 1;
+          other = et[0] == t ? -1 : et[0];
+        }
         if (other < 0) continue;
         for (int v : mesh.tri[other])
           if (v != mesh.tri[t][(k + 1) % 3] && v != mesh.tri[t][(k + 2) % 3]) flap[i][k] = v;
@@ -307,6 +315,15 @@ void pack_rank(const SurfaceMesh &mesh, const Topology &topo, const std::vector<
   pk.put(ltri);
   pk.put(ltag);
   pk.put(lflap);
+  pk.put(joint);
+  std::vector<int> tset, hset;
+  for (int t : tris)
+    tset.push_back(tri_set[t]);
+  std::vector<std::array<int, 2>> lhset;
+  for (int h : hinges)
+    lhset.push_back({tri_set[topo.hinges[h].t[0]], tri_set[topo.hinges[h].t[1]]});
+  pk.put(tset);
+  pk.put(lhset);
   pk.put(lh);
   pk.put(lb);
 
@@ -364,11 +381,22 @@ void pack_rank(const SurfaceMesh &mesh, const Topology &topo, const std::vector<
       if (part[t] != r) continue;
       gt.push_back(tri_local[t]);
     }
+    // Curves: the local triangles at the curve's junction edges, with their edge's position.
+    std::vector<std::array<int, 2>> gj;
+    for (const auto &e : g.edges) {
+      const int eid = topo.find_edge(e[0], e[1]);
+      if (eid < 0 || topo.junction_of[eid] < 0) continue;
+      for (int t : topo.junctions[topo.junction_of[eid]].tris)
+        if (part[t] == r)
+          for (int k = 0; k < 3; ++k)
+            if (topo.tri_edges[t][k] == eid) gj.push_back({tri_local[t], k});
+    }
     pk.put(g.name);
     pk.put(std::vector<PetscInt>{g.dim, static_cast<PetscInt>(g.vertices.size())});
     pk.put(gv);
     pk.put(ge);
     pk.put(gt);
+    pk.put(gj);
   }
 }
 
@@ -384,6 +412,9 @@ void unpack_rank(Packer &pk, LocalMesh &local) {
   pk.get(local.tri);
   pk.get(local.tri_tag);
   pk.get(local.tri_flap);
+  pk.get(local.tri_joint);
+  pk.get(local.tri_surface);
+  pk.get(local.hinge_surface);
   pk.get(local.hinge);
   pk.get(local.boundary);
   std::vector<PetscInt> ehead;
@@ -406,6 +437,7 @@ void unpack_rank(Packer &pk, LocalMesh &local) {
     pk.get(g.vertices);
     pk.get(g.edges);
     pk.get(g.triangles);
+    pk.get(g.junction_edges);
     local.groups[g.name] = std::move(g);
   }
 }
@@ -439,7 +471,8 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
   GlobalInfo info{};
   std::vector<char> mine;
   std::string source;
-  std::vector<int> part;
+  std::vector<int> part, tri_set;
+  std::vector<std::vector<std::string>> sets;
   if (rank == 0) {
     EventScope scope(ev->partition);
     part = partition_triangles(mesh, topo, size, method);
@@ -479,6 +512,24 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
       number_by_owner(edge_owner, morton.order(topo.num_edges(), edge_mid), size, edge_begin,
                       edge_number);
     }
+    // The surface groups of each triangle, as an index into the table of distinct sets.
+    {
+      std::vector<std::vector<std::string>> of(mesh.num_triangles());
+      for (const auto &kv : mesh.groups)
+        if (kv.second.dim == 2)
+          for (int t : kv.second.triangles)
+            of[t].push_back(kv.first); // groups are visited in name order: each set sorted
+      std::map<std::vector<std::string>, int> index;
+      tri_set.resize(mesh.num_triangles());
+      for (int t = 0; t < mesh.num_triangles(); ++t) {
+        auto it = index.find(of[t]);
+        if (it == index.end()) {
+          it = index.emplace(of[t], static_cast<int>(sets.size())).first;
+          sets.push_back(of[t]);
+        }
+        tri_set[t] = it->second;
+      }
+    }
     PetscInt cut = 0;
     for (const auto &h : topo.hinges)
       cut += part[h.t[0]] != part[h.t[1]];
@@ -489,12 +540,13 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
     info.counts[4] = topo.num_edges();
     info.counts[5] = cut;
     info.components = topo.num_components;
+    info.junctions = static_cast<PetscInt>(topo.junctions.size());
     info.reoriented = mesh.reoriented;
     PetscCall(wait_for_rank_zero(comm));
     for (int r = size - 1; r >= 0; --r) {
       Packer pk;
       pack_rank(mesh, topo, part, vertex_owner, global_number, rank_begin, edge_owner, edge_number,
-                edge_begin, tri_order, hinge_order, r, flaps, pk);
+                edge_begin, tri_order, hinge_order, tri_set, r, flaps, pk);
       if (r == 0)
         mine.swap(pk.buf);
       else
@@ -511,10 +563,37 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
     source.resize(n);
     PetscCallMPI(MPI_Bcast(source.data(), static_cast<int>(n), MPI_CHAR, 0, comm));
   }
+  {
+    // The table of surface sets, the same on every rank.
+    Packer sp;
+    if (rank == 0) {
+      sp.put(std::vector<std::uint64_t>{sets.size()});
+      for (const auto &s : sets) {
+        sp.put(std::vector<std::uint64_t>{s.size()});
+        for (const auto &n : s)
+          sp.put(n);
+      }
+    }
+    std::uint64_t n = sp.buf.size();
+    PetscCallMPI(MPI_Bcast(&n, 1, MPI_UINT64_T, 0, comm));
+    sp.buf.resize(n);
+    PetscCallMPI(MPI_Bcast(sp.buf.data(), static_cast<int>(n), MPI_CHAR, 0, comm));
+    std::vector<std::uint64_t> count;
+    sp.get(count);
+    local.surface_sets.assign(count[0], {});
+    for (auto &s : local.surface_sets) {
+      std::vector<std::uint64_t> m;
+      sp.get(m);
+      s.resize(m[0]);
+      for (auto &name : s)
+        sp.get(name);
+    }
+  }
   Packer pk;
   pk.buf.swap(mine);
   unpack_rank(pk, local);
   local.source = source;
+  local.global_junctions = info.junctions;
   local.global_vertices = info.counts[0];
   local.global_triangles = info.counts[1];
   local.global_hinges = info.counts[2];
@@ -579,6 +658,11 @@ PetscErrorCode view_mesh(const LocalMesh &m, PetscViewer viewer) {
       "  vertices %" PetscInt_FMT ", triangles %" PetscInt_FMT ", edges %" PetscInt_FMT
       ", hinges %" PetscInt_FMT ", boundary edges %" PetscInt_FMT "\n",
       m.global_vertices, m.global_triangles, m.global_edges, m.global_hinges, m.global_boundary));
+  if (m.global_junctions > 0)
+    PetscCall(PetscViewerASCIIPrintf(viewer,
+                                     "  junction edges %" PetscInt_FMT
+                                     " (three or more triangles: rigid joints of sheets)\n",
+                                     m.global_junctions));
   PetscCall(PetscViewerASCIIPrintf(
       viewer, "  Euler characteristic %" PetscInt_FMT ", components %d, triangles reoriented %d\n",
       m.global_vertices - m.global_edges + m.global_triangles, m.components, m.reoriented));

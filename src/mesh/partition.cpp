@@ -16,12 +16,18 @@ std::vector<int> partition_triangles(const SurfaceMesh &mesh, const Topology &to
       part[t] = static_cast<int>((static_cast<long long>(t) * nparts) / nt);
     return part;
   }
-  // Dual graph: triangles adjacent through an interior edge.
+  // Dual graph: triangles adjacent through an interior edge, or meeting at a junction.
   std::vector<idx_t> xadj(nt + 1, 0), adjncy;
   adjncy.reserve(3 * static_cast<std::size_t>(nt));
   for (int t = 0; t < nt; ++t) {
     for (int k = 0; k < 3; ++k) {
-      const auto &et = topo.edge_tris[topo.tri_edges[t][k]];
+      const int e = topo.tri_edges[t][k];
+      const auto &et = topo.edge_tris[e];
+      if (et[1] == Topology::kJunction) {
+        for (int s : topo.junctions[topo.junction_of[e]].tris)
+          if (s != t) adjncy.push_back(s);
+        continue;
+      }
       const int s = et[0] == t ? et[1] : et[0];
       if (s >= 0) adjncy.push_back(s);
     }

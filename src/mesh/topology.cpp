@@ -79,34 +79,55 @@ Topology build_topology(const SurfaceMesh &mesh) {
     return l.a != r.a ? l.a < r.a : (l.b != r.b ? l.b < r.b : l.t < r.t);
   });
   topo.tri_edges.assign(nt, {-1, -1, -1});
-  std::vector<std::string> nonmanifold;
   for (std::size_t i = 0; i < he.size();) {
     std::size_t j = i;
     while (j < he.size() && he[j].a == he[i].a && he[j].b == he[i].b)
       ++j;
     const int e = static_cast<int>(topo.edges.size());
     topo.edges.push_back({he[i].a, he[i].b});
+    topo.junction_of.push_back(-1);
     if (j - i > 2) {
-      std::vector<std::size_t> tags;
+      // Three or more sheets at the edge: a junction, its reference the smallest gmsh tag.
+      Junction jn;
+      jn.edge = e;
       for (std::size_t k = i; k < j; ++k)
-        tags.push_back(mesh.tri_tag[he[k].t]);
-      nonmanifold.push_back("edge between nodes " + std::to_string(mesh.node_tag[he[i].a]) +
-                            " and " + std::to_string(mesh.node_tag[he[i].b]) +
-                            " is shared by triangles " + tag_list(tags));
+        jn.tris.push_back(he[k].t);
+      std::sort(jn.tris.begin(), jn.tris.end(),
+                [&](int x, int y) { return mesh.tri_tag[x] < mesh.tri_tag[y]; });
+      topo.junction_of.back() = static_cast<int>(topo.junctions.size());
+      topo.edge_tris.push_back({jn.tris[0], Topology::kJunction});
+      topo.junctions.push_back(std::move(jn));
+    } else {
+      topo.edge_tris.push_back({he[i].t, j - i > 1 ? he[i + 1].t : -1});
     }
-    topo.edge_tris.push_back({he[i].t, j - i > 1 ? he[i + 1].t : -1});
     for (std::size_t k = i; k < j; ++k)
       topo.tri_edges[he[k].t][he[k].k] = e;
     i = j;
   }
-  if (!nonmanifold.empty()) {
-    std::string msg = "mesh '" + mesh.source + "': " + std::to_string(nonmanifold.size()) +
-                      " edge(s) shared by more than two triangles (a non-manifold surface): ";
-    for (std::size_t k = 0; k < nonmanifold.size() && k < 4; ++k)
-      msg += (k ? "; " : "") + nonmanifold[k];
-    msg += "; thinshell needs every edge on one or two triangles (split the surface or remove "
-           "the extra triangles)";
-    throw MeshError(msg);
+  // Duplicate triangles (the same three nodes): a meshing defect, never a junction.
+  {
+    std::vector<std::pair<std::array<int, 3>, int>> keys(nt);
+    for (int t = 0; t < nt; ++t) {
+      std::array<int, 3> k = mesh.tri[t];
+      std::sort(k.begin(), k.end());
+      keys[t] = {k, t};
+    }
+    std::sort(keys.begin(), keys.end());
+    std::vector<std::string> dup;
+    for (int t = 1; t < nt; ++t)
+      if (keys[t].first == keys[t - 1].first)
+        dup.push_back(std::to_string(mesh.tri_tag[keys[t - 1].second]) + " and " +
+                      std::to_string(mesh.tri_tag[keys[t].second]));
+    if (!dup.empty()) {
+      std::string msg = "mesh '" + mesh.source + "': " + std::to_string(dup.size()) +
+                        " duplicate triangle(s) (two triangles on the same three nodes): gmsh "
+                        "elements ";
+      for (std::size_t k = 0; k < dup.size() && k < 4; ++k)
+        msg += (k ? "; " : "") + dup[k];
+      msg += "; remove the copies (a surface meshed twice, or a physical surface listed twice in "
+             "the .geo)";
+      throw MeshError(msg);
+    }
   }
   return topo;
 }
@@ -116,10 +137,11 @@ void orient(SurfaceMesh &mesh, Topology &topo) {
   std::vector<char> seen(nt, 0);
   mesh.reoriented = 0;
   topo.num_components = 0;
+  topo.num_sheets = 0;
   std::queue<int> queue;
   for (int seed = 0; seed < nt; ++seed) {
     if (seen[seed]) continue;
-    ++topo.num_components;
+    ++topo.num_sheets;
     seen[seed] = 1;
     queue.push(seed);
     while (!queue.empty()) {
@@ -127,6 +149,7 @@ void orient(SurfaceMesh &mesh, Topology &topo) {
       queue.pop();
       for (int k = 0; k < 3; ++k) {
         const int e = topo.tri_edges[t][k];
+        if (topo.edge_tris[e][1] == Topology::kJunction) continue; // sheets keep their own
         const int s = topo.edge_tris[e][0] == t ? topo.edge_tris[e][1] : topo.edge_tris[e][0];
         if (s < 0) continue;
         // t runs the edge a->b; a consistent neighbour runs it b->a.
@@ -154,6 +177,31 @@ void orient(SurfaceMesh &mesh, Topology &topo) {
       }
     }
   }
+  // Components: connected through every edge, junctions too.
+  std::vector<int> comp(nt, -1);
+  for (int seed = 0; seed < nt; ++seed) {
+    if (comp[seed] >= 0) continue;
+    comp[seed] = topo.num_components;
+    queue.push(seed);
+    while (!queue.empty()) {
+      const int t = queue.front();
+      queue.pop();
+      for (int k = 0; k < 3; ++k) {
+        const int e = topo.tri_edges[t][k];
+        std::vector<int> next;
+        if (topo.edge_tris[e][1] == Topology::kJunction)
+          next = topo.junctions[topo.junction_of[e]].tris;
+        else
+          next = {topo.edge_tris[e][0], topo.edge_tris[e][1]};
+        for (int s : next)
+          if (s >= 0 && comp[s] < 0) {
+            comp[s] = topo.num_components;
+            queue.push(s);
+          }
+      }
+    }
+    ++topo.num_components;
+  }
   build_hinges(mesh, topo);
 }
 
@@ -171,6 +219,7 @@ void build_hinges(const SurfaceMesh &mesh, Topology &topo) {
       x2 = p;
     }
     const int x0 = mesh.tri[t][(k + 2) % 3];
+    if (s == Topology::kJunction) continue; // a joint: the bending model's own stencils
     if (s < 0) {
       topo.boundary.push_back({x1, x2, x0, t, e});
       continue;

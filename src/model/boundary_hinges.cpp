@@ -18,11 +18,16 @@ using kernels::Vec9;
 
 class BoundaryHinges : public Term {
 public:
-  BoundaryHinges(const Case &c, const LocalMesh &m, const MeshSupports &supports)
+  BoundaryHinges(const Case &c, const LocalMesh &m, const MeshSupports &supports,
+                 const SectionMap &sections)
       : mesh_(m), kind_(hinge_energy_kind(c.model.hinge_energy)) {
-    const Material &mat = c.material;
-    const double D = kernels::plate_rigidity(mat.E, mat.nu, mat.thickness);
+    // The rigidity of the one triangle of a boundary edge.
+    auto rigidity = [&](int b) {
+      const SectionData &d = sections.section(m.boundary[b].t);
+      return kernels::plate_rigidity(d.E, d.nu, d.thickness);
+    };
     for (const ClampedEdge &ce : supports.clamped()) {
+      const double D = rigidity(ce.boundary);
       const auto &be = m.boundary[ce.boundary];
       const Eigen::Vector3d xc = vec(m.x[be.c]), xa = vec(m.x[be.a]), xb = vec(m.x[be.b]);
       const Eigen::Vector3d w = xa + xb - xc;
@@ -36,6 +41,7 @@ public:
       wings_.push_back(t);
     }
     for (const SymmetryEdge &se : supports.symmetry()) {
+      const double D = rigidity(se.boundary);
       const auto &be = m.boundary[se.boundary];
       const Eigen::Vector3d xc = vec(m.x[be.c]), xa = vec(m.x[be.a]), xb = vec(m.x[be.b]);
       Eigen::Vector3d w = xc;
@@ -82,7 +88,7 @@ public:
       f(3, w.v.data());
   }
 
-  void support_point_forces(const double *u, std::vector<PointForce> &out) const override {
+  void support_point_forces(const double *u, double, std::vector<PointForce> &out) const override {
     for (const auto &w : wings_) {
       Vec12 x, g12;
       Eigen::Matrix<double, 12, 9> J;
@@ -138,8 +144,9 @@ private:
 } // namespace
 
 std::unique_ptr<Term> make_boundary_hinges(const Case &c, const LocalMesh &mesh,
-                                           const MeshSupports &supports) {
-  return std::make_unique<BoundaryHinges>(c, mesh, supports);
+                                           const MeshSupports &supports,
+                                           const SectionMap &sections) {
+  return std::make_unique<BoundaryHinges>(c, mesh, supports, sections);
 }
 
 } // namespace thinshell

@@ -16,8 +16,12 @@
 // Under -model_linear db is linearized about the rest state and the membrane strain is the small
 // strain, and the tensors stay in the rest plane (kernels::Kinematics::Linear); with
 // -model_membrane linear the strain is the small strain, pushed to the deformed surface.
+#include "thinshell/kernels/laminate.hpp"
 #include "thinshell/kernels/resultants.hpp"
 #include "thinshell/model/model.hpp"
+
+#include <cmath>
+#include <limits>
 
 namespace thinshell {
 
@@ -46,7 +50,7 @@ static_assert(values_per_triangle() == OutputSettings::kResultantValuesPerTriang
 
 } // namespace
 
-std::vector<Field> Model::fields(const double *u) const {
+std::vector<Field> Model::fields(const double *u, double lambda) const {
   const LocalMesh &m = *mesh_;
   const std::size_t nt = m.tri.size();
   const kernels::Kinematics kin = settings_.linear ? kernels::Kinematics::Linear
@@ -57,6 +61,34 @@ std::vector<Field> Model::fields(const double *u) const {
   std::vector<Field> out;
   for (const auto &f : kFields)
     out.push_back({f.name, FieldCenter::Cell, f.type, {}, f.probe});
+  // Sections: the strain and curvature change; laminates: the plies' stresses, failure index.
+  const bool plain = sections_.plain();
+  const int plies = sections_.any_laminate() ? sections_.max_plies() : 0;
+  if (!plain) {
+    out.push_back({"membrane_strain", FieldCenter::Cell, FieldType::Tensor, {}, true});
+    out.push_back({"curvature_change", FieldCenter::Cell, FieldType::Tensor, {}, true});
+  }
+  for (int k = 0; k < plies; ++k) {
+    out.push_back({"ply_stress_bottom_" + std::to_string(k + 1),
+                   FieldCenter::Cell,
+                   FieldType::Vector,
+                   {},
+                   true});
+    out.push_back({"ply_stress_top_" + std::to_string(k + 1),
+                   FieldCenter::Cell,
+                   FieldType::Vector,
+                   {},
+                   true});
+  }
+  bool strengths = false;
+  for (const auto &d : sections_.sections())
+    for (const auto &p : d.plies)
+      strengths = strengths || (d.triangles > 0 && p.material.has_strengths());
+  const bool index = plies > 0 && strengths;
+  if (index) out.push_back({"failure_index", FieldCenter::Cell, FieldType::Scalar, {}, true});
+  // Several sections: each triangle's thickness (the face stresses are N/t +- 6 M/t^2 with it).
+  const bool thickness = sections_.sections().size() > 1;
+  if (thickness) out.push_back({"thickness", FieldCenter::Cell, FieldType::Scalar, {}, false});
   for (auto &f : out)
     f.values.reserve(nt * static_cast<std::size_t>(f.components()));
   auto append = [](Field &f, const kernels::Mat3 &a) {
@@ -74,15 +106,64 @@ std::vector<Field> Model::fields(const double *u) const {
         uu[3 * k + d] = u[3 * m.tri[t][k] + d];
       }
     const Eigen::Matrix2d dbt = curvature_ ? db[t] : Eigen::Matrix2d(Eigen::Matrix2d::Zero());
-    const kernels::Resultants r =
-        kernels::triangle_resultants(kernels::membrane_rest(X), uu, dbt, material_.E, material_.nu,
-                                     material_.thickness, kin, membrane);
+    const int ti = static_cast<int>(t);
+    const SectionData &sec = sections_.section(ti);
+    if (plain) {
+      const kernels::Resultants r = kernels::triangle_resultants(
+          kernels::membrane_rest(X), uu, dbt, sec.E, sec.nu, sec.thickness, kin, membrane);
+      append(out[0], r.N);
+      append(out[1], r.M);
+      append(out[2], r.top);
+      append(out[3], r.bottom);
+      out[4].values.push_back(r.von_mises_top);
+      out[5].values.push_back(r.von_mises_bottom);
+      if (thickness) out.back().values.push_back(sec.thickness);
+      continue;
+    }
+    const kernels::SectionStiffness st = sections_.rest_frame(ti);
+    const kernels::Vec3 NT = lambda * (sec.dT0 * st.NT0 + sec.dTg * st.NTg);
+    const kernels::Vec3 MT = lambda * (sec.dT0 * st.MT0 + sec.dTg * st.MTg);
+    const kernels::SectionResultants r = kernels::triangle_resultants_section(
+        kernels::membrane_rest(X), uu, dbt, st.A, st.B, st.D, NT, MT, sec.thickness, kin, membrane);
     append(out[0], r.N);
     append(out[1], r.M);
     append(out[2], r.top);
     append(out[3], r.bottom);
     out[4].values.push_back(r.von_mises_top);
     out[5].values.push_back(r.von_mises_bottom);
+    append(out[6], r.strain);
+    append(out[7], r.curvature);
+    if (thickness) out.back().values.push_back(sec.thickness);
+    if (plies == 0) continue;
+    // The strains in the section's material frame, then each ply's faces in its axes.
+    const double psi = sections_.angle(ti);
+    const kernels::Vec3 e0 = kernels::strain_rotation(psi) * r.e0;
+    const kernels::Vec3 kk = kernels::strain_rotation(psi) * r.k;
+    double fi = 0; // plies without strengths: 0
+    double z = -0.5 * sec.thickness;
+    for (int k = 0; k < plies; ++k) {
+      Field &bottom = out[8 + 2 * k], &top = out[9 + 2 * k];
+      if (k >= static_cast<int>(sec.plies.size())) { // a section of fewer plies: 0
+        for (int c = 0; c < 3; ++c) {
+          bottom.values.push_back(0.0);
+          top.values.push_back(0.0);
+        }
+        continue;
+      }
+      const kernels::Ply &p = sec.plies[k];
+      const double z1 = z + p.thickness;
+      for (const double zz : {z, z1}) {
+        const double dT = lambda * (sec.dT0 + sec.dTg * zz / sec.thickness);
+        const kernels::Vec3 sp = kernels::ply_stress(p, e0, kk, zz, dT);
+        Field &f = zz == z ? bottom : top;
+        for (int c = 0; c < 3; ++c)
+          f.values.push_back(sp[c]);
+        const double f_ply = kernels::failure_index(p.material, sp);
+        if (std::isfinite(f_ply)) fi = std::max(fi, f_ply);
+      }
+      z = z1;
+    }
+    if (index) out[8 + 2 * plies].values.push_back(fi);
   }
   return out;
 }

@@ -27,17 +27,30 @@ using kernels::Vec12;
 
 class HingeBending : public BendingTerm {
 public:
+  // A hinge across two sections takes the area-weighted mean of their rigidities: its energy
+  // stands for the bending of a third of each triangle (docs/theory/laminates.md, Sections).
   HingeBending(const BendingSetup &s, std::unique_ptr<BendingTerm> curvature)
       : mesh_(s.mesh), kind_(hinge_energy_kind(s.c.model.hinge_energy)),
         curvature_(std::move(curvature)) {
-    const Material &mat = s.c.material;
-    const double D = kernels::plate_rigidity(mat.E, mat.nu, mat.thickness);
+    auto rigidity = [&](int set) {
+      const SectionData &d =
+          s.sections.sections()[s.mesh.hinge_surface.empty() ? 0 : s.sections.of_set(set)];
+      return kernels::plate_rigidity(d.E, d.nu, d.thickness);
+    };
     hinges_.reserve(s.mesh.hinge.size());
-    for (const auto &h : s.mesh.hinge) {
+    for (std::size_t i = 0; i < s.mesh.hinge.size(); ++i) {
+      const auto &h = s.mesh.hinge[i];
       const Vec12 X = rest_stencil<4>(s.mesh, h);
       const Eigen::Vector3d x0 = X.segment<3>(0), x1 = X.segment<3>(3), x2 = X.segment<3>(6),
                             x3 = X.segment<3>(9);
-      const double area = triangle_area(x0, x1, x2) + triangle_area(x3, x2, x1);
+      const double a0 = triangle_area(x0, x1, x2), a1 = triangle_area(x3, x2, x1);
+      const double area = a0 + a1;
+      const std::array<int, 2> sets =
+          s.mesh.hinge_surface.empty() ? std::array<int, 2>{0, 0} : s.mesh.hinge_surface[i];
+      const int s0 = s.mesh.hinge_surface.empty() ? 0 : s.sections.of_set(sets[0]);
+      const int s1 = s.mesh.hinge_surface.empty() ? 0 : s.sections.of_set(sets[1]);
+      const double D =
+          s0 == s1 ? rigidity(sets[0]) : (rigidity(sets[0]) * a0 + rigidity(sets[1]) * a1) / area;
       hinges_.push_back({h, kernels::hinge_angle(X, nullptr, nullptr),
                          kernels::hinge_stiffness(D, (x2 - x1).norm(), area)});
     }
@@ -87,11 +100,29 @@ private:
 PetscErrorCode make_hinge(const BendingSetup &s, BendingTerms &out) {
   std::unique_ptr<BendingTerm> curvature;
   PetscFunctionBeginUser;
+  // The hinge model knows one rigidity per hinge: no anisotropy, no coupling, no thermal
+  // curvature, no rigid joint.
+  for (const SectionData &d : s.sections.sections()) {
+    if (d.triangles == 0) continue;
+    PetscCheck(d.isotropic, s.mesh.comm, PETSC_ERR_USER_INPUT,
+               "section '%s' (%s) is anisotropic or laminated, and the hinge model has no "
+               "anisotropic form: use -model_bending morley",
+               d.group.c_str(), d.summary.c_str());
+    PetscCheck(d.dTg == 0, s.mesh.comm, PETSC_ERR_USER_INPUT,
+               "the %s has a temperature gradient through the thickness (its thermal "
+               "curvature), which the hinge model has no form for: use -model_bending morley",
+               d.group.empty() ? std::string("default section").c_str()
+                               : ("section '" + d.group + "'").c_str());
+  }
+  PetscCheck(s.mesh.global_junctions == 0, s.mesh.comm, PETSC_ERR_USER_INPUT,
+             "mesh '%s' has %lld junction edge(s) (edges of three or more triangles), which the "
+             "hinge model cannot join rigidly: use -model_bending morley",
+             s.mesh.source.c_str(), static_cast<long long>(s.mesh.global_junctions));
   PetscCall(make_midedge(s, false, &curvature));
   auto hinge = std::make_unique<HingeBending>(s, std::move(curvature));
   out.curvature = hinge.get();
   out.terms.push_back(std::move(hinge));
-  out.terms.push_back(make_boundary_hinges(s.c, s.mesh, s.supports));
+  out.terms.push_back(make_boundary_hinges(s.c, s.mesh, s.supports, s.sections));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -99,7 +130,7 @@ PetscErrorCode make_hinge(const BendingSetup &s, BendingTerms &out) {
 // 3|e|^2/A_e, which model a Kirchhoff plate only on near-equilateral meshes.
 void advise_hinge(const Case &c, const SceneGeometry &g, std::vector<Finding> &out) {
   using namespace advice;
-  const double t = c.material.thickness, nu = c.material.nu;
+  const double t = g.t_min > 0 ? g.t_min : c.material.thickness, nu = c.material.nu;
   const std::string morley = "use -model_bending morley (the material's nu on any mesh, about 2.5 "
                              "times the hinge model's cost)";
   const std::string hinge_nu =

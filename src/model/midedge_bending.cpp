@@ -22,14 +22,17 @@ namespace {
 
 class MidedgeBending : public BendingTerm {
 public:
-  MidedgeBending(const Case &c, const LocalMesh &mesh, bool edge_unknowns)
-      : mesh_(mesh), material_(c.material), linear_(c.model.linear), edges_(edge_unknowns) {}
+  MidedgeBending(const Case &c, const LocalMesh &mesh, const SectionMap &sections,
+                 bool edge_unknowns)
+      : mesh_(mesh), sections_(sections), linear_(c.model.linear),
+        linear_strain_(c.model.linear || c.model.membrane == MembraneModel::Linear),
+        edges_(edge_unknowns) {}
 
   PetscErrorCode setup(MeshSupports &supports);
 
-  void evaluate(const double *u, double, const Scatter &out, double &energy) const override {
-    for (const auto &m : tri_)
-      energy += element(m, u, out);
+  void evaluate(const double *u, double lambda, const Scatter &out, double &energy) const override {
+    for (std::size_t t = 0; t < tri_.size(); ++t)
+      energy += element(tri_[t], static_cast<int>(t), u, lambda, out);
   }
 
   void for_each_stencil(const StencilVisitor &f) const override {
@@ -50,7 +53,9 @@ public:
         out.push_back({m.v[(k + 1) % 3], m.v[(k + 2) % 3], m.v[3 + k]});
   }
 
-  void support_point_forces(const double *u, std::vector<PointForce> &out) const override;
+  void support_point_forces(const double *u, double lambda,
+                            std::vector<PointForce> &out) const override;
+  void load_forces(const double *u, double lambda, double *f, double &magnitude) const override;
 
   void curvature_change(const double *u, std::vector<Eigen::Matrix2d> &db) const override {
     db.resize(tri_.size());
@@ -77,7 +82,21 @@ private:
 
   /// The current stencil of a triangle (u null: the rest stencil) and its edge angles.
   void stencil(const Triangle &m, const double *u, kernels::Vec18 &x, Eigen::Vector3d &phi) const;
-  double element(const Triangle &m, const double *u, const Scatter &out) const;
+  /// The energy of local triangle t at (x, phi) and its derivatives over its 18 (averaged) or 21
+  /// (edge-director) dofs: the isotropic kernels for an isotropic section without a
+  /// temperature, else its section's (kernels/midedge.hpp, BendingSection).
+  template <int N>
+  double energy(const Triangle &m, int t, const kernels::Vec18 &x, const Eigen::Vector3d &phi,
+                const double *u, double lambda, Eigen::Matrix<double, N, 1> *g,
+                Eigen::Matrix<double, N, N> *H, kernels::Vec9 *fixed) const;
+  /// The gradient at rest of the thermal moment's energy -A_rest k.M0 alone over the stencil
+  /// (fixed: its flaps' components on Fixed edges), M0 in the rest frame `frame`.
+  template <int N>
+  void thermal_at_rest(const Triangle &m, const kernels::MembraneRest &frame,
+                       const kernels::Vec3 &M0, Eigen::Matrix<double, N, 1> &g,
+                       kernels::Vec9 *fixed) const;
+  double element(const Triangle &m, int t, const double *u, double lambda,
+                 const Scatter &out) const;
   template <int N>
   void scatter(const Triangle &m, Eigen::Matrix<double, N, 1> &g, Eigen::Matrix<double, N, N> &H,
                const Scatter &out) const;
@@ -85,8 +104,8 @@ private:
   Eigen::Matrix2d bending_change(const Triangle &m, const double *u) const;
 
   const LocalMesh &mesh_;
-  Material material_;
-  bool linear_, edges_;
+  const SectionMap &sections_;
+  bool linear_, linear_strain_, edges_;
   std::vector<Triangle> tri_;
 };
 
@@ -107,6 +126,13 @@ PetscErrorCode MidedgeBending::setup(MeshSupports &supports) {
   };
   for (const ClampedEdge &ce : supports.clamped())
     clamped.emplace(tri_edge_of(m.boundary[ce.boundary]), ce.group);
+  for (const ClampedJoint &cj : supports.clamped_joints())
+    clamped.emplace(std::make_pair(cj.t, cj.k), cj.group);
+  // Junctions need the edge rotation: the joint's rotation that every sheet follows.
+  PetscCheck(edges_ || m.global_junctions == 0, m.comm, PETSC_ERR_USER_INPUT,
+             "mesh '%s' has %lld junction edge(s) (edges of three or more triangles), which the "
+             "averaged mid-edge model cannot join rigidly: use -model_bending morley",
+             m.source.c_str(), static_cast<long long>(m.global_junctions));
   {
     std::map<std::array<int, 2>, std::array<double, 3>> sym;
     for (const auto &se : supports.symmetry())
@@ -140,7 +166,24 @@ PetscErrorCode MidedgeBending::setup(MeshSupports &supports) {
       term.group[k] = -1;
       auto mit = mirrored.find({t, k});
       auto cit = clamped.find({t, k});
-      if (f >= 0) {
+      const int joint = m.tri_joint.empty() ? 0 : m.tri_joint[t][k];
+      if (cit != clamped.end() && joint != 0) {
+        // A clamped junction: every sheet's director fixed, as at a clamped boundary edge.
+        term.kinds[k] = kernels::EdgeKind::Fixed;
+        term.group[k] = cit->second;
+        pos = a + b - qk;
+        if (edges_) supports.hold(3 * nl + term.e[k], 0.0, cit->second);
+        term.e[k] = -1;
+      } else if (joint == 1) {
+        // A junction: the director keeps its rest angle to the reference triangle, whose far
+        // vertex is the flap, and turns with the joint's rotation.
+        term.kinds[k] = kernels::EdgeKind::Joint;
+        term.v[3 + k] = f;
+        pos = vec(m.x[f]);
+      } else if (joint == 2) {
+        // The junction's reference triangle: its director turns from its own normal.
+        term.kinds[k] = kernels::EdgeKind::Free;
+      } else if (f >= 0) {
         term.kinds[k] = kernels::EdgeKind::Interior;
         term.v[3 + k] = f;
         pos = vec(m.x[f]);
@@ -192,24 +235,129 @@ void MidedgeBending::stencil(const Triangle &m, const double *u, kernels::Vec18 
     phi[k] = u && edges_ && m.e[k] >= 0 ? u[3 * nl + m.e[k]] : 0.0;
 }
 
-double MidedgeBending::element(const Triangle &m, const double *u, const Scatter &out) const {
+template <int N>
+double MidedgeBending::energy(const Triangle &m, int t, const kernels::Vec18 &x,
+                              const Eigen::Vector3d &phi, const double *u, double lambda,
+                              Eigen::Matrix<double, N, 1> *g, Eigen::Matrix<double, N, N> *H,
+                              kernels::Vec9 *fixed) const {
+  const SectionData &sec = sections_.section(t);
+  if (sec.isotropic && !sec.thermal()) {
+    const double E = sec.E, nu = sec.nu, th = sec.thickness;
+    if constexpr (N == 21)
+      return kernels::morley_bending(x, phi, m.s, m.rest, m.kinds, E, nu, th, g, H, fixed);
+    else
+      return kernels::midedge_bending(x, m.rest, m.kinds, E, nu, th, g, H, fixed);
+  }
+  const kernels::SectionStiffness st = sections_.rest_frame(t);
+  kernels::BendingSection bs;
+  bs.D = st.D;
+  bs.B = st.B;
+  bs.M0 = lambda * (sec.dT0 * st.MT0 + sec.dTg * st.MTg);
+  bs.coupled = st.coupled();
+  bs.linear_strain = linear_strain_;
+  kernels::Vec9 X9, u9 = kernels::Vec9::Zero();
+  for (int k = 0; k < 3; ++k)
+    for (int d = 0; d < 3; ++d) {
+      X9[3 * k + d] = mesh_.x[m.v[k]][d];
+      if (u) u9[3 * k + d] = u[3 * m.v[k] + d];
+    }
+  const kernels::MembraneRest frame = kernels::membrane_rest(X9);
+  if (linear_ && sec.thermal()) {
+    // Small-deflection theory: the thermal moment is the load it exerts at rest, constant (the
+    // load vector of linear thermal stress analysis), W = W_el(u) + g_T . (x - x_rest, phi),
+    // with no stiffness of its own: the Hessian the linear solve uses, and what the reactions'
+    // linearization of the gradient sees.
+    const kernels::Vec3 M0 = bs.M0;
+    bs.M0.setZero();
+    double W = kernels::midedge_bending_section<N>(x, phi, m.s, m.rest, frame, u9, m.kinds, bs, g,
+                                                   H, fixed);
+    Eigen::Matrix<double, N, 1> gT;
+    kernels::Vec9 fT;
+    thermal_at_rest<N>(m, frame, M0, gT, fixed ? &fT : nullptr);
+    kernels::Vec18 xr;
+    Eigen::Vector3d phir;
+    stencil(m, nullptr, xr, phir);
+    Eigen::Matrix<double, N, 1> dx;
+    dx.template head<18>() = x - xr;
+    if constexpr (N == 21) dx.template tail<3>() = phi;
+    W += gT.dot(dx);
+    if (g) *g += gT;
+    if (fixed) *fixed += fT;
+    return W;
+  }
+  return kernels::midedge_bending_section<N>(x, phi, m.s, m.rest, frame, u9, m.kinds, bs, g, H,
+                                             fixed);
+}
+
+template <int N>
+void MidedgeBending::thermal_at_rest(const Triangle &m, const kernels::MembraneRest &frame,
+                                     const kernels::Vec3 &M0, Eigen::Matrix<double, N, 1> &g,
+                                     kernels::Vec9 *fixed) const {
+  // The gradient at rest of -A_rest k.M0 alone (D = B = 0).
+  kernels::BendingSection bs;
+  bs.D.setZero();
+  bs.B.setZero();
+  bs.M0 = M0;
+  bs.coupled = false;
+  bs.linear_strain = linear_strain_;
+  kernels::Vec18 x;
+  Eigen::Vector3d phi;
+  stencil(m, nullptr, x, phi);
+  kernels::midedge_bending_section<N>(x, phi, m.s, m.rest, frame, kernels::Vec9::Zero(), m.kinds,
+                                      bs, &g, nullptr, fixed);
+}
+
+void MidedgeBending::load_forces(const double * /*u*/, double lambda, double * /*f*/,
+                                 double &magnitude) const {
+  // The thermal element forces at rest, on the stencil's vertices (the edge angles' components
+  // are moments).
+  for (std::size_t t = 0; t < tri_.size(); ++t) {
+    const Triangle &m = tri_[t];
+    const int ti = static_cast<int>(t);
+    const SectionData &sec = sections_.section(ti);
+    if (!sec.thermal()) continue;
+    const kernels::SectionStiffness st = sections_.rest_frame(ti);
+    const kernels::Vec3 M0 = lambda * (sec.dT0 * st.MT0 + sec.dTg * st.MTg);
+    if (M0.norm() == 0) continue;
+    kernels::Vec9 X9;
+    for (int k = 0; k < 3; ++k)
+      for (int d = 0; d < 3; ++d)
+        X9[3 * k + d] = mesh_.x[m.v[k]][d];
+    const kernels::MembraneRest frame = kernels::membrane_rest(X9);
+    auto add = [&](const auto &g) {
+      for (int k = 0; k < 6; ++k)
+        magnitude += g.template segment<3>(3 * k).norm();
+    };
+    if (edges_) {
+      kernels::Vec21 g;
+      thermal_at_rest<21>(m, frame, M0, g, nullptr);
+      add(g);
+    } else {
+      kernels::Vec18 g;
+      thermal_at_rest<18>(m, frame, M0, g, nullptr);
+      add(g);
+    }
+  }
+}
+
+double MidedgeBending::element(const Triangle &m, int t, const double *u, double lambda,
+                               const Scatter &out) const {
   kernels::Vec18 x;
   Eigen::Vector3d phi;
   stencil(m, u, x, phi);
-  const double E = material_.E, nu = material_.nu, t = material_.thickness;
   const bool grad = out.wants_gradient(), hess = out.wants_hessian();
   if (edges_) {
     kernels::Vec21 g;
     kernels::Mat21 H;
-    const double e = kernels::morley_bending(x, phi, m.s, m.rest, m.kinds, E, nu, t,
-                                             grad ? &g : nullptr, hess ? &H : nullptr);
+    const double e =
+        energy<21>(m, t, x, phi, u, lambda, grad ? &g : nullptr, hess ? &H : nullptr, nullptr);
     scatter<21>(m, g, H, out);
     return e;
   }
   kernels::Vec18 g;
   kernels::Mat18 H;
-  const double e = kernels::midedge_bending(x, m.rest, m.kinds, E, nu, t, grad ? &g : nullptr,
-                                            hess ? &H : nullptr);
+  const double e =
+      energy<18>(m, t, x, phi, u, lambda, grad ? &g : nullptr, hess ? &H : nullptr, nullptr);
   scatter<18>(m, g, H, out);
   return e;
 }
@@ -273,16 +421,19 @@ Eigen::Matrix2d MidedgeBending::bending_change(const Triangle &m, const double *
     kernels::Vec18 X;
     Eigen::Vector3d phi0;
     stencil(m, nullptr, X, phi0);
-    return kernels::midedge_second_form_linearized(X, x - X, phi, m.s, m.kinds, edges_);
+    return kernels::midedge_second_form_linearized(X, x - X, phi, m.s, m.kinds, edges_,
+                                                   m.rest.theta0);
   }
-  const Eigen::Matrix2d b = edges_ ? kernels::morley_second_form(x, phi, m.s, m.kinds)
-                                   : kernels::midedge_second_form(x, m.kinds);
+  const Eigen::Matrix2d b = edges_
+                                ? kernels::morley_second_form(x, phi, m.s, m.kinds, m.rest.theta0)
+                                : kernels::midedge_second_form(x, m.kinds, m.rest.theta0);
   return b - m.rest.b_rest;
 }
 
-void MidedgeBending::support_point_forces(const double *u, std::vector<PointForce> &out) const {
-  const double E = material_.E, nu = material_.nu, t = material_.thickness;
-  for (const auto &m : tri_) {
+void MidedgeBending::support_point_forces(const double *u, double lambda,
+                                          std::vector<PointForce> &out) const {
+  for (std::size_t t = 0; t < tri_.size(); ++t) {
+    const Triangle &m = tri_[t];
     if (m.group[0] < 0 && m.group[1] < 0 && m.group[2] < 0) continue;
     kernels::Vec18 x;
     Eigen::Vector3d phi;
@@ -291,13 +442,13 @@ void MidedgeBending::support_point_forces(const double *u, std::vector<PointForc
     Eigen::Vector3d gf[3], gphi = Eigen::Vector3d::Zero();
     if (edges_) {
       kernels::Vec21 g;
-      kernels::morley_bending(x, phi, m.s, m.rest, m.kinds, E, nu, t, &g, nullptr, &fixed);
+      energy<21>(m, static_cast<int>(t), x, phi, u, lambda, &g, nullptr, &fixed);
       for (int k = 0; k < 3; ++k)
         gf[k] = g.segment<3>(9 + 3 * k);
       gphi = g.tail<3>();
     } else {
       kernels::Vec18 g;
-      kernels::midedge_bending(x, m.rest, m.kinds, E, nu, t, &g, nullptr, &fixed);
+      energy<18>(m, static_cast<int>(t), x, phi, u, lambda, &g, nullptr, &fixed);
       for (int k = 0; k < 3; ++k)
         gf[k] = g.segment<3>(9 + 3 * k);
     }
@@ -360,7 +511,7 @@ template <bool EdgeUnknowns> PetscErrorCode make_model(const BendingSetup &s, Be
 PetscErrorCode make_midedge(const BendingSetup &s, bool edge_unknowns,
                             std::unique_ptr<BendingTerm> *out) {
   PetscFunctionBeginUser;
-  auto t = std::make_unique<MidedgeBending>(s.c, s.mesh, edge_unknowns);
+  auto t = std::make_unique<MidedgeBending>(s.c, s.mesh, s.sections, edge_unknowns);
   PetscCall(t->setup(s.supports));
   *out = std::move(t);
   PetscFunctionReturn(PETSC_SUCCESS);

@@ -15,7 +15,6 @@ Model::~Model() = default;
 PetscErrorCode Model::setup(const Case &c, const LocalMesh &mesh) {
   PetscFunctionBeginUser;
   mesh_ = &mesh;
-  material_ = c.material;
   settings_ = c.model;
   terms_.clear();
   membrane_ = nullptr;
@@ -23,15 +22,16 @@ PetscErrorCode Model::setup(const Case &c, const LocalMesh &mesh) {
   const BendingModelInfo &bending = bending_model(c.model.bending);
   edge_dofs_ = bending.edges;
   PetscCall(supports_.setup(c, mesh));
+  PetscCall(sections_.setup(c, mesh));
   if (c.model.membrane != MembraneModel::None) {
-    auto m =
-        std::make_unique<MembraneTerm>(mesh, c.material, c.model.membrane == MembraneModel::Linear);
+    auto m = std::make_unique<MembraneTerm>(
+        mesh, sections_, c.model.membrane == MembraneModel::Linear, c.model.linear);
     membrane_ = m.get();
     terms_.push_back(std::move(m));
   }
   if (bending.make) {
     BendingTerms b;
-    PetscCall(bending.make(BendingSetup{c, mesh, supports_}, b));
+    PetscCall(bending.make(BendingSetup{c, mesh, supports_, sections_}, b));
     curvature_ = b.curvature;
     for (auto &t : b.terms)
       terms_.push_back(std::move(t));
@@ -81,10 +81,11 @@ void Model::load_forces(const double *u, double lambda, double *f, double *magni
   if (magnitude) *magnitude += mag;
 }
 
-void Model::support_point_forces(const double *u, std::vector<PointForce> &out) const {
+void Model::support_point_forces(const double *u, double lambda,
+                                 std::vector<PointForce> &out) const {
   out.clear();
   for (const auto &t : terms_)
-    t->support_point_forces(u, out);
+    t->support_point_forces(u, lambda, out);
 }
 
 void Model::accept(const double *u) {

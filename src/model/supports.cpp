@@ -59,6 +59,7 @@ PetscErrorCode MeshSupports::setup(const Case &c, const LocalMesh &mesh) {
   groups_.clear();
   clamped_.clear();
   symmetry_.clear();
+  clamped_joints_.clear();
   const LocalMesh &m = mesh;
   auto fix = [&](const std::vector<int> &verts, int comp, double value, int grp) {
     for (int v : verts)
@@ -73,6 +74,8 @@ PetscErrorCode MeshSupports::setup(const Case &c, const LocalMesh &mesh) {
       fix(verts, d, 0.0, grp);
     for (int b : boundary_edges_of(m, *g))
       clamped_.push_back({b, grp});
+    for (const auto &tk : g->junction_edges)
+      clamped_joints_.push_back({tk[0], tk[1], grp});
   }
   for (const auto &name : c.bc.pinned) {
     PetscCall(group_vertices(m, name, "option -bc_pinned", verts, &g));
@@ -106,6 +109,13 @@ PetscErrorCode MeshSupports::setup(const Case &c, const LocalMesh &mesh) {
       PetscCheck(hi - lo <= 1e-8 * std::max(ext, 1.0), m.comm, PETSC_ERR_USER_INPUT,
                  "%s: group '%s' does not lie in a plane %s = const (its %s ranges over [%g, %g])",
                  symopt.c_str(), name.c_str(), axis[d], axis[d], lo, hi);
+      long long joints = static_cast<long long>(g->junction_edges.size());
+      PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &joints, 1, MPI_LONG_LONG, MPI_SUM, m.comm));
+      PetscCheck(joints == 0, m.comm, PETSC_ERR_USER_INPUT,
+                 "%s: group '%s' runs along a junction edge (three or more sheets): a symmetry "
+                 "plane cuts the structure, so its edges are the sheets' free edges, not a "
+                 "joint; remesh the half structure without the mirrored sheets",
+                 symopt.c_str(), name.c_str());
       const double plane = 0.5 * (lo + hi);
       fix(verts, d, 0.0, grp);
       for (int b : boundary_edges_of(m, *g))

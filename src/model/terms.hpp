@@ -14,6 +14,7 @@
 #include "thinshell/kernels/membrane.hpp"
 #include "thinshell/mesh/local_mesh.hpp"
 #include "thinshell/model/bending.hpp"
+#include "thinshell/model/sections.hpp"
 #include "thinshell/model/supports.hpp"
 #include "thinshell/model/term.hpp"
 
@@ -58,10 +59,13 @@ Eigen::Matrix<double, 3 * N, 1> current_stencil(const LocalMesh &m, const std::a
 /// Membrane stretching over every local triangle (St. Venant-Kirchhoff or linear).
 class MembraneTerm : public Term {
 public:
-  MembraneTerm(const LocalMesh &mesh, const Material &material, bool linear);
+  /// linear: the small strain (-model_membrane linear); linear_model: -model_linear, under
+  /// which a thermal prestress is a load only (no stiffness of its own).
+  MembraneTerm(const LocalMesh &mesh, const SectionMap &sections, bool linear, bool linear_model);
   Part part() const override { return Part::Membrane; }
   void evaluate(const double *u, double lambda, const Scatter &out, double &energy) const override;
   void for_each_stencil(const StencilVisitor &f) const override;
+  void load_forces(const double *u, double lambda, double *f, double &magnitude) const override;
   /// The membrane Hessians at u of the triangles `neighbours` (each possibly several times, in
   /// any orientation) that are not this rank's, each once, into hess (Model::
   /// guest_membrane_hessians). Built at the first call.
@@ -73,10 +77,12 @@ private:
     std::array<int, 3> v;
     kernels::MembraneRest rest;
   };
-  double element(const Triangle &m, const double *u, kernels::Vec9 *g, kernels::Mat9 *K) const;
+  /// One triangle's energy at u (section s; guests: the default section) and load factor lambda.
+  double element(const Triangle &m, int s, int t, const double *u, double lambda, kernels::Vec9 *g,
+                 kernels::Mat9 *K) const;
   const LocalMesh &mesh_;
-  Material material_;
-  bool linear_;
+  const SectionMap &sections_;
+  bool linear_, linear_model_;
   std::vector<Triangle> tri_;
   mutable std::vector<Triangle> guests_;
   mutable bool guests_built_ = false;
@@ -91,10 +97,10 @@ kernels::HingeEnergy hinge_energy_kind(HingeEnergyKind k);
 PetscErrorCode make_midedge(const BendingSetup &s, bool edge_unknowns,
                             std::unique_ptr<BendingTerm> *out);
 
-/// The hinge model's supports (clamps and symmetry planes as boundary hinges), for the bending
-/// models whose registry entry asks for them.
+/// The hinge model's supports (clamps and symmetry planes as boundary hinges).
 std::unique_ptr<Term> make_boundary_hinges(const Case &c, const LocalMesh &mesh,
-                                           const MeshSupports &supports);
+                                           const MeshSupports &supports,
+                                           const SectionMap &sections);
 
 /// The loads of the case, in evaluation order: end moments, dead loads (traction and forces),
 /// pressure; each only when the case has it. Collective (user errors name the option).

@@ -34,8 +34,8 @@ thinshell_bad(quads EXIT_CODE 2 ARGS ${BAD_CASES}/quads.yaml
   MATCH "${ERROR}not 3-node triangles: 2 Quadrilateral.*Recombine")
 thinshell_bad(zero_area EXIT_CODE 2 ARGS ${BAD_CASES}/zero_area.yaml
   MATCH "${ERROR}zero-area triangle.*element tag")
-thinshell_bad(three_on_edge EXIT_CODE 2 ARGS ${BAD_CASES}/three_on_edge.yaml
-  MATCH "${ERROR}shared by more than two triangles.*non-manifold")
+thinshell_bad(duplicate_triangle EXIT_CODE 2 ARGS ${BAD_CASES}/duplicate_triangle.yaml
+  MATCH "${ERROR}1 duplicate triangle.s. .two triangles on the same three nodes.: gmsh elements 41 and 43")
 thinshell_bad(moebius EXIT_CODE 2 ARGS ${BAD_CASES}/moebius.yaml
   MATCH "${ERROR}cannot be oriented.*Moebius")
 thinshell_bad(no_triangles EXIT_CODE 2 ARGS ${BAD_CASES}/no_triangles.yaml

@@ -85,11 +85,33 @@ TEST(MeshErrors, ZeroAreaTriangle) {
                     Not(HasSubstr("31")), Not(HasSubstr("32")), Not(HasSubstr("34"))));
 }
 
-TEST(MeshErrors, EdgeOnThreeTriangles) {
-  const std::string path = test_mesh("three_triangles_on_edge.msh");
-  EXPECT_THAT(mesh_error(path),
-              AllOf(HasSubstr(path), HasSubstr("more than two triangles"),
-                    HasSubstr("between nodes 1 and 2"), HasSubstr("triangles 41, 42, 43")));
+TEST(MeshErrors, EdgeOnThreeTrianglesIsAJunction) {
+  // Three sheets on the edge between nodes 1 and 2: a junction, not an error; each triangle
+  // keeps its own orientation (its own sheet), and the reference is the smallest tag (41).
+  const Loaded l = load(test_mesh("three_triangles_on_edge.msh"));
+  ASSERT_EQ(l.topo.junctions.size(), 1u);
+  const Junction &j = l.topo.junctions[0];
+  EXPECT_EQ(l.topo.edge_tris[j.edge][1], Topology::kJunction);
+  ASSERT_EQ(j.tris.size(), 3u);
+  EXPECT_EQ(l.mesh.tri_tag[j.tris[0]], 41u);
+  std::set<std::size_t> tags;
+  for (int t : j.tris)
+    tags.insert(l.mesh.tri_tag[t]);
+  EXPECT_EQ(tags, (std::set<std::size_t>{41, 42, 43}));
+  const auto &e = l.topo.edges[j.edge];
+  EXPECT_EQ(
+      sorted_pair(static_cast<int>(l.mesh.node_tag[e[0]]), static_cast<int>(l.mesh.node_tag[e[1]])),
+      sorted_pair(1, 2));
+  EXPECT_EQ(l.topo.num_sheets, 3);
+  EXPECT_EQ(l.topo.num_components, 1);
+  EXPECT_TRUE(l.topo.hinges.empty()); // a junction edge is no hinge
+}
+
+TEST(MeshErrors, DuplicateTriangle) {
+  // Element 43 is element 41 on the same nodes (reversed): a defect, never a junction.
+  const std::string path = test_mesh("duplicate_triangle.msh");
+  EXPECT_THAT(mesh_error(path), AllOf(HasSubstr(path), HasSubstr("1 duplicate triangle(s)"),
+                                      HasSubstr("gmsh elements 41 and 43"), Not(HasSubstr("42"))));
 }
 
 TEST(MeshErrors, MoebiusStripIsNotOrientable) {

@@ -30,6 +30,8 @@ std::vector<Finding> advise_scene(const Case &c, const SceneGeometry &g);
 struct SolutionMeasures {
   double max_deflection = 0; ///< max |u . n| at triangle vertices, n the rest normal
   double max_rotation = 0;   ///< max angle (radians) between a triangle's rest and current normals
+  /// max |u . n| / t, t the triangle's section's thickness (0: not measured)
+  double max_deflection_ratio = 0;
 };
 
 /// Measure the state u (the Assembler's global layout) at load factor lambda. Collective.

@@ -24,6 +24,8 @@ struct OptionChoice {
   std::string name, description;
 };
 
+using Vec3 = std::array<double, 3>;
+
 enum class HingeEnergyKind { Shells, Willmore, Cloth };
 enum class MembraneModel { StVK, Linear, None };
 
@@ -47,12 +49,60 @@ struct ModelSettings {
   PetscErrorCode read(OptionReader &o, const std::vector<OptionChoice> &bending_models);
 };
 
+/// The default section: every triangle no -section_GROUP names.
 struct Material {
   double E = 1.0, nu = 0.3, thickness = 0.01; ///< -material_E, _nu, _thickness
+  double alpha = 0;       ///< -material_alpha: thermal expansion (needed under a temperature)
+  bool alpha_set = false; ///< -material_alpha given
   PetscErrorCode read(OptionReader &o);
 };
 
-using Vec3 = std::array<double, 3>;
+/// A named material (-material_NAME_KEY): isotropic (E, nu, alpha) or an orthotropic ply (E1, E2,
+/// G12, nu12, alpha1, alpha2 in its axes, and strengths Xt, Xc, Yt, Yc, S, the Tsai-Wu
+/// interaction f12 for the failure index).
+struct NamedMaterial {
+  static constexpr const char *kIsotropicKeys[] = {"E", "nu", "alpha"};
+  static constexpr const char *kOrthotropicKeys[] = {"E1", "E2", "G12", "nu12", "alpha1", "alpha2",
+                                                     "Xt", "Xc", "Yt",  "Yc",   "S",      "f12"};
+  std::string name;
+  bool orthotropic = false;
+  double E = 0, nu = 0, alpha = 0;
+  double E1 = 0, E2 = 0, G12 = 0, nu12 = 0, alpha1 = 0, alpha2 = 0;
+  double Xt = 0, Xc = 0, Yt = 0, Yc = 0, S = 0;
+  double f12 = std::numeric_limits<double>::quiet_NaN();
+  bool alpha_set = false; ///< alpha (isotropic) or alpha1 and alpha2 given
+  bool strengths = false; ///< Xt, Xc, Yt, Yc and S given
+  PetscErrorCode read(OptionReader &o, const std::vector<std::string> &keys);
+};
+
+/// The section of a physical surface group (-section_GROUP_KEY): homogeneous (thickness,
+/// material) or a laminate (plies bottom to top: materials, thicknesses, angles in degrees about
+/// the normal from the orientation projected onto each triangle), and its own temperature.
+struct Section {
+  static constexpr const char *kKeys[] = {"ply_thickness", "ply_angle",  "temperature_gradient",
+                                          "thickness",     "material",   "plies",
+                                          "orientation",   "temperature"}; ///< longest first
+  std::string group;
+  double thickness = 0;
+  std::string material;
+  std::vector<std::string> plies;
+  std::vector<double> ply_thickness, ply_angle;
+  Vec3 orientation{1, 0, 0};
+  bool orientation_set = false;
+  double temperature = 0, temperature_gradient = 0;
+  bool temperature_set = false, gradient_set = false;
+  bool laminate() const { return !plies.empty(); }
+  PetscErrorCode read(OptionReader &o, const std::vector<std::string> &keys);
+};
+
+/// The named materials and the sections, found among the options given (-material_NAME_KEY,
+/// -section_GROUP_KEY) and checked against each other (src/case/sections.cpp).
+struct Sections {
+  std::vector<NamedMaterial> materials;
+  std::vector<Section> sections;
+  const NamedMaterial *material(const std::string &name) const;
+  PetscErrorCode read(OptionReader &o);
+};
 
 struct Supports {
   std::vector<std::string> clamped, pinned;           ///< -bc_clamped, -bc_pinned
@@ -63,8 +113,10 @@ struct Supports {
 };
 
 struct Loads {
-  double pressure = 0.0;                              ///< -load_pressure
-  Vec3 traction{0, 0, 0};                             ///< -load_traction
+  double temperature = 0.0;          ///< -load_temperature: uniform change dT (every section)
+  double temperature_gradient = 0.0; ///< -load_temperature_gradient: top minus bottom
+  double pressure = 0.0;             ///< -load_pressure
+  Vec3 traction{0, 0, 0};            ///< -load_traction
   std::vector<std::pair<std::string, Vec3>> force;    ///< -load_force G, -load_force_G f
   std::vector<std::pair<std::string, double>> moment; ///< -load_moment G, -load_moment_G m
   bool any() const;
@@ -196,6 +248,7 @@ struct Case {
   MeshSettings mesh;
   ModelSettings model;
   Material material;
+  Sections sections;
   Supports bc;
   Loads load;
   StepSettings steps;

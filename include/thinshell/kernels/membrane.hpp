@@ -46,6 +46,16 @@ inline void plane_stress_lame(double E, double nu, double *lambda, double *mu) {
 // The strain of the membrane formulation below, in the rest frame (2 x 2): Green-Lagrange G =
 // (frame^T Hu + Hu^T frame + Hu^T Hu) / 2 (Linear = false) or the small strain without Hu^T Hu
 // (Linear = true), Hu = [u1-u0, u2-u0] Dm_inv the displacement gradient (returned when not null).
+// The gradients of the three linear shape functions in the rest frame of r, as columns
+// beta_0, beta_1, beta_2 (they sum to zero).
+inline Eigen::Matrix<double, 2, 3> shape_gradients(const MembraneRest &r) {
+  Eigen::Matrix<double, 2, 3> B;
+  B.col(1) = r.Dm_inv.row(0).transpose();
+  B.col(2) = r.Dm_inv.row(1).transpose();
+  B.col(0) = -(B.col(1) + B.col(2));
+  return B;
+}
+
 template <bool Linear>
 inline Eigen::Matrix2d membrane_strain(const MembraneRest &r, const Vec9 &u,
                                        Eigen::Matrix<double, 3, 2> *Hu_out = nullptr) {
@@ -98,11 +108,7 @@ inline double membrane_energy(const MembraneRest &r, const Vec9 &u, double E, do
   const Eigen::Matrix2d S = lambda * trG * Eigen::Matrix2d::Identity() + 2.0 * mu * G;
   Eigen::Matrix<double, 3, 2> F = r.frame;
   if constexpr (!Linear) F += Hu;
-  // Columns beta_0, beta_1, beta_2.
-  Eigen::Matrix<double, 2, 3> B;
-  B.col(1) = r.Dm_inv.row(0).transpose();
-  B.col(2) = r.Dm_inv.row(1).transpose();
-  B.col(0) = -(B.col(1) + B.col(2));
+  const Eigen::Matrix<double, 2, 3> B = shape_gradients(r);
 
   if (grad) {
     const Eigen::Matrix<double, 3, 3> P = tA * (F * S) * B; // column a = dW/du_a
@@ -129,7 +135,67 @@ inline double membrane_energy(const MembraneRest &r, const Vec9 &u, double E, do
   return W;
 }
 
+// The membrane energy of a section with the general stiffness A (3 x 3, Voigt (11, 22, 12) with
+// engineering shear, in the rest frame of r) and a prestress N0 (stress-like Voigt, rest frame;
+// the thermal resultant N_T times the load factor):
+//   W = A_rest [ e.A.e / 2 - e.N0 ],  e = (G11, G22, 2 G12),
+//   S = tensor(A e - N0) (the membrane force per unit rest length, second Piola-Kirchhoff),
+//   dW/du_a = A_rest F S beta_a,
+//   d2W/du_a du_b = A_rest [ (beta_a^T S beta_b) I3 + E_a^T A E_b ],
+//   E_a = de/du_a = [beta_a1 F1^T; beta_a2 F2^T; beta_a2 F1^T + beta_a1 F2^T] (F1, F2 the columns
+//   of F). With A = t Q_iso and N0 = 0 this is membrane_energy's StVK (the same energy; the
+//   arithmetic differs in round-off); Linear drops the geometric term and F is the frame.
+template <bool Linear>
+inline double membrane_section_energy(const MembraneRest &r, const Vec9 &u, const Mat3 &A,
+                                      const Vec3 &N0, Vec9 *grad, Mat9 *hess) {
+  Eigen::Matrix<double, 3, 2> Hu;
+  const Eigen::Matrix2d G = membrane_strain<Linear>(r, u, &Hu);
+  const Vec3 e(G(0, 0), G(1, 1), 2.0 * G(0, 1));
+  const Vec3 Ae = A * e;
+  const double W = r.area * (0.5 * e.dot(Ae) - e.dot(N0));
+  if (!grad && !hess) return W;
+  const Vec3 sv = Ae - N0;
+  Eigen::Matrix2d S;
+  S << sv[0], sv[2], sv[2], sv[1];
+  Eigen::Matrix<double, 3, 2> F = r.frame;
+  if constexpr (!Linear) F += Hu;
+  const Eigen::Matrix<double, 2, 3> B = shape_gradients(r);
+  if (grad) {
+    const Eigen::Matrix<double, 3, 3> P = r.area * (F * S) * B;
+    for (int a = 0; a < 3; ++a)
+      grad->segment<3>(3 * a) = P.col(a);
+  }
+  if (hess) {
+    Mat3 E[3];
+    for (int a = 0; a < 3; ++a) {
+      E[a].row(0) = B(0, a) * F.col(0).transpose();
+      E[a].row(1) = B(1, a) * F.col(1).transpose();
+      E[a].row(2) = B(1, a) * F.col(0).transpose() + B(0, a) * F.col(1).transpose();
+    }
+    Mat3 BSB = Mat3::Zero();
+    if constexpr (!Linear) BSB = r.area * B.transpose() * S * B;
+    for (int a = 0; a < 3; ++a) {
+      const Mat3 AEa = r.area * (A * E[a]);
+      for (int b = a; b < 3; ++b) {
+        Mat3 K = E[b].transpose() * AEa;
+        if constexpr (!Linear) K.diagonal().array() += BSB(a, b);
+        hess->block<3, 3>(3 * b, 3 * a) = K;
+        if (b != a) hess->block<3, 3>(3 * a, 3 * b) = K.transpose();
+      }
+    }
+  }
+  return W;
+}
+
 } // namespace detail
+
+/// The membrane of a section (detail::membrane_section_energy): A its stiffness and N0 its
+/// prestress in the rest frame of r; linear: the small strain. grad and hess may be null.
+inline double membrane_section(const MembraneRest &r, const Vec9 &u, const Mat3 &A, const Vec3 &N0,
+                               bool linear, Vec9 *grad, Mat9 *hess) {
+  return linear ? detail::membrane_section_energy<true>(r, u, A, N0, grad, hess)
+                : detail::membrane_section_energy<false>(r, u, A, N0, grad, hess);
+}
 
 // St. Venant-Kirchhoff plane-stress membrane of one triangle (mathematics in
 // detail::membrane_energy). u = displacements [u0; u1; u2] from the rest positions r was built

@@ -14,6 +14,8 @@
 
 #include "thinshell/kernels/common.hpp"
 #include "thinshell/kernels/hinge_angle.hpp"
+#include "thinshell/kernels/hinge_energy.hpp"
+#include "thinshell/kernels/membrane.hpp"
 
 namespace thinshell::kernels {
 
@@ -27,16 +29,22 @@ using Mat18 = Eigen::Matrix<double, 18, 18>;
 //   Fixed:    clamped edge: f_i is a ghost wing held at its given (clamp) position; alpha_i =
 //             theta_i (the whole angle to the clamp director, NOT halved); f_i's derivatives are
 //             dropped (zero rows/columns), the other dofs see the full chain rule.
+//   Joint:    an edge where three or more sheets meet (edge-director model only): f_i is the far
+//             vertex of the joint's reference triangle (moving), alpha_i = wrap(theta_i -
+//             theta0_i) + s_i phi_i with theta0_i its rest angle (MidedgeRest::theta0): the
+//             director keeps its rest angle to the reference triangle and turns with the joint's
+//             rotation phi (the reference triangle itself sees the edge as Free, alpha = s phi).
 // Symmetry (mirror) edges are NOT implemented here: the mirror ghost moves with q_i, which the
 // caller can express by placing f_i = reflection of q_i and chaining d f_i / d q_i itself, or
 // a later kernel can add it.
-enum class EdgeKind { Interior, Free, Fixed };
+enum class EdgeKind { Interior, Free, Fixed, Joint };
 
 // Rest data of one triangle, computed once from its rest stencil.
 struct MidedgeRest {
   Eigen::Matrix2d a_inv;  // inverse of the rest first fundamental form in the edge basis
   Eigen::Matrix2d b_rest; // rest second fundamental form (same model and edge kinds)
   double area;            // rest area A_rest
+  std::array<double, 3> theta0{{0, 0, 0}}; // Joint edges: the rest angle to the reference triangle
 };
 
 // DOF ordering: x = [q0; q1; q2; f0; f1; f2] (18 doubles). (q0, q1, q2) is the triangle,
@@ -147,8 +155,8 @@ inline Vec12 midedge_stencil(const Vec18 &x, int i) {
 // does not enter (the clamp's director is fixed): its derivatives are zero.
 template <int N>
 inline double midedge_edge_II(const Vec18 &x, int i, EdgeKind kind, double phi, double s,
-                              Eigen::Matrix<double, N, 1> *grad,
-                              Eigen::Matrix<double, N, N> *hess) {
+                              Eigen::Matrix<double, N, 1> *grad, Eigen::Matrix<double, N, N> *hess,
+                              double theta0 = 0.0) {
   static_assert(N == 12 || N == 13, "12 stencil dofs, plus the edge angle");
   constexpr bool with_phi = N == 13;
   if (!with_phi) phi = 0.0;
@@ -159,7 +167,9 @@ inline double midedge_edge_II(const Vec18 &x, int i, EdgeKind kind, double phi, 
     return 0.0;
   }
   const bool need = grad || hess;
-  const double c = kind == EdgeKind::Interior ? 0.5 : kind == EdgeKind::Fixed ? 1.0 : 0.0;
+  const double c = kind == EdgeKind::Interior                           ? 0.5
+                   : kind == EdgeKind::Fixed || kind == EdgeKind::Joint ? 1.0
+                                                                        : 0.0;
   const double sp = with_phi && kind != EdgeKind::Fixed ? s : 0.0; // d alpha / d phi
   const Vec12 st = midedge_stencil(x, i);
   Vec12 gth = Vec12::Zero();
@@ -170,7 +180,9 @@ inline double midedge_edge_II(const Vec18 &x, int i, EdgeKind kind, double phi, 
       c != 0.0 ? hinge_angle(st, need ? &gth : nullptr, hess ? &Hth : nullptr) : 0.0;
   const double h = midedge_altitude(st.segment<3>(0), st.segment<3>(3), st.segment<3>(6),
                                     need ? &gh : nullptr, hess ? &Hh : nullptr);
-  const double a = c * theta + sp * phi, sa = std::sin(a), ca = std::cos(a);
+  const double a =
+      kind == EdgeKind::Joint ? wrap_angle(theta - theta0) + sp * phi : c * theta + sp * phi;
+  const double sa = std::sin(a), ca = std::cos(a);
   if (!need) return 2.0 * h * sa;
   Eigen::Matrix<double, N, 1> dh = Eigen::Matrix<double, N, 1>::Zero(), da;
   dh.template head<9>() = gh;
@@ -194,23 +206,23 @@ inline Eigen::Matrix2d midedge_b_of(const double II[3]) {
   return b;
 }
 
-// The energy of either model from its three II_i and their local derivatives (L = 12 without
-// edge angles, 13 with them; ND = 18 or 21 total dofs, the edge angles last).
-template <int L, int ND>
-inline double midedge_energy_of(const double II[3], const Eigen::Matrix<double, L, 1> gl[3],
-                                const Eigen::Matrix<double, L, L> Hl[3], const MidedgeRest &r,
-                                const std::array<EdgeKind, 3> &kinds, bool with_phi, double E,
-                                double nu, double t, Eigen::Matrix<double, ND, 1> *grad,
-                                Eigen::Matrix<double, ND, ND> *hess, Vec9 *fixed_grad) {
+// The energy's dependence on the three II_i: W, g_i = dW/dII_i, Gm_ij = d2W/dII_i dII_j (W is
+// quadratic in them).
+struct BendingLaw {
+  double W = 0, g[3] = {0, 0, 0}, Gm[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+};
+
+// The isotropic law of the formula above; g and Gm only when asked (grad, hess).
+inline void midedge_iso_law(const double II[3], const MidedgeRest &r, double E, double nu, double t,
+                            bool grad, bool hess, BendingLaw &law) {
   const double lambda = E * nu / (1.0 - nu * nu), mu = E / (2.0 * (1.0 + nu));
   const double k = t * t * t * r.area / 12.0;
   const Eigen::Matrix2d &Ai = r.a_inv;
   const Eigen::Matrix2d D = midedge_b_of(II) - r.b_rest;
   const Eigen::Matrix2d M = Ai * D;
   const double trM = M.trace();
-  const double W = k * (0.5 * lambda * trM * trM + mu * (M * M).trace());
-  if (!grad && !hess) return W;
-
+  law.W = k * (0.5 * lambda * trM * trM + mu * (M * M).trace());
+  if (!grad && !hess) return;
   // C_i = a^-1 B_i: B_0 = ones, B_1 = e_00, B_2 = e_11.
   Eigen::Matrix2d C[3];
   C[0].col(0) = Ai.col(0) + Ai.col(1);
@@ -221,19 +233,36 @@ inline double midedge_energy_of(const double II[3], const Eigen::Matrix<double, 
   C[2].col(1) = Ai.col(1);
   const Eigen::Matrix2d G = M * Ai; // a^-1 D a^-1 (symmetric)
   const double GB[3] = {G.sum(), G(0, 0), G(1, 1)};
-  double g[3], trC[3];
+  double trC[3];
   for (int i = 0; i < 3; ++i) {
     trC[i] = C[i].trace();
-    g[i] = k * (lambda * trM * trC[i] + 2.0 * mu * GB[i]);
+    law.g[i] = k * (lambda * trM * trC[i] + 2.0 * mu * GB[i]);
   }
+  if (!hess) return;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      law.Gm[i][j] = k * (lambda * trC[i] * trC[j] + 2.0 * mu * (C[i] * C[j]).trace());
+}
 
+// Scatter of either model's energy onto its dofs, from the law (W, g, Gm) and the three II_i's
+// local derivatives (L = 12 without edge angles, 13 with them; ND = 18 or 21 total dofs, the edge
+// angles last). Returns W.
+template <int L, int ND>
+inline double midedge_assemble(const BendingLaw &law, const Eigen::Matrix<double, L, 1> gl[3],
+                               const Eigen::Matrix<double, L, L> Hl[3],
+                               const std::array<EdgeKind, 3> &kinds, bool with_phi,
+                               Eigen::Matrix<double, ND, 1> *grad,
+                               Eigen::Matrix<double, ND, ND> *hess, Vec9 *fixed_grad) {
+  const double W = law.W;
+  if (!grad && !hess) return W;
+  const double *g = law.g;
   // Global positions of each edge's local dofs (-1: dropped, the ghost of a Fixed edge or the
   // flap of a Free one).
   int pos[3][13];
   for (int i = 0; i < 3; ++i) {
     const std::array<int, 4> m = midedge_blocks(i);
     for (int a = 0; a < 4; ++a) {
-      const bool drop = a == 3 && kinds[i] != EdgeKind::Interior;
+      const bool drop = a == 3 && kinds[i] != EdgeKind::Interior && kinds[i] != EdgeKind::Joint;
       for (int d = 0; d < 3; ++d)
         pos[i][3 * a + d] = drop ? -1 : 3 * m[a] + d;
     }
@@ -262,7 +291,7 @@ inline double midedge_energy_of(const double II[3], const Eigen::Matrix<double, 
   for (int i = 0; i < 3; ++i) {
     U.col(i) = dII[i];
     for (int j = 0; j < 3; ++j)
-      Gm(i, j) = k * (lambda * trC[i] * trC[j] + 2.0 * mu * (C[i] * C[j]).trace());
+      Gm(i, j) = law.Gm[i][j];
   }
   const Eigen::Matrix<double, ND, 3> UG = U * Gm;
   auto &H = *hess;
@@ -282,13 +311,156 @@ inline double midedge_energy_of(const double II[3], const Eigen::Matrix<double, 
   return W;
 }
 
+// The energy of either model from its three II_i and their local derivatives, isotropic.
+template <int L, int ND>
+inline double midedge_energy_of(const double II[3], const Eigen::Matrix<double, L, 1> gl[3],
+                                const Eigen::Matrix<double, L, L> Hl[3], const MidedgeRest &r,
+                                const std::array<EdgeKind, 3> &kinds, bool with_phi, double E,
+                                double nu, double t, Eigen::Matrix<double, ND, 1> *grad,
+                                Eigen::Matrix<double, ND, ND> *hess, Vec9 *fixed_grad) {
+  BendingLaw law;
+  midedge_iso_law(II, r, E, nu, t, grad || fixed_grad, hess, law);
+  return midedge_assemble<L, ND>(law, gl, Hl, kinds, with_phi, grad, hess, fixed_grad);
+}
+
 } // namespace detail
 
-// The averaged mid-edge second fundamental form b of the stencil x (edge basis, see above).
-inline Eigen::Matrix2d midedge_second_form(const Vec18 &x, const std::array<EdgeKind, 3> &kinds) {
+// A section's bending in the triangle's rest frame (membrane_rest's frame, in which resultants.hpp
+// writes the curvature change K = Dm^-T db Dm^-1): the bending stiffness D (3 x 3, Voigt with
+// engineering twist 2 K12), the prestress moment M0 (stress-like Voigt: the thermal M_T times the
+// load factor), and for an unsymmetric layup the membrane-bending coupling B with the triangle's
+// membrane strain e (Green-Lagrange, or the small strain with linear_strain):
+//   W = A_rest [ k.D.k / 2 - k.M0 + e.B.k ],  k = (K11, K22, 2 K12).
+// W is quadratic in the II_i through k = sum_i (II_i - II_rest_i) w_i, w_i = Voigt(Dm^-T B_i
+// Dm^-1):
+//   g_i = A_rest w_i . (D k - M0 + B^T e),  Gm_ij = A_rest w_i . D w_j;
+// the coupling adds, on the triangle's own vertices (the first 9 dofs), the membrane gradient
+// of e.(B k) (membrane.hpp's F S beta_a with S = tensor(B k)), its geometric Hessian, and the
+// cross terms A_rest (de/dq)^T B w_i dII_i^T and their transposes. With D = t^3/12 Q_iso, B = 0
+// and M0 = 0 this is the isotropic energy (in other round-off).
+struct BendingSection {
+  Mat3 D = Mat3::Zero(), B = Mat3::Zero();
+  Vec3 M0 = Vec3::Zero();
+  bool coupled = false;       ///< B != 0: the coupling terms (then frame and u9 are read)
+  bool linear_strain = false; ///< the coupling's strain is the small strain
+};
+
+namespace detail {
+
+template <int L, int ND>
+inline double midedge_section_energy(const double II[3], const Eigen::Matrix<double, L, 1> gl[3],
+                                     const Eigen::Matrix<double, L, L> Hl[3], const MidedgeRest &r,
+                                     const MembraneRest &frame, const Vec9 &u9,
+                                     const std::array<EdgeKind, 3> &kinds, bool with_phi,
+                                     const BendingSection &sec, Eigen::Matrix<double, ND, 1> *grad,
+                                     Eigen::Matrix<double, ND, ND> *hess, Vec9 *fixed_grad) {
+  const Eigen::Matrix2d &Di = frame.Dm_inv;
+  Eigen::Matrix2d Bm[3];
+  Bm[0].setOnes();
+  Bm[1] << 1, 0, 0, 0;
+  Bm[2] << 0, 0, 0, 1;
+  Vec3 w[3];
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Matrix2d T = Di.transpose() * Bm[i] * Di;
+    w[i] = Vec3(T(0, 0), T(1, 1), 2.0 * T(0, 1));
+  }
+  const Eigen::Matrix2d Kt = Di.transpose() * (midedge_b_of(II) - r.b_rest) * Di;
+  const Vec3 k(Kt(0, 0), Kt(1, 1), 2.0 * Kt(0, 1));
+  const Vec3 Dk = sec.D * k;
+  Vec3 e = Vec3::Zero();
+  Eigen::Matrix<double, 3, 2> Hu = Eigen::Matrix<double, 3, 2>::Zero();
+  if (sec.coupled) {
+    const Eigen::Matrix2d G = sec.linear_strain ? membrane_strain<true>(frame, u9, &Hu)
+                                                : membrane_strain<false>(frame, u9, &Hu);
+    e = Vec3(G(0, 0), G(1, 1), 2.0 * G(0, 1));
+  }
+  const Vec3 Bk = sec.B * k;
+  BendingLaw law;
+  law.W = r.area * (0.5 * k.dot(Dk) - k.dot(sec.M0) + e.dot(Bk));
+  const bool want = grad || hess || fixed_grad;
+  if (want) {
+    const Vec3 m = Dk - sec.M0 + sec.B.transpose() * e;
+    Vec3 Dw[3];
+    for (int j = 0; j < 3; ++j)
+      Dw[j] = r.area * (sec.D * w[j]);
+    for (int i = 0; i < 3; ++i) {
+      law.g[i] = r.area * w[i].dot(m);
+      for (int j = 0; j < 3; ++j)
+        law.Gm[i][j] = w[i].dot(Dw[j]);
+    }
+  }
+  const double W = midedge_assemble<L, ND>(law, gl, Hl, kinds, with_phi, grad, hess, fixed_grad);
+  if (!sec.coupled || (!grad && !hess)) return W;
+  // The coupling on the triangle's vertices: e depends on q0, q1, q2 (dofs 0..8).
+  Eigen::Matrix<double, 3, 2> F = frame.frame;
+  if (!sec.linear_strain) F += Hu;
+  Eigen::Matrix<double, 2, 3> Bt;
+  Bt.col(1) = Di.row(0).transpose();
+  Bt.col(2) = Di.row(1).transpose();
+  Bt.col(0) = -(Bt.col(1) + Bt.col(2));
+  Eigen::Matrix2d Sc;
+  Sc << Bk[0], Bk[2], Bk[2], Bk[1];
+  if (grad) {
+    const Mat3 P = r.area * (F * Sc) * Bt;
+    for (int a = 0; a < 3; ++a)
+      grad->template segment<3>(3 * a) += P.col(a);
+  }
+  if (hess) {
+    auto &H = *hess;
+    if (!sec.linear_strain) {
+      const Mat3 BSB = r.area * Bt.transpose() * Sc * Bt;
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b)
+          H.template block<3, 3>(3 * a, 3 * b).diagonal().array() += BSB(a, b);
+    }
+    // Cross terms: c_i (over the 9 vertex dofs) = A_rest (de/dq)^T B w_i, times dII_i.
+    int pos[3][13];
+    for (int i = 0; i < 3; ++i) {
+      const std::array<int, 4> mb = midedge_blocks(i);
+      for (int a = 0; a < 4; ++a) {
+        const bool drop = a == 3 && kinds[i] != EdgeKind::Interior && kinds[i] != EdgeKind::Joint;
+        for (int d = 0; d < 3; ++d)
+          pos[i][3 * a + d] = drop ? -1 : 3 * mb[a] + d;
+      }
+      pos[i][12] = with_phi && kinds[i] != EdgeKind::Fixed ? 18 + i : -1;
+    }
+    // Summed over the edges: C (9 x 3, column i = c_i) times DII (3 x ND, row i = dII_i), added
+    // to the first 9 rows and, transposed, to the first 9 columns.
+    Eigen::Matrix<double, 9, 3> C;
+    Eigen::Matrix<double, 3, ND> DII = Eigen::Matrix<double, 3, ND>::Zero();
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 Bw = r.area * (sec.B * w[i]);
+      for (int a = 0; a < 3; ++a) {
+        // E_a^T Bw, E_a = [b_a1 F1^T; b_a2 F2^T; b_a2 F1^T + b_a1 F2^T].
+        C.col(i).template segment<3>(3 * a) = Bw[0] * Bt(0, a) * F.col(0) +
+                                              Bw[1] * Bt(1, a) * F.col(1) +
+                                              Bw[2] * (Bt(1, a) * F.col(0) + Bt(0, a) * F.col(1));
+      }
+      for (int a = 0; a < L; ++a)
+        if (pos[i][a] >= 0) DII(i, pos[i][a]) = gl[i][a];
+    }
+    const Eigen::Matrix<double, 9, ND> M = C.lazyProduct(DII);
+    H.template topRows<9>() += M;
+    H.template leftCols<9>() += M.transpose();
+  }
+  return W;
+}
+
+} // namespace detail
+
+// No joint edges: every rest angle theta0 zero.
+inline const std::array<double, 3> &no_joints() {
+  static const std::array<double, 3> z{{0, 0, 0}};
+  return z;
+}
+
+// The averaged mid-edge second fundamental form b of the stencil x (edge basis, see above);
+// theta0: the rest angles of Joint edges (MidedgeRest::theta0).
+inline Eigen::Matrix2d midedge_second_form(const Vec18 &x, const std::array<EdgeKind, 3> &kinds,
+                                           const std::array<double, 3> &theta0 = no_joints()) {
   double II[3];
   for (int i = 0; i < 3; ++i)
-    II[i] = detail::midedge_edge_II<12>(x, i, kinds[i], 0.0, 0.0, nullptr, nullptr);
+    II[i] = detail::midedge_edge_II<12>(x, i, kinds[i], 0.0, 0.0, nullptr, nullptr, theta0[i]);
   return detail::midedge_b_of(II);
 }
 
@@ -302,7 +474,10 @@ inline MidedgeRest midedge_rest(const Vec18 &X_rest, const std::array<EdgeKind, 
   a << e1.dot(e1), e1.dot(e2), e1.dot(e2), e2.dot(e2);
   MidedgeRest r;
   r.a_inv = a.inverse();
-  r.b_rest = midedge_second_form(X_rest, kinds);
+  for (int i = 0; i < 3; ++i)
+    if (kinds[i] == EdgeKind::Joint)
+      r.theta0[i] = hinge_angle(detail::midedge_stencil(X_rest, i), nullptr, nullptr);
+  r.b_rest = midedge_second_form(X_rest, kinds, r.theta0);
   r.area = 0.5 * e1.cross(e2).norm();
   return r;
 }
@@ -356,18 +531,44 @@ inline double morley_bending(const Vec18 &x, const Eigen::Vector3d &phi,
   Mat13 Hl[3];
   for (int i = 0; i < 3; ++i)
     II[i] = detail::midedge_edge_II<13>(x, i, kinds[i], phi[i], s[i], need ? &gl[i] : nullptr,
-                                        hess ? &Hl[i] : nullptr);
+                                        hess ? &Hl[i] : nullptr, r.theta0[i]);
   return detail::midedge_energy_of<13, 21>(II, gl, Hl, r, kinds, true, E, nu, t, grad, hess,
                                            fixed_grad);
+}
+
+// The bending of a section (BendingSection, detail::midedge_section_energy) with either model:
+// with_phi the edge-director model (phi, s as morley_bending), else the averaged one (phi, s
+// ignored). frame: membrane_rest of the triangle (q0, q1, q2); u9 its vertices' displacements
+// (read only with the coupling). N = 18 or 21 dofs as the model's.
+template <int ND>
+inline double
+midedge_bending_section(const Vec18 &x, const Eigen::Vector3d &phi, const std::array<double, 3> &s,
+                        const MidedgeRest &r, const MembraneRest &frame, const Vec9 &u9,
+                        const std::array<EdgeKind, 3> &kinds, const BendingSection &sec,
+                        Eigen::Matrix<double, ND, 1> *grad, Eigen::Matrix<double, ND, ND> *hess,
+                        Vec9 *fixed_grad = nullptr) {
+  static_assert(ND == 18 || ND == 21, "the averaged (18) or edge-director (21) model");
+  constexpr int L = ND == 21 ? 13 : 12;
+  const bool need = grad || hess || fixed_grad;
+  double II[3];
+  Eigen::Matrix<double, L, 1> gl[3];
+  Eigen::Matrix<double, L, L> Hl[3];
+  for (int i = 0; i < 3; ++i)
+    II[i] = detail::midedge_edge_II<L>(x, i, kinds[i], phi[i], s[i], need ? &gl[i] : nullptr,
+                                       hess ? &Hl[i] : nullptr, r.theta0[i]);
+  // (Hl is read only with the Hessian.)
+  return detail::midedge_section_energy<L, ND>(II, gl, hess ? Hl : nullptr, r, frame, u9, kinds,
+                                               ND == 21, sec, grad, hess, fixed_grad);
 }
 
 // The edge-director model's second fundamental form (edge basis).
 inline Eigen::Matrix2d morley_second_form(const Vec18 &x, const Eigen::Vector3d &phi,
                                           const std::array<double, 3> &s,
-                                          const std::array<EdgeKind, 3> &kinds) {
+                                          const std::array<EdgeKind, 3> &kinds,
+                                          const std::array<double, 3> &theta0 = no_joints()) {
   double II[3];
   for (int i = 0; i < 3; ++i)
-    II[i] = detail::midedge_edge_II<13>(x, i, kinds[i], phi[i], s[i], nullptr, nullptr);
+    II[i] = detail::midedge_edge_II<13>(x, i, kinds[i], phi[i], s[i], nullptr, nullptr, theta0[i]);
   return detail::midedge_b_of(II);
 }
 
@@ -378,21 +579,20 @@ inline Eigen::Matrix2d morley_second_form(const Vec18 &x, const Eigen::Vector3d 
 // its block of dx is zero; a mirror flap moves with its vertex's mirror image). With with_phi the
 // edge-director model (phi the edge angles, s their sides), otherwise the averaged one (phi and s
 // ignored). Equals b(X + dx, phi) - b(X, 0) to first order in (dx, phi).
-inline Eigen::Matrix2d midedge_second_form_linearized(const Vec18 &X, const Vec18 &dx,
-                                                      const Eigen::Vector3d &phi,
-                                                      const std::array<double, 3> &s,
-                                                      const std::array<EdgeKind, 3> &kinds,
-                                                      bool with_phi) {
+inline Eigen::Matrix2d
+midedge_second_form_linearized(const Vec18 &X, const Vec18 &dx, const Eigen::Vector3d &phi,
+                               const std::array<double, 3> &s, const std::array<EdgeKind, 3> &kinds,
+                               bool with_phi, const std::array<double, 3> &theta0 = no_joints()) {
   double dII[3];
   for (int i = 0; i < 3; ++i) {
     const Vec12 d = detail::midedge_stencil(dx, i);
     if (with_phi) {
       Eigen::Matrix<double, 13, 1> g;
-      detail::midedge_edge_II<13>(X, i, kinds[i], 0.0, s[i], &g, nullptr);
+      detail::midedge_edge_II<13>(X, i, kinds[i], 0.0, s[i], &g, nullptr, theta0[i]);
       dII[i] = g.head<12>().dot(d) + g[12] * phi[i];
     } else {
       Vec12 g;
-      detail::midedge_edge_II<12>(X, i, kinds[i], 0.0, 0.0, &g, nullptr);
+      detail::midedge_edge_II<12>(X, i, kinds[i], 0.0, 0.0, &g, nullptr, theta0[i]);
       dII[i] = g.dot(d);
     }
   }

@@ -89,6 +89,21 @@ inline double von_mises(const Mat3 &s) {
   return std::sqrt(std::max(0.0, 1.5 * s.cwiseProduct(s).sum() - 0.5 * tr * tr));
 }
 
+// The push-forward of the rest plane to the deformed one for a triangle of rest data r and
+// displacement gradient Hu: F / sqrt(J) (Finite), the rotation R of the polar decomposition of
+// F = frame + Hu (SmallStrain), or the rest frame itself (Linear).
+inline Eigen::Matrix<double, 3, 2>
+push_forward(const MembraneRest &r, const Eigen::Matrix<double, 3, 2> &Hu, Kinematics kin) {
+  if (kin == Kinematics::Linear) return r.frame;
+  const Eigen::Matrix<double, 3, 2> F = r.frame + Hu;
+  const Eigen::Matrix2d C = F.transpose() * F;
+  const double J = std::sqrt(C.determinant());
+  if (kin == Kinematics::Finite) return F / std::sqrt(J);
+  // U = sqrt(C) = (C + J I) / sqrt(tr C + 2 J) for a 2 x 2 SPD C; R = F U^-1.
+  const Eigen::Matrix2d U = (C + J * Eigen::Matrix2d::Identity()) / std::sqrt(C.trace() + 2.0 * J);
+  return F * U.inverse();
+}
+
 // The resultants of one triangle. r: membrane_rest of its rest positions; u: the displacements
 // [u0; u1; u2] from them; db: b - b_rest of its bending model (edge basis; zero without bending);
 // with_membrane: false when the case has no membrane energy (then N = 0). E, nu, t: material.
@@ -98,21 +113,7 @@ inline Resultants triangle_resultants(const MembraneRest &r, const Vec9 &u,
   Eigen::Matrix<double, 3, 2> Hu;
   const Eigen::Matrix2d G = kin == Kinematics::Finite ? membrane_strain<false>(r, u, &Hu)
                                                       : membrane_strain<true>(r, u, &Hu);
-  // Push-forward: F / sqrt(J) (Finite), or the rotation R of F, or the rest frame (Linear).
-  Eigen::Matrix<double, 3, 2> P = r.frame;
-  if (kin != Kinematics::Linear) {
-    const Eigen::Matrix<double, 3, 2> F = r.frame + Hu;
-    const Eigen::Matrix2d C = F.transpose() * F;
-    const double J = std::sqrt(C.determinant());
-    if (kin == Kinematics::Finite) {
-      P = F / std::sqrt(J);
-    } else {
-      // U = sqrt(C) = (C + J I) / sqrt(tr C + 2 J) for a 2 x 2 SPD C; R = F U^-1.
-      const Eigen::Matrix2d U =
-          (C + J * Eigen::Matrix2d::Identity()) / std::sqrt(C.trace() + 2.0 * J);
-      P = F * U.inverse();
-    }
-  }
+  const Eigen::Matrix<double, 3, 2> P = push_forward(r, Hu, kin);
   // Exactly symmetric (the products are symmetric only to round-off), and so are the faces'.
   auto sym = [](const Mat3 &A) -> Mat3 { return 0.5 * (A + A.transpose()); };
   Resultants out;
@@ -123,6 +124,52 @@ inline Resultants triangle_resultants(const MembraneRest &r, const Vec9 &u,
   out.bottom = out.N / t - (6.0 / (t * t)) * out.M;
   out.von_mises_top = von_mises(out.top);
   out.von_mises_bottom = von_mises(out.bottom);
+  return out;
+}
+
+// The resultants of a triangle of a general section (laminate.hpp): A, B, D and the thermal
+// resultants N_T, M_T (already times the temperature and load factor) in the rest frame of r;
+// e0 the membrane strain, k the curvature change (strain-like Voigt),
+//   N = A e0 + B k - N_T,  M = B e0 + D k - M_T,
+// pushed forward as triangle_resultants does. The face stresses are those of a homogeneous layer
+// of thickness t, N/t +- 6 M/t^2 (exact for one isotropic or orthotropic layer under a linear
+// temperature); for a laminate the plies' own stresses are the caller's (ply_stress). Also
+// returns e0 and k as 3 x 3 tensors in the rest plane (strain and curvature change fields).
+struct SectionResultants : Resultants {
+  Mat3 strain = Mat3::Zero();               ///< membrane strain (rest plane, global coordinates)
+  Mat3 curvature = Mat3::Zero();            ///< curvature change K (rest plane, global coordinates)
+  Vec3 e0 = Vec3::Zero(), k = Vec3::Zero(); ///< the same, strain-like Voigt in the rest frame
+};
+
+inline SectionResultants triangle_resultants_section(const MembraneRest &r, const Vec9 &u,
+                                                     const Eigen::Matrix2d &db, const Mat3 &A,
+                                                     const Mat3 &B, const Mat3 &D, const Vec3 &NT,
+                                                     const Vec3 &MT, double t, Kinematics kin,
+                                                     bool with_membrane) {
+  Eigen::Matrix<double, 3, 2> Hu;
+  const Eigen::Matrix2d G = kin == Kinematics::Finite ? membrane_strain<false>(r, u, &Hu)
+                                                      : membrane_strain<true>(r, u, &Hu);
+  const Eigen::Matrix<double, 3, 2> P = push_forward(r, Hu, kin);
+  auto sym = [](const Mat3 &X) -> Mat3 { return 0.5 * (X + X.transpose()); };
+  auto tensor = [](const Vec3 &s) {
+    Eigen::Matrix2d T;
+    T << s[0], s[2], s[2], s[1];
+    return T;
+  };
+  const Eigen::Matrix2d K = curvature_change(r, db);
+  SectionResultants out;
+  out.e0 = with_membrane ? Vec3(G(0, 0), G(1, 1), 2.0 * G(0, 1)) : Vec3::Zero();
+  out.k = Vec3(K(0, 0), K(1, 1), 2.0 * K(0, 1));
+  if (with_membrane) out.N = sym(P * tensor(A * out.e0 + B * out.k - NT) * P.transpose());
+  out.M = sym(P * tensor(B * out.e0 + D * out.k - MT) * P.transpose());
+  out.top = out.N / t + (6.0 / (t * t)) * out.M;
+  out.bottom = out.N / t - (6.0 / (t * t)) * out.M;
+  out.von_mises_top = von_mises(out.top);
+  out.von_mises_bottom = von_mises(out.bottom);
+  Eigen::Matrix2d e;
+  e << out.e0[0], 0.5 * out.e0[2], 0.5 * out.e0[2], out.e0[1];
+  out.strain = sym(r.frame * e * r.frame.transpose());
+  out.curvature = sym(r.frame * K * r.frame.transpose());
   return out;
 }
 

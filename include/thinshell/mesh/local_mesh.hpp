@@ -20,7 +20,9 @@ struct LocalGroup {
   std::vector<int> vertices;             ///< local vertex ids (owned and ghost) in the group
   std::vector<std::array<int, 2>> edges; ///< curves: edges this rank owns (local vertex ids)
   std::vector<int> triangles;            ///< surfaces: local triangle ids
-  PetscInt global_vertices = 0;          ///< vertex count of the whole group
+  /// Curves: (local triangle, its edge k) of every local triangle at a junction edge of the curve.
+  std::vector<std::array<int, 2>> junction_edges;
+  PetscInt global_vertices = 0; ///< vertex count of the whole group
 };
 
 /// Boundary edge a -> b (counter-clockwise in its triangle t), opposite vertex c; local ids.
@@ -35,7 +37,7 @@ struct LocalMesh {
 
   // Global counts.
   PetscInt global_vertices = 0, global_triangles = 0, global_hinges = 0, global_boundary = 0;
-  PetscInt global_edges = 0, edge_cut = 0;
+  PetscInt global_edges = 0, edge_cut = 0, global_junctions = 0;
   int components = 0, reoriented = 0;
 
   // Local vertices: owned first (global numbers owned_begin .. owned_begin + num_owned - 1, in
@@ -53,6 +55,16 @@ struct LocalMesh {
   /// With flaps: per local triangle, the vertex across its edge k (the edge opposite vertex k),
   /// or -1 on the boundary; all -1 when the mesh was distributed without flaps.
   std::vector<std::array<int, 3>> tri_flap;
+  /// With flaps: per local triangle edge, 0 on an ordinary edge, 1 on a junction edge (edges of
+  /// three or more triangles; the flap is the far vertex of the junction's reference triangle),
+  /// 2 on a junction edge whose reference triangle this is (no flap).
+  std::vector<std::array<signed char, 3>> tri_joint;
+  /// The surface groups (physical surfaces) each triangle belongs to, as an index into
+  /// surface_sets, which is the same on every rank (each set sorted by name): per local
+  /// triangle, and per local hinge its two triangles'.
+  std::vector<int> tri_surface;
+  std::vector<std::array<int, 2>> hinge_surface;
+  std::vector<std::vector<std::string>> surface_sets;
   std::vector<std::array<int, 4>> hinge;   ///< hinges this rank owns: x0, x1, x2, x3
   std::vector<LocalBoundaryEdge> boundary; ///< boundary edges this rank owns
   std::map<std::string, LocalGroup> groups;

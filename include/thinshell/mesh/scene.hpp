@@ -60,6 +60,9 @@ struct SceneGeometry {
   double free_length = 0;         ///< boundary edges whose normal displacement is not held
   double pinned_turning = 0;      ///< smooth turning of the pinned (rotation-free) held edges
   long long free_vertex_dofs = 0; ///< vertex displacement dofs not held by a support
+  /// The thinnest and thickest section with triangles (0: not measured; the case's
+  /// -material_thickness then).
+  double t_min = 0, t_max = 0;
 
   /// The shallow-shell parameter span^2 / (R t) of a shell of thickness t (0 when flat).
   double shallow_parameter(double t) const {

@@ -68,14 +68,28 @@ struct BoundaryEdge {
   int edge;
 };
 
-/// Edges and adjacency of a consistently oriented triangle mesh.
+/// An edge where three or more triangles meet (sheets joined at an edge: a T, I or cruciform
+/// section, a stiffener on a skin): a rigid joint.
+struct Junction {
+  int edge;              ///< edge index
+  std::vector<int> tris; ///< its triangles; the first, of the smallest gmsh tag, is the reference
+};
+
+/// Edges and adjacency of a triangle mesh whose sheets are each consistently oriented.
 struct Topology {
-  std::vector<std::array<int, 2>> edges;     ///< vertex pairs, first < second
-  std::vector<std::array<int, 2>> edge_tris; ///< the one or two triangles of an edge (-1: none)
+  /// edge_tris[e][1] of a junction edge (its triangles: junctions[junction_of[e]]).
+  static constexpr int kJunction = -2;
+  std::vector<std::array<int, 2>> edges; ///< vertex pairs, first < second
+  /// The one or two triangles of an edge (-1: none, a boundary edge); a junction edge: its
+  /// reference triangle and kJunction.
+  std::vector<std::array<int, 2>> edge_tris;
   std::vector<std::array<int, 3>> tri_edges; ///< edge i of a triangle is opposite its vertex i
   std::vector<Hinge> hinges;                 ///< interior edges
   std::vector<BoundaryEdge> boundary;        ///< boundary edges
+  std::vector<Junction> junctions;           ///< edges of three or more triangles
+  std::vector<int> junction_of;              ///< per edge: index into junctions, or -1
   int num_components = 0;                    ///< connected components (through edges)
+  int num_sheets = 0;                        ///< components through two-triangle edges only
 
   int num_edges() const { return static_cast<int>(edges.size()); }
   /// Index of edge (a, b), or -1.
@@ -91,11 +105,13 @@ struct MeshReadOptions {
 /// API; check it and orient it consistently. Throws MeshError.
 SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts = {});
 
-/// Build edges and adjacency; throws MeshError on an edge shared by more than two triangles.
+/// Build edges and adjacency, the junctions (edges of three or more triangles) among them;
+/// throws MeshError on duplicate triangles (two with the same three nodes).
 Topology build_topology(const SurfaceMesh &mesh);
 
-/// Orient every connected component consistently (flipping triangles against the first one of
-/// their component), then rebuild hinges. Throws MeshError when a component is not orientable.
+/// Orient every sheet (connected through two-triangle edges) consistently, flipping triangles
+/// against the first one of their sheet, then rebuild hinges. Sheets meeting at a junction keep
+/// their own orientations. Throws MeshError when a sheet is not orientable.
 void orient(SurfaceMesh &mesh, Topology &topo);
 
 /// Throw MeshError for zero-area triangles (naming their gmsh tags).

@@ -8,6 +8,7 @@
 #include "thinshell/mesh/local_mesh.hpp"
 #include "thinshell/mesh/scene.hpp"
 #include "thinshell/model/finding.hpp"
+#include "thinshell/model/sections.hpp"
 #include "thinshell/model/supports.hpp"
 #include "thinshell/model/term.hpp"
 
@@ -23,6 +24,7 @@ struct BendingSetup {
   const Case &c;
   const LocalMesh &mesh;
   MeshSupports &supports;
+  const SectionMap &sections; ///< every triangle's section
 };
 
 /// What a bending model's factory builds: its terms in evaluation order (after the membrane),

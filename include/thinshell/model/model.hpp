@@ -9,6 +9,7 @@
 #include "thinshell/io/field.hpp"
 #include "thinshell/mesh/local_mesh.hpp"
 #include "thinshell/mesh/scene.hpp"
+#include "thinshell/model/sections.hpp"
 #include "thinshell/model/supports.hpp"
 #include "thinshell/model/term.hpp"
 
@@ -83,7 +84,7 @@ public:
   /// the internal energy less the loads there, plus these forces of its (their sum balances what
   /// no dof of the half model sees).
   using PointForce = thinshell::PointForce;
-  void support_point_forces(const double *u, std::vector<PointForce> &out) const;
+  void support_point_forces(const double *u, double lambda, std::vector<PointForce> &out) const;
 
   /// Accept the state u (local) as converged: unwraps the end rotations of moment loads.
   void accept(const double *u);
@@ -93,7 +94,13 @@ public:
   /// both reported by the probes), "stress_top", "stress_bottom" (the stresses at the faces
   /// +t/2 n and -t/2 n) and "von_mises_top", "von_mises_bottom". Measures and sign conventions:
   /// docs/theory/resultants.md; how each bending model gives its curvature: src/model/fields.cpp.
-  std::vector<Field> fields(const double *u) const;
+  /// With sections (SectionMap::plain() false) also "membrane_strain" and "curvature_change"
+  /// (3 x 3, the rest plane); with laminates per ply k "ply_stress_bottom_k", "ply_stress_top_k"
+  /// (its stresses s11, s22, s12 in its axes at its faces) and "failure_index" (the largest of
+  /// the plies'). lambda: the load factor (the temperature scales with it).
+  std::vector<Field> fields(const double *u, double lambda) const;
+  /// Every triangle's section.
+  const SectionMap &sections() const { return sections_; }
   const LocalMesh &mesh() const { return *mesh_; }
   /// The boundary edges (indices into mesh().boundary) of group g: a curve's own edges, for
   /// other groups the boundary edges with both ends in the group.
@@ -105,9 +112,9 @@ public:
 
 private:
   const LocalMesh *mesh_ = nullptr;
-  Material material_;
   ModelSettings settings_;
   MeshSupports supports_;
+  SectionMap sections_;
   bool edge_dofs_ = false;
   std::vector<std::unique_ptr<Term>> terms_; ///< in evaluation order
   const MembraneTerm *membrane_ = nullptr;   ///< the membrane among terms_, or null

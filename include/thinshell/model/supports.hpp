@@ -27,6 +27,12 @@ struct ClampedEdge {
   int boundary, group;
 };
 
+/// A junction edge that a clamp holds, as one of its triangles sees it: local triangle t, its
+/// edge k (opposite vertex k), the support group.
+struct ClampedJoint {
+  int t, k, group;
+};
+
 /// A boundary edge on a symmetry plane normal to `axis` at coordinate `plane`.
 struct SymmetryEdge {
   int boundary, a, b, axis;
@@ -51,6 +57,8 @@ public:
   const std::vector<ClampedEdge> &clamped() const { return clamped_; }
   /// In axis order, then -bc_symmetry_* order, then boundary_edges_of order.
   const std::vector<SymmetryEdge> &symmetry() const { return symmetry_; }
+  /// The clamped junction edges, each of this rank's triangles at one.
+  const std::vector<ClampedJoint> &clamped_joints() const { return clamped_joints_; }
 
 private:
   int group(const std::string &name);
@@ -62,6 +70,7 @@ private:
   std::vector<SupportGroup> groups_;
   std::vector<ClampedEdge> clamped_;
   std::vector<SymmetryEdge> symmetry_;
+  std::vector<ClampedJoint> clamped_joints_;
 };
 
 /// The group called name and its local vertices; a user error naming `option` when the mesh has

@@ -97,12 +97,15 @@ public:
   /// Visit the node list of every element the term hands to Scatter::add.
   virtual void for_each_stencil(const StencilVisitor &f) const = 0;
   /// A load term: the applied loads at (u, lambda) as forces added into f (3 per local vertex),
-  /// and the sum of |force| over the term's element forces into magnitude.
+  /// and the sum of |force| over the term's element forces into magnitude. A term with a
+  /// thermal prestress adds no force (the prestress is internal) but the magnitude of its
+  /// thermal element forces at rest, the loads a temperature is equivalent to: the scale of the
+  /// equilibrium check of a case loaded by a temperature only.
   virtual void load_forces(const double * /*u*/, double /*lambda*/, double * /*f*/,
                            double & /*magnitude*/) const {}
   /// A term that holds supports at points that are no dofs: those forces at u, appended.
-  virtual void support_point_forces(const double * /*u*/, std::vector<PointForce> & /*out*/) const {
-  }
+  virtual void support_point_forces(const double * /*u*/, double /*lambda*/,
+                                    std::vector<PointForce> & /*out*/) const {}
   /// Accept u as converged (terms with a state of their own: the unwrapped end rotations).
   virtual void accept(const double * /*u*/) {}
   /// Whether the term has a potential (a follower load may not): the total energy is then an
