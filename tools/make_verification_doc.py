@@ -13,6 +13,12 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
+# Section 5's studies (tools/verify.sh), in the order of the document.
+SECTION_STUDIES = ["sections_stepped", "sections_ortho", "sections_crossply",
+                   "sections_angleply", "sections_bimetal", "sections_bimetal_arc",
+                   "sections_i_beam", "sections_i_beam_offset"]
+
+
 def load(root):
     studies = {}
     for name in sorted(os.listdir(root)):
@@ -510,7 +516,7 @@ def main():
              "plate_clamped_structured_p1", "plate_clamped_structured_p2",
              "plate_simply_supported_sliver", "plate_clamped_sliver"]
     later = {"scordelis_lo", "scordelis_lo_full", "pinched_cylinder", "pinched_hemisphere",
-             "cantilever_shear", "rollup", "slit_annulus"}
+             "cantilever_shear", "rollup", "slit_annulus"} | set(SECTION_STUDIES)
     order += [k for k in st if k not in order and k not in later]
     tables(order)
 
@@ -633,6 +639,43 @@ def main():
       "gives w/t = 50 at q; the computed 46.4 is 7 % below it, consistent with the known "
       "stiffness of that one-term approximation; Hencky's membrane series is the sharper "
       "comparison at w/t ~ 100.\n")
+    w("## 5. Real structures: sections, laminates, temperature, junctions\n")
+    w("The cases of `tests/sections` ([guide/sections.md](guide/sections.md), theory in "
+      "[theory/laminates.md](theory/laminates.md)), each against a reference that "
+      "`tests/solver/check_sections.py value` computes from the case's own numbers: beam theory "
+      "for the stepped cantilever (two sections, nu = 0); the Navier double series with D11, "
+      "D22, D12 + 2 D66 of classical lamination theory for the orthotropic (E1/E2 = 25) and "
+      "cross-ply [0/90/0] squares; the angle-ply [45/-45/-45/45] (D16, D26 nonzero, no series) "
+      "against the converged reference in its case file; the bimetal strip's tip rise k L^2 / 2 "
+      "with lamination theory's curvature (equal to Timoshenko's bimetal formula), on the "
+      "linear model and, on the nonlinear path with its plies expanding along the strip only, "
+      "the tip of the circular arc it curls into (0.79 rad); the I-beam cantilever (flanges and "
+      "web joined at junction edges, span / depth 20) against beam theory with the web's shear, "
+      "and the same with the web off the flanges' middle. The hinge model has no anisotropic "
+      "form and no junctions: morley, and midedge on the plates. The ctest checks (tolerances "
+      "of the issue: 0.5 % stepped and bimetal, 1 % plates, 2 % I-beams) run the examples' "
+      "sizes; `ortho_buckling` (the orthotropic square's buckling load in uniaxial compression "
+      "against the closed form) and the thermal plates (exact to round-off: a free plate "
+      "curves by alpha dTg / t without a moment, a clamped one carries the moment and membrane "
+      "force of its temperature, its edges' reactions N_T per length) are ctest only.\n")
+    w("Reading. The stepped cantilever, the plates and the bimetal arc converge to their "
+      "references at second order (the plates' morley error at h = 1/128: orthotropic "
+      f"{es(st, 'sections_ortho', 'morley', 0.0078125)}, cross-ply "
+      f"{es(st, 'sections_crossply', 'morley', 0.0078125)}, angle-ply "
+      f"{es(st, 'sections_angleply', 'morley', 0.0078125)}; midedge, first order and below on "
+      "these unstructured meshes, "
+      f"{es(st, 'sections_ortho', 'midedge', 0.0078125)} on the orthotropic square). The "
+      "isotropic bimetal strip converges to "
+      f"{es(st, 'sections_bimetal', 'morley', 0.0625)}, not to zero: its plies also expand "
+      "across the 1-wide strip, which curls that way too except at the clamp, whose restraint of "
+      "that curl is a plate effect beam theory leaves out (the arc case's plies expand along the "
+      "strip only, and it converges to the arc). The I-beam converges to its beam-theory "
+      "reference within "
+      f"{es(st, 'sections_i_beam', 'morley', 0.025)} at h = 0.025; the offset web to about "
+      f"{es(st, 'sections_i_beam_offset', 'morley', 0.025)}: the reference is the symmetric "
+      "section's, and the web meeting the flanges off their middle shares the shear and "
+      "the flanges' stress differently (within the 2 % of its check).\n")
+    tables(SECTION_STUDIES)
     # The accuracy-on-demand section (tools/accuracy_table.py prints its table) is kept as it is,
     # its relative links rewritten from docs/verification/ to docs/.
     accuracy = os.path.join(vdir, "accuracy.md")

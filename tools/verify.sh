@@ -85,6 +85,36 @@ if [ "$1" != "--doc-only" ]; then
   # The slowest study (20 load steps, about 13 Newton iterations each): morley about 25 s.
   run $S examples/slit_annulus.yaml --sizes 1,0.5 --out $OUT/slit_annulus --label slit_annulus \
     --variant hinge:model_bending=hinge --variant morley:model_bending=morley
+  # Section 5: real structures (tests/sections): each reference computed from the case's numbers
+  # by tests/solver/check_sections.py (beam theory, the Navier series, lamination theory); the
+  # hinge model has no anisotropic form and no junctions, so morley (and midedge on the plates).
+  CS="$PY tests/solver/check_sections.py value"
+  SC=tests/sections/cases
+  UD=25e3:1e3:0.5e3:0.25
+  BI=1.4e5:1.4e5:7e4:0:0.04:0:1.2e-6:1.2e-6/1.0e5:1.0e5:5e4:0:0.06:0:1.9e-5:1.9e-5
+  BA=1.4e5:1.4e5:7e4:0:0.04:0:1.2e-6:0/1.0e5:1.0e5:5e4:0:0.06:0:1.9e-5:0
+  MO="--variant morley:model_bending=morley"
+  run $S $SC/stepped_cantilever.yaml --sizes 0.5,0.25,0.125,0.0625 --probe tip --component z \
+    --ref=-$($CS stepped 1e-4 10 5 1.2e6 1 0.2 0.1) --out $OUT/sections_stepped \
+    --label sections_stepped $MO
+  run $S $SC/ortho_plate.yaml --sizes $SQ --ref=$($CS navier $UD:0.01:0 1e-6 1 1) \
+    --probe center --component z --out $OUT/sections_ortho --label sections_ortho $MM
+  run $S $SC/crossply_plate.yaml --sizes $SQ \
+    --ref=$($CS navier $UD:0.0025:0/$UD:0.005:90/$UD:0.0025:0 1e-6 1 1) --probe center \
+    --component z --out $OUT/sections_crossply --label sections_crossply $MM
+  run $S $SC/angleply_plate.yaml --sizes $SQ --out $OUT/sections_angleply \
+    --label sections_angleply $MM
+  run $S $SC/bimetal_strip.yaml --sizes 0.5,0.25,0.125,0.0625 --probe tip --component z \
+    --ref=-$($CS bimetal $BI 12 0.5) --out $OUT/sections_bimetal --label sections_bimetal $MO
+  run $S $SC/bimetal_arc.yaml --sizes 0.5,0.25,0.125,0.0625 --probe tip --component z \
+    --ref=-$($CS bimetal_arc $BA 12 250) --out $OUT/sections_bimetal_arc \
+    --label sections_bimetal_arc $MO
+  run $S examples/i_beam.yaml --sizes 0.1,0.05,0.025 --probe tip --component z \
+    --ref=-$($CS ibeam 0.1 10 2e7 0.3 0.5 0.4 0.03 0.02) --out $OUT/sections_i_beam \
+    --label sections_i_beam $MO
+  run $S $SC/i_beam_offset.yaml --sizes 0.1,0.05,0.025 --probe tip --component z \
+    --ref=-$($CS ibeam 0.1 10 2e7 0.3 0.5 0.4 0.03 0.02) --out $OUT/sections_i_beam_offset \
+    --label sections_i_beam_offset $MO
 fi
 $PY tools/make_verification_doc.py "$OUT" docs
 exit $FAIL

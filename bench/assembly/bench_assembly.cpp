@@ -7,6 +7,8 @@
 //                               element Hessian: the kernels alone, the floor of the assembly
 //   BM_MatZeroEntries/<case>, BM_MatAssembly/<case> (MatAssemblyBegin/End of the assembled
 //                               matrix, as the Jacobian calls it), BM_Residual/<case>
+// Cases hinge, morley, midedge, and morley_section (an isotropic section of its own) and
+// morley_laminate (an angle-ply laminate): their ratios to morley are the price of sections.
 // The ratio of the first two is the assembly's overhead over its kernels (the mesh layer numbers
 // vertices, edges and elements along a Morton curve, src/mesh/distribute.cpp: in gmsh's order
 // the hinge case took 2.3 times its kernels, 1.8 in this one). Measures only, never passes or
@@ -40,12 +42,26 @@ namespace {
 
 struct ModelCase {
   const char *name, *bending;
-  double mesh_size; ///< about 1e5 unknowns on meshes/square.geo
+  double mesh_size;  ///< about 1e5 unknowns on meshes/square.geo
+  const char *extra; ///< more options: the sections
 };
+// The square's surface group 'plate' with a section of its own: one isotropic layer (the
+// isotropic kernels, through the section lookup), and the angle-ply [45/-45/-45/45] of
+// tests/sections (the section kernels).
+#define ISO_SECTION                                                                                \
+  "-material_steel_E 1.092e6 -material_steel_nu 0.3 -section_plate_thickness 0.01 "                \
+  "-section_plate_material steel"
+#define LAMINATE_SECTION                                                                           \
+  "-material_ud_E1 25e3 -material_ud_E2 1e3 -material_ud_G12 500 -material_ud_nu12 0.25 "          \
+  "-section_plate_plies ud,ud,ud,ud -section_plate_ply_thickness 0.0025 "                          \
+  "-section_plate_ply_angle 45,-45,-45,45"
 // hinge/midedge: 3 per vertex (h = 0.006: 32556 vertices, 97668 unknowns); morley: 3 per vertex
 // and 1 per edge (h = 0.0085: 16284 vertices, 48377 edges, 97229 unknowns).
-const ModelCase kCases[] = {
-    {"hinge", "hinge", 0.006}, {"morley", "morley", 0.0085}, {"midedge", "midedge", 0.006}};
+const ModelCase kCases[] = {{"hinge", "hinge", 0.006, ""},
+                            {"morley", "morley", 0.0085, ""},
+                            {"midedge", "midedge", 0.006, ""},
+                            {"morley_section", "morley", 0.0085, ISO_SECTION},
+                            {"morley_laminate", "morley", 0.0085, LAMINATE_SECTION}};
 
 struct Problem {
   LocalMesh mesh;
@@ -73,12 +89,12 @@ struct Problem {
 // generic work), identical on any number of ranks.
 std::unique_ptr<Problem> build(const ModelCase &mc) {
   auto p = std::make_unique<Problem>();
-  char options[512];
+  char options[1024];
   std::snprintf(options, sizeof options,
                 "-mesh_file %s/meshes/square.geo -mesh_size %g -model_bending %s "
                 "-material_E 1.092e6 -material_nu 0.3 -material_thickness 0.01 "
-                "-bc_clamped boundary -load_pressure 1e-4",
-                THINSHELL_SOURCE_DIR, mc.mesh_size, mc.bending);
+                "-bc_clamped boundary -load_pressure 1e-4 %s",
+                THINSHELL_SOURCE_DIR, mc.mesh_size, mc.bending, mc.extra);
   BENCH_CHECK(PetscOptionsClear(nullptr));
   BENCH_CHECK(PetscOptionsInsertString(nullptr, options));
   BENCH_CHECK(read_case(PETSC_COMM_WORLD, "", 0, nullptr, bending_model_choices(), p->c));

@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "../../tests/kernels/kernel_reference.hpp"
+#include "thinshell/kernels/laminate.hpp"
+#include "thinshell/kernels/membrane.hpp"
 #include "thinshell/kernels/midedge.hpp"
 
 namespace tsk = thinshell::kernels;
@@ -20,6 +22,7 @@ const std::array<tsk::EdgeKind, 3> kInterior = {tsk::EdgeKind::Interior, tsk::Ed
                                                 tsk::EdgeKind::Interior};
 
 struct MidedgeCase {
+  tsk::Vec18 X; // rest stencil
   tsk::Vec18 x;
   tsk::MidedgeRest r;
   tsk::Vec3 phi; // edge angles for the morley model, up to +-0.3 rad
@@ -50,7 +53,8 @@ const std::vector<MidedgeCase> &midedge_cases() {
     std::mt19937_64 rng(777);
     std::vector<MidedgeCase> c(kMidedgeCount);
     for (auto &m : c) {
-      m.r = tsk::midedge_rest(midedge_stencil(rng, 0.0), kInterior);
+      m.X = midedge_stencil(rng, 0.0);
+      m.r = tsk::midedge_rest(m.X, kInterior);
       m.x = midedge_stencil(rng, 1.0);
       std::uniform_real_distribution<double> U(-0.3, 0.3);
       m.phi = tsk::Vec3(U(rng), U(rng), U(rng));
@@ -97,6 +101,57 @@ template <int kind> void BM_Morley(benchmark::State &state) {
   state.SetItemsProcessed(state.iterations());
 }
 
+// The sections: the angle-ply of tests/sections (E1/E2 = 25), and an unsymmetric [0/90] of it
+// heated through its thickness.
+tsk::BendingSection bench_section(bool coupled) {
+  tsk::PlyMaterial ud;
+  ud.E1 = 25e3;
+  ud.E2 = 1e3;
+  ud.G12 = 0.5e3;
+  ud.nu12 = 0.25;
+  ud.alpha1 = 1e-5;
+  ud.alpha2 = 2e-5;
+  const double d = M_PI / 180;
+  std::vector<tsk::Ply> plies;
+  if (coupled)
+    plies = {{ud, 0.005, 0.0}, {ud, 0.005, 90 * d}};
+  else
+    plies = {
+        {ud, 0.0025, 45 * d}, {ud, 0.0025, -45 * d}, {ud, 0.0025, -45 * d}, {ud, 0.0025, 45 * d}};
+  const tsk::SectionStiffness st = tsk::laminate_stiffness(plies);
+  tsk::BendingSection b;
+  b.D = st.D;
+  b.B = st.B;
+  b.M0 = coupled ? tsk::Vec3(st.MTg) : tsk::Vec3(tsk::Vec3::Zero());
+  b.coupled = st.coupled();
+  return b;
+}
+
+template <int kind, bool coupled> void BM_MorleySection(benchmark::State &state) {
+  const auto &c = midedge_cases();
+  static const tsk::BendingSection sec = bench_section(coupled);
+  std::vector<tsk::MembraneRest> frames;
+  std::vector<tsk::Vec9> u9;
+  for (const auto &m : c) {
+    frames.push_back(tsk::membrane_rest(tsk::Vec9(m.X.head<9>())));
+    u9.push_back(m.x.head<9>() - m.X.head<9>());
+  }
+  size_t i = 0;
+  tsk::Vec21 g;
+  tsk::Mat21 H;
+  for (auto _ : state) {
+    double W = tsk::midedge_bending_section<21>(c[i].x, c[i].phi, kSigns, c[i].r, frames[i], u9[i],
+                                                kInterior, sec, kind >= 1 ? &g : nullptr,
+                                                kind >= 2 ? &H : nullptr);
+    benchmark::DoNotOptimize(W);
+    benchmark::DoNotOptimize(g.data());
+    benchmark::DoNotOptimize(H.data());
+    benchmark::ClobberMemory();
+    i = (i + 1) & (kMidedgeCount - 1);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
 } // namespace
 
 BENCHMARK(BM_Midedge<0>)->Name("BM_Midedge_Energy");
@@ -105,3 +160,9 @@ BENCHMARK(BM_Midedge<2>)->Name("BM_Midedge_Hessian");
 BENCHMARK(BM_Morley<0>)->Name("BM_Morley_Energy");
 BENCHMARK(BM_Morley<1>)->Name("BM_Morley_Gradient");
 BENCHMARK(BM_Morley<2>)->Name("BM_Morley_Hessian");
+BENCHMARK(BM_MorleySection<0, false>)->Name("BM_MorleyLaminate_Energy");
+BENCHMARK(BM_MorleySection<1, false>)->Name("BM_MorleyLaminate_Gradient");
+BENCHMARK(BM_MorleySection<2, false>)->Name("BM_MorleyLaminate_Hessian");
+BENCHMARK(BM_MorleySection<0, true>)->Name("BM_MorleyCoupled_Energy");
+BENCHMARK(BM_MorleySection<1, true>)->Name("BM_MorleyCoupled_Gradient");
+BENCHMARK(BM_MorleySection<2, true>)->Name("BM_MorleyCoupled_Hessian");
