@@ -11,7 +11,7 @@
 #include "../../tests/kernels/kernel_reference.hpp"
 #include "thinshell/kernels/laminate.hpp"
 #include "thinshell/kernels/membrane.hpp"
-#include "thinshell/kernels/midedge.hpp"
+#include "thinshell/kernels/midedge_section.hpp"
 
 namespace tsk = thinshell::kernels;
 

@@ -10,7 +10,7 @@
 // at 0. The hinge model uses these triangles for its moments only (hinge_bending.cpp).
 #include "terms.hpp"
 
-#include "thinshell/kernels/midedge.hpp"
+#include "thinshell/kernels/midedge_section.hpp"
 #include "thinshell/model/bending.hpp"
 
 #include <map>

@@ -9,7 +9,7 @@
 
 #include "thinshell/kernels/laminate.hpp"
 #include "thinshell/kernels/membrane.hpp"
-#include "thinshell/kernels/midedge.hpp"
+#include "thinshell/kernels/midedge_section.hpp"
 
 using namespace thinshell::kernels;
 
