@@ -486,6 +486,19 @@ class Output:
         present = [n for n in RESULTANTS if n in f]
         if not present:
             return
+        declared = self.summary.get("output", {}).get("fields")
+        if declared is not None:
+            # -output_fields: exactly the fields summary.json says are written.
+            want = [n for n in RESULTANTS if n in declared]
+            if present != want:
+                fail(f"{where}: has {present}, summary.json's output.fields says {want}")
+            if len(present) != len(RESULTANTS):
+                for n in present:
+                    want_t = "Tensor" if n.startswith(("membrane", "moment", "stress")) else "Scalar"
+                    if f[n]["center"] != "Cell" or f[n]["type"] != want_t:
+                        fail(f"{where}: {n} is a {f[n]['center']} {f[n]['type']}, expected a Cell "
+                             f"{want_t}")
+                return
         if len(present) != len(RESULTANTS):
             fail(f"{where}: has {present} but not {sorted(set(RESULTANTS) - set(present))}")
         for n in RESULTANTS:
@@ -538,6 +551,15 @@ class Output:
             fail(f"{where}: mesh {s['mesh']} but solution.h5 has {len(self.x)} vertices and "
                  f"{len(self.tri)} triangles")
         conv = [st for st in s["steps"] if st["converged"]]
+        if any("h5_step" in st for st in s["steps"]):
+            # Each saved step names its group /steps/<h5_step>; -output_every skips some.
+            saved = [st for st in conv if "h5_step" in st]
+            if [st["h5_step"] for st in saved] != list(range(len(saved))):
+                fail(f"{where}: the steps' h5_step are {[st['h5_step'] for st in saved]}, "
+                     f"expected 0..{len(saved) - 1} in order")
+            if conv and "h5_step" not in conv[-1]:
+                fail(f"{where}: the last converged step is not saved")
+            conv = saved
         written = s.get("solution", {}).get("steps_written", len(conv))
         if written != len(self.disp) or len(conv) != len(self.disp):
             fail(f"{where}: {len(conv)} converged steps (steps_written {written}) but solution.h5 "
@@ -579,6 +601,9 @@ class Output:
             if fld is None and key in RESULTANTS and not any(n in self.fields[k]
                                                              for n in RESULTANTS):
                 continue  # -output_resultants false: the probes only
+            declared = self.summary.get("output", {}).get("fields")
+            if fld is None and declared is not None and key not in declared:
+                continue  # -output_fields left it out: the probes only
             if fld is None or fld["center"] != "Cell":
                 fail(f"{where}: step {k} probe {name} reports {key!r}, which step {k} has no cell "
                      "field of")

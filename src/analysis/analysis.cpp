@@ -23,6 +23,7 @@ std::unique_ptr<Analysis> make_analysis(const Case &c) {
 }
 
 Analysis::~Analysis() {
+  drop_pending();
   VecDestroy(&u_);
   VecDestroy(&mask_);
   VecDestroy(&eig_warm_);
@@ -131,7 +132,11 @@ PetscErrorCode Analysis::record_step(Vec u, double lambda, const NewtonResult &n
     pr.distance = dist;
     rec.probes.push_back(pr);
   }
-  if (!case_->output.resultants) rec.fields.reset();
+  // The fields the output writes (-output_resultants, -output_fields; the probes had them all).
+  std::vector<Field> kept;
+  for (const Field &f : *rec.fields)
+    if (case_->output.writes_field(f.name)) kept.push_back(f);
+  rec.fields = kept.empty() ? nullptr : std::make_shared<const std::vector<Field>>(std::move(kept));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -252,13 +257,31 @@ PetscErrorCode Analysis::save_step(const StepRecord &rec, Vec u, ResultWriter *w
                                    const std::vector<std::pair<std::string, Vec>> &vectors) {
   MPI_Comm comm = model_->mesh().comm;
   PetscFunctionBeginUser;
-  if (writer) PetscCall(writer->write_step(rec, u, vectors));
+  const std::size_t index = out.steps.size();
   out.steps.push_back(rec);
-  out.steps.back().fields.reset(); // written; summary.json keeps the probes' values
+  out.steps.back().fields.reset(); // summary.json keeps the probes' values
   load_rate_.resize(out.steps.size(), std::nan(""));
   load_rate_.back() = rec.load_rate;
   const std::size_t before = out.events.size();
   find_events(out);
+  if (writer) {
+    // -output_every k: every k-th step, and both steps around a limit or bifurcation point;
+    // the last one finish_output writes.
+    const int every = case_->output.every;
+    const bool event = out.events.size() > before;
+    if (every <= 1 || write_every_step_ || event || (index + 1) % every == 0) {
+      if (event && pending_.active) {
+        const PendingStep &p = pending_;
+        PetscCall(write_step_now(writer, p.rec, p.u, p.vectors, out, p.index));
+      }
+      drop_pending();
+      const PetscErrorCode ierr = write_step_now(writer, rec, u, vectors, out, index);
+      if (ierr) out.steps.pop_back(); // converged, but not saved
+      PetscCall(ierr);
+    } else {
+      PetscCall(keep_pending(rec, u, vectors, index));
+    }
+  }
   for (std::size_t e = before; e < out.events.size(); ++e) {
     const StabilityEvent &ev = out.events[e];
     PetscCall(PetscPrintf(comm,
@@ -268,6 +291,52 @@ PetscErrorCode Analysis::save_step(const StepRecord &rec, Vec u, ResultWriter *w
                           ev.negative_after));
   }
   if (on_step) PetscCall(on_step(out));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Analysis::write_step_now(ResultWriter *writer, const StepRecord &rec, Vec u,
+                                        const std::vector<std::pair<std::string, Vec>> &vectors,
+                                        SolveOutcome &out, std::size_t index) {
+  PetscFunctionBeginUser;
+  PetscCall(writer->write_step(rec, u, vectors));
+  // The step's group in solution.h5 (/steps/<h5_step>): every step has one unless
+  // -output_every skipped it.
+  out.steps[index].json.emplace_back("h5_step", json::integer(writer->steps_written() - 1));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Analysis::keep_pending(const StepRecord &rec, Vec u,
+                                      const std::vector<std::pair<std::string, Vec>> &vectors,
+                                      std::size_t index) {
+  PetscFunctionBeginUser;
+  drop_pending();
+  pending_.rec = rec;
+  PetscCall(VecDuplicate(u, &pending_.u));
+  PetscCall(VecCopy(u, pending_.u));
+  for (const auto &v : vectors) {
+    Vec c;
+    PetscCall(VecDuplicate(v.second, &c));
+    PetscCall(VecCopy(v.second, c));
+    pending_.vectors.emplace_back(v.first, c);
+  }
+  pending_.index = index;
+  pending_.active = true;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+void Analysis::drop_pending() {
+  VecDestroy(&pending_.u);
+  for (auto &v : pending_.vectors)
+    VecDestroy(&v.second);
+  pending_ = PendingStep();
+}
+
+PetscErrorCode Analysis::finish_output(ResultWriter *writer, SolveOutcome &out) {
+  PetscFunctionBeginUser;
+  if (writer && pending_.active && pending_.index < out.steps.size())
+    PetscCall(
+        write_step_now(writer, pending_.rec, pending_.u, pending_.vectors, out, pending_.index));
+  drop_pending();
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -297,6 +366,7 @@ PetscErrorCode Analysis::take_over(const RestartReader &restart, ResultWriter *w
   // Replaying every saved step through accept() rebuilds the model's state (the unwrapped end
   // rotations of moment loads) exactly as the earlier run had it.
   const auto &saved = restart.steps();
+  write_every_step_ = true; // the earlier run's saved steps are all saved again
   for (std::size_t k = 0; k < saved.size(); ++k) {
     const SavedStep &st = saved[k];
     PetscCall(restart.read_step(static_cast<int>(k), u_));
@@ -326,6 +396,7 @@ PetscErrorCode Analysis::take_over(const RestartReader &restart, ResultWriter *w
       PetscCall(save_step(rec, u_, writer, out, {}));
     }
   }
+  write_every_step_ = false;
   out.restarted_steps = static_cast<int>(saved.size());
   PetscCall(PetscPrintf(comm, "restart from %s: %d converged step(s), load factor %.10g\n",
                         restart.dir().c_str(), out.restarted_steps, saved.back().load_factor));

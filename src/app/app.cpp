@@ -19,7 +19,9 @@
 #include <petscviewer.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -70,7 +72,8 @@ std::string help_text() {
   return h.str();
 }
 
-// User input errors print one line from rank 0; anything else gets PETSc's traceback.
+// User input and file-write errors print one line from rank 0; anything else gets PETSc's
+// traceback.
 PetscErrorCode error_handler(MPI_Comm comm, int line, const char *fun, const char *file,
                              PetscErrorCode n, PetscErrorType p, const char *mess, void *ctx) {
   if (n == PETSC_ERR_MEM && p == PETSC_ERROR_INITIAL) {
@@ -85,7 +88,9 @@ PetscErrorCode error_handler(MPI_Comm comm, int line, const char *fun, const cha
     return n;
   }
   if (n == PETSC_ERR_MEM) return n;
-  if (n == PETSC_ERR_USER_INPUT) {
+  // User input errors, and files that cannot be written (a full disk, a folder gone): the
+  // message names the file and the reason.
+  if (n == PETSC_ERR_USER_INPUT || n == PETSC_ERR_FILE_WRITE) {
     if (p == PETSC_ERROR_INITIAL) {
       PetscMPIInt rank = 0;
       if (comm != MPI_COMM_NULL) MPI_Comm_rank(comm, &rank);
@@ -184,6 +189,37 @@ std::string events_json(const std::vector<StabilityEvent> &events) {
   return json::array(items);
 }
 
+/// The sizes of what the run writes (check_output_room compares them with the file system).
+OutputEstimate estimate_output(const Case &c, const LocalMesh &mesh, const Model &model) {
+  OutputEstimate e;
+  const double nv = static_cast<double>(mesh.global_vertices);
+  const double nt = static_cast<double>(mesh.global_triangles);
+  const double ne = mesh.has_edges() ? static_cast<double>(mesh.global_edges) : 0.0;
+  const double per_dataset = static_cast<double>(ResultWriter::kH5TypicalBytesPerDataset);
+  e.geometry_bytes = 8.0 * (4.0 * nv + 4.0 * nt) + (ne > 0 ? 8.0 * (2.0 * ne + 3.0 * nt) : 0.0) +
+                     8.0 * per_dataset;
+  const bool arclength = c.steps.control == LoadControl::ArcLength;
+  double state = 8.0 * (3.0 * nv + ne) + per_dataset;       // the displacement (and edge rotations)
+  e.step_bytes = state * (arclength ? 2.0 : 1.0);           // arc-length: the path's tangent too
+  if (ne > 0) e.step_bytes += 8.0 * 3.0 * nt + per_dataset; // triangle_edge_rotation
+  for (const Field &f : model.field_layout())
+    if (c.output.writes_field(f.name)) {
+      e.step_bytes +=
+          8.0 * f.components() * (f.center == FieldCenter::Cell ? nt : nv) + per_dataset;
+      e.fields.push_back(f.name);
+    }
+  const int steps = c.analysis == AnalysisKind::Buckling ? 1 : c.steps.steps;
+  const int every = std::max(1, c.output.every);
+  e.steps = steps / every + (steps % every != 0 ? 1 : 0); // and the last
+  if (c.analysis == AnalysisKind::Buckling)               // the modes: a displacement each
+    e.geometry_bytes += c.buckling.modes * state;
+  e.upper_bound = arclength;
+  e.compressed = c.output.compression > 0;
+  e.every = every;
+  e.compression = c.output.compression;
+  return e;
+}
+
 /// The restart folder must not be the output folder: opening the output starts it afresh.
 PetscErrorCode check_restart_folder(MPI_Comm comm, const Case &c) {
   PetscFunctionBeginUser;
@@ -274,15 +310,22 @@ PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &re
     PetscCall(check_restart_folder(comm, c));
     PetscCall(restart.open(mesh, c.run.restart));
   }
+  // prepare() is the analysis's own work before the output folder opens (buckling: the whole
+  // eigensolve): solve time, not setup.
+  const double t_prepare = MPI_Wtime();
   PetscCall(analysis->prepare());
+  const double prepare_s = MPI_Wtime() - t_prepare;
   // PETSc reads some options only inside the first solve (-snes_test_jacobian, -mat_mumps_*,
   // -ksp_view, ...): the solver checks for unused options right after it.
+  OutputEstimate output = estimate_output(c, mesh, model);
+  PetscCall(check_output_room(comm, c.output.dir, output));
   ResultWriter writer;
+  writer.set_compression(c.output.compression);
   PetscCall(writer.open(mesh, c.output.dir));
   // Model advice: where the scene needs what the chosen model lacks (printed, and in summary.json).
   Advice advice;
   PetscCall(advice.before_solve(comm, c, analysis->scene()));
-  const double t_setup = MPI_Wtime() - t_start;
+  const double t_setup = MPI_Wtime() - t_start - prepare_s;
 
   auto summary = [&](const SolveOutcome &out, SummaryInfo &info) {
     info = SummaryInfo();
@@ -298,10 +341,11 @@ PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &re
     info.restarted_from = c.run.restart;
     info.timing.setup_s = t_setup;
     info.timing.assembly_s = assembler.assembly_seconds();
-    info.timing.solve_s = out.solve_seconds;
+    info.timing.solve_s = prepare_s + out.solve_seconds;
     info.timing.total_s = MPI_Wtime() - t_start;
     info.sections = analysis->summary_sections();
     info.sections.emplace_back("memory", memory_json(comm));
+    info.sections.emplace_back("output", output_estimate_json(output));
     info.sections.emplace_back("sections", sections_json(model.sections()));
     info.sections.emplace_back("events", events_json(out.events));
     info.sections.emplace_back("warnings", advice.json());
@@ -318,7 +362,22 @@ PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &re
     PetscFunctionReturn(PETSC_SUCCESS);
   };
   SolveOutcome out;
-  PetscCall(analysis->run(&writer, out, c.run.restart.empty() ? nullptr : &restart, on_step));
+  const PetscErrorCode run_error =
+      analysis->run(&writer, out, c.run.restart.empty() ? nullptr : &restart, on_step);
+  if (run_error == PETSC_ERR_FILE_WRITE && !writer.failure().empty()) {
+    // A step converged but could not be saved (the error is printed): summary.json says so
+    // where there is room to write it; otherwise the last one written stays. The steps saved
+    // before are intact.
+    SummaryInfo info;
+    summary(out, info);
+    info.converged = false;
+    info.message = writer.failure();
+    PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, nullptr));
+    (void)writer.write_summary(info, out.steps);
+    PetscCall(PetscPopErrorHandler());
+  }
+  PetscCall(run_error);
+  PetscCall(analysis->finish_output(&writer, out));
   PetscCall(advice.after_solve(c, assembler, analysis->solution(), out.steps));
 
   SummaryInfo info;
@@ -377,6 +436,9 @@ int run(int argc, char **argv) {
   char **pargv = args.data();
   // SLEPc (buckling eigenproblems) initializes PETSc too.
   const std::string help = help_text();
+  // Past a file size limit (ulimit -f) a write fails with EFBIG, reported like a full disk,
+  // instead of the signal killing the run.
+  std::signal(SIGXFSZ, SIG_IGN);
   if (SlepcInitialize(&pargc, &pargv, nullptr, help.c_str())) return 1;
   PetscPushErrorHandler(error_handler, nullptr);
   install_interrupt_handlers();
@@ -398,6 +460,12 @@ int run(int argc, char **argv) {
     return 1;
   }
   PetscPopErrorHandler();
+  if (hdf5_left_unclean()) {
+    // The error is printed and the files saved before are intact; finalizing would crash in HDF5.
+    std::fflush(stdout);
+    std::fflush(stderr);
+    std::_Exit(1);
+  }
   if (ierr == PETSC_ERR_MEM) {
     MPI_Abort(MPI_COMM_WORLD, 1);
     return 1;

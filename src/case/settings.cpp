@@ -3,6 +3,7 @@
 // stand together here.
 #include "options.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <map>
 
@@ -236,6 +237,22 @@ PetscErrorCode OutputSettings::read(OptionReader &o, const std::string &case_nam
       " values per triangle and step, more with sections: strains, curvatures, plies' stresses; "
       "the probes report them either way)";
   PetscCall(o.boolean("-output_resultants", resultants_help.c_str(), resultants));
+  PetscCall(o.list("-output_fields",
+                   "fields written with each step, e.g. moment,membrane_force (default all; "
+                   "none: only the displacement; the probes report every field either way)",
+                   fields));
+  if (fields.size() == 1 && fields[0] == "all") fields.clear();
+  PetscCall(o.integer("-output_every",
+                      "write every k-th converged step to solution.h5 (the last step and the "
+                      "steps at limit and bifurcation points always)",
+                      every, 1));
+  const std::string compression_help =
+      "HDF5 deflate level of solution.h5's datasets (with byte shuffle), 0 (none) to " +
+      std::to_string(kMaxCompression);
+  PetscCall(o.integer("-output_compression", compression_help.c_str(), compression, 0));
+  PetscCheck(compression <= kMaxCompression, o.comm(), PETSC_ERR_USER_INPUT,
+             "option -output_compression: the level must be 0 to %d, got %d", kMaxCompression,
+             compression);
   PetscCall(o.list("-probe", "probe names N (each with -probe_N x,y,z: a rest point)", names));
   probes.clear();
   for (const auto &p : names) {
@@ -248,6 +265,12 @@ PetscErrorCode OutputSettings::read(OptionReader &o, const std::string &case_nam
     probes.push_back(probe);
   }
   PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+bool OutputSettings::writes_field(const std::string &name) const {
+  if (!resultants) return false;
+  if (fields.empty()) return true;
+  return std::find(fields.begin(), fields.end(), name) != fields.end();
 }
 
 PetscErrorCode Reference::read(OptionReader &o) {

@@ -4,12 +4,15 @@
 #include "io_detail.hpp"
 
 #include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 
 namespace thinshell::io_detail {
 
@@ -74,6 +77,51 @@ std::string prepare_folder(const std::string &dir) {
   const int close_errno = errno;
   std::remove(probe.c_str());
   if (!ok || !closed) return head + std::strerror(ok ? close_errno : put_errno) + tail;
+  return "";
+}
+
+std::uint64_t free_bytes(const std::string &path) {
+  fs::path p = path.empty() ? fs::path(".") : fs::path(path);
+  std::error_code ec;
+  while (!p.empty() && !fs::exists(p, ec))
+    p = p.parent_path();
+  struct statvfs st;
+  if (::statvfs(p.empty() ? "." : p.c_str(), &st) != 0)
+    return std::numeric_limits<std::uint64_t>::max();
+  return static_cast<std::uint64_t>(st.f_bavail) * static_cast<std::uint64_t>(st.f_frsize);
+}
+
+std::uint64_t file_size_limit() {
+  struct rlimit rl;
+  if (::getrlimit(RLIMIT_FSIZE, &rl) != 0 || rl.rlim_cur == RLIM_INFINITY)
+    return std::numeric_limits<std::uint64_t>::max();
+  return static_cast<std::uint64_t>(rl.rlim_cur);
+}
+
+std::string format_bytes(double bytes) {
+  char buf[64];
+  if (bytes < 1e4)
+    std::snprintf(buf, sizeof buf, "%.0f bytes", bytes);
+  else if (bytes < 1e6)
+    std::snprintf(buf, sizeof buf, "%.1f kB", bytes / 1e3);
+  else if (bytes < 1e9)
+    std::snprintf(buf, sizeof buf, "%.1f MB", bytes / 1e6);
+  else
+    std::snprintf(buf, sizeof buf, "%.2f GB", bytes / 1e9);
+  return buf;
+}
+
+std::string check_room(const std::string &path, std::uint64_t bytes) {
+  const std::uint64_t limit = file_size_limit();
+  if (bytes > limit)
+    return "cannot write '" + path + "': " + std::strerror(EFBIG) + " (it needs about " +
+           format_bytes(static_cast<double>(bytes)) + ", the file size limit (ulimit -f) is " +
+           format_bytes(static_cast<double>(limit)) + ")";
+  const std::uint64_t avail = free_bytes(fs::path(path).parent_path().string());
+  if (bytes > avail)
+    return "cannot write '" + path + "': " + std::strerror(ENOSPC) + " (it needs about " +
+           format_bytes(static_cast<double>(bytes)) + ", its file system has " +
+           format_bytes(static_cast<double>(avail)) + " free)";
   return "";
 }
 

@@ -3,6 +3,7 @@
 // returns "" on success or a message that names the file and the reason (errno's text).
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 namespace thinshell::io_detail {
@@ -16,5 +17,16 @@ std::string publish(const std::string &tmp, const std::string &final_path);
 std::string write_text_atomic(const std::string &path, const std::string &text);
 /// Create the folder if needed and check that a file can be created in it.
 std::string prepare_folder(const std::string &dir);
+/// The bytes the calling process may still write in `path`'s file system (statvfs' f_bavail of
+/// path or of its nearest existing parent folder); UINT64_MAX when unknown.
+std::uint64_t free_bytes(const std::string &path);
+/// The largest file the calling process may write (RLIMIT_FSIZE); UINT64_MAX without a limit.
+std::uint64_t file_size_limit();
+/// Check, before writing it, that a new file `path` of about `bytes` bytes fits: in the free
+/// space of its file system and under the file size limit. "" when it fits, else a message
+/// that names the file, the reason (errno's text: ENOSPC or EFBIG) and the numbers.
+std::string check_room(const std::string &path, std::uint64_t bytes);
+/// A byte count for messages: "812 bytes", "3.4 MB", "1.25 GB".
+std::string format_bytes(double bytes);
 
 } // namespace thinshell::io_detail

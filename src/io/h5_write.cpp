@@ -5,6 +5,8 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
+
 namespace thinshell::io_detail {
 
 namespace {
@@ -14,12 +16,40 @@ H5Id h5_group(hid_t loc, const std::string &name) {
               "cannot create group " + name);
 }
 
-/// A dataset of the given shape, written whole.
+// The deflate level of the datasets being written (write_geometry_h5, append_step_h5 and
+// append_modes_h5 set it for their call; rank 0 writes one file at a time).
+int g_deflate = 0;
+
+class DeflateScope {
+public:
+  explicit DeflateScope(int level) { g_deflate = level; }
+  ~DeflateScope() { g_deflate = 0; }
+  DeflateScope(const DeflateScope &) = delete;
+  DeflateScope &operator=(const DeflateScope &) = delete;
+};
+
+/// A dataset of the given shape, written whole; chunked (about 1 MB a chunk, whole rows) with
+/// byte shuffle and deflate when g_deflate > 0 and it has kMinChunkedValues values or more.
 void h5_dataset(hid_t loc, const std::string &name, hid_t file_type, hid_t mem_type,
                 const std::vector<hsize_t> &dims, const void *data) {
   H5Id space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose,
              "cannot create dataspace");
-  H5Id set(H5Dcreate2(loc, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+  H5Id plist(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "cannot create dataset properties");
+  hsize_t values = 1, row = 1;
+  for (std::size_t d = 0; d < dims.size(); ++d) {
+    values *= dims[d];
+    if (d > 0) row *= dims[d];
+  }
+  if (g_deflate > 0 && values >= kMinChunkedValues) {
+    std::vector<hsize_t> chunk = dims;
+    chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(dims[0], (1u << 17) / row));
+    h5_check(H5Pset_chunk(plist, static_cast<int>(chunk.size()), chunk.data()),
+             "cannot chunk dataset " + name);
+    h5_check(H5Pset_shuffle(plist), "cannot shuffle dataset " + name);
+    h5_check(H5Pset_deflate(plist, static_cast<unsigned>(g_deflate)),
+             "cannot compress dataset " + name);
+  }
+  H5Id set(H5Dcreate2(loc, name.c_str(), file_type, space, H5P_DEFAULT, plist, H5P_DEFAULT),
            H5Dclose, "cannot create dataset " + name);
   if (dims[0] > 0)
     h5_check(H5Dwrite(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
@@ -54,7 +84,8 @@ void h5_string_attribute(hid_t loc, const char *name, const std::string &value) 
 
 } // namespace
 
-void write_geometry_h5(const std::string &path, const Geometry &g) {
+void write_geometry_h5(const std::string &path, const Geometry &g, int deflate) {
+  DeflateScope scope(deflate);
   H5Id file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
             "cannot create the file");
   {
@@ -87,7 +118,9 @@ void write_geometry_h5(const std::string &path, const Geometry &g) {
 void append_step_h5(const std::string &path, int k, const StepRecord &step,
                     const std::vector<double> &u, const std::vector<double> &edge_rotation,
                     const std::vector<NamedVector> &extra,
-                    const std::function<void(const std::function<void(const Field &)> &)> &fields) {
+                    const std::function<void(const std::function<void(const Field &)> &)> &fields,
+                    int deflate) {
+  DeflateScope scope(deflate);
   H5Id file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "cannot open the file");
   {
     const std::string name = "/steps/" + std::to_string(k);
@@ -132,7 +165,8 @@ void append_step_h5(const std::string &path, int k, const StepRecord &step,
 
 void append_modes_h5(const std::string &path, const std::vector<double> &load_factors,
                      const std::vector<std::vector<double>> &u,
-                     const std::vector<std::vector<double>> &edge_rotation) {
+                     const std::vector<std::vector<double>> &edge_rotation, int deflate) {
+  DeflateScope scope(deflate);
   H5Id file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "cannot open the file");
   {
     if (H5Lexists(file, "/modes", H5P_DEFAULT) <= 0) H5Id modes = h5_group(file, "/modes");

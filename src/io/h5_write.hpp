@@ -32,19 +32,25 @@ struct NamedVector {
   std::vector<double> vertex, edge;
 };
 
-/// Create path and write the rest geometry with no steps.
-void write_geometry_h5(const std::string &path, const Geometry &g);
+/// Smaller datasets are written contiguous and uncompressed whatever the deflate level.
+constexpr std::uint64_t kMinChunkedValues = 4096;
+
+/// Create path and write the rest geometry with no steps. deflate (here and below): the HDF5
+/// deflate level of the datasets of at least kMinChunkedValues values (chunked, byte-shuffled;
+/// 0: contiguous and uncompressed).
+void write_geometry_h5(const std::string &path, const Geometry &g, int deflate = 0);
 /// Add step k to the file at path: its attributes, the displacement (gmsh order) and edge
 /// rotations, the further state vectors, and the fields (each written by `fields`, which hands
 /// the writer of one dataset at a time).
 void append_step_h5(const std::string &path, int k, const StepRecord &step,
                     const std::vector<double> &u, const std::vector<double> &rotation,
                     const std::vector<NamedVector> &vectors,
-                    const std::function<void(const std::function<void(const Field &)> &)> &fields);
+                    const std::function<void(const std::function<void(const Field &)> &)> &fields,
+                    int deflate = 0);
 /// Add the buckling modes to the file at path.
 void append_modes_h5(const std::string &path, const std::vector<double> &load_factors,
                      const std::vector<std::vector<double>> &modes,
-                     const std::vector<std::vector<double>> &rotations);
+                     const std::vector<std::vector<double>> &rotations, int deflate = 0);
 
 /// Run an HDF5 writer on "<path>.tmp" and publish it; "" on success, else a message naming the
 /// file. `prepare` may fill the temporary file first (e.g. copy the current one).

@@ -32,9 +32,10 @@ inline std::string join(const std::string &dir, const char *name) {
 // ---------------------------------------------------------------------------------------------
 // Errors decided on rank 0, raised everywhere.
 
-/// Broadcast rank 0's error message (empty: none) and raise it on every rank with `code`.
+/// Broadcast rank 0's error message (empty: none) and raise it on every rank with `code`;
+/// `record`, when given, receives the message on every rank first.
 inline PetscErrorCode raise_from_root(MPI_Comm comm, const std::string &root_error,
-                                      PetscErrorCode code) {
+                                      PetscErrorCode code, std::string *record = nullptr) {
   PetscMPIInt rank;
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
@@ -44,6 +45,7 @@ inline PetscErrorCode raise_from_root(MPI_Comm comm, const std::string &root_err
   if (len == 0) PetscFunctionReturn(PETSC_SUCCESS);
   msg.resize(static_cast<std::size_t>(len));
   PetscCallMPI(MPI_Bcast(msg.data(), len, MPI_CHAR, 0, comm));
+  if (record) *record = msg;
   SETERRQ(comm, code, "%s", msg.c_str());
 }
 
@@ -85,6 +87,14 @@ struct H5Failure : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Set when HDF5 failed to close a file (its final flush failed, e.g. on a disk that filled up
+/// between the room check and the write): HDF5 then keeps the file and crashes flushing it again
+/// at MPI_Finalize, so that the run must end without finalizing (hdf5_left_unclean()).
+inline bool &h5_unclean_flag() {
+  static bool flag = false;
+  return flag;
+}
+
 /// An HDF5 identifier closed on scope exit.
 class H5Id {
 public:
@@ -99,9 +109,13 @@ public:
   operator hid_t() const { return id_; }
   /// Close now and report failure (closing a file flushes it).
   void close(const std::string &what) {
+    const bool file = H5Iget_type(id_) == H5I_FILE;
     const herr_t status = close_(id_);
     id_ = -1;
-    if (status < 0) throw H5Failure(what + ": " + h5_error_text());
+    if (status < 0) {
+      if (file) h5_unclean_flag() = true;
+      throw H5Failure(what + ": " + h5_error_text());
+    }
   }
 
 private:

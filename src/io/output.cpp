@@ -182,7 +182,7 @@ PetscErrorCode ResultWriter::open(const LocalMesh &mesh, const std::string &dir)
     if (err.empty())
       err = h5_atomic(
           join(dir, kH5Name), [](const std::string &) { return std::string(); },
-          [&](const std::string &tmp) { write_geometry_h5(tmp, g); });
+          [&](const std::string &tmp) { write_geometry_h5(tmp, g, deflate_); });
     if (err.empty()) err = write_text_atomic(join(dir, kXdmfName), xdmf_text(nv_, nt_, {}));
     if (err.empty()) {
       std::error_code ec; // a summary of an earlier run must not sit beside the new results
@@ -196,6 +196,19 @@ PetscErrorCode ResultWriter::open(const LocalMesh &mesh, const std::string &dir)
   PetscCallMPI(MPI_Bcast(&nt_, 1, MPIU_INT, 0, comm));
   mesh_ = &mesh;
   PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode ResultWriter::raise(const std::string &root_error) const {
+  std::string msg;
+  PetscErrorCode ierr = raise_from_root(mesh_->comm, root_error, PETSC_ERR_FILE_WRITE, &msg);
+  if (ierr && failure_.empty()) failure_ = msg;
+  return ierr;
+}
+
+std::uint64_t ResultWriter::h5_file_bytes() const {
+  std::error_code ec;
+  const std::uintmax_t n = fs::file_size(join(dir_, kH5Name), ec);
+  return ec ? 0 : static_cast<std::uint64_t>(n);
 }
 
 std::string ResultWriter::append_h5(const std::function<void(const std::string &)> &write) const {
@@ -216,7 +229,7 @@ PetscErrorCode ResultWriter::write_xdmf() const {
   if (mesh_->rank == 0)
     err = write_text_atomic(join(dir_, kXdmfName),
                             xdmf_text(nv_, nt_, load_factors_, step_fields_, num_modes_));
-  PetscCall(raise_from_root(mesh_->comm, err, PETSC_ERR_FILE_WRITE));
+  PetscCall(raise(err));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -337,27 +350,47 @@ PetscErrorCode ResultWriter::write_step(const StepRecord &step, Vec u,
   std::string err;
   const int k = steps_written_;
   std::size_t gathered = 0;
-  if (mesh_->rank == 0)
+  if (mesh_->rank == 0) {
+    // The copy with the step added must fit before HDF5 writes any of it: HDF5 cannot recover
+    // from a full disk inside a file (its close fails and MPI_Finalize then crashes in it).
+    double bytes = 8.0 * static_cast<double>(ordered.size() + rotation.size());
+    for (const NamedVector &v : extra)
+      bytes += 8.0 * static_cast<double>(v.vertex.size() + v.edge.size());
+    for (const Field &f : local)
+      bytes +=
+          8.0 * f.components() * static_cast<double>(f.center == FieldCenter::Cell ? nt_ : nv_);
+    if (mesh_->has_edges()) bytes += 8.0 * 3.0 * static_cast<double>(nt_);
+    err = check_room(join(dir_, kH5Name),
+                     h5_file_bytes() + static_cast<std::uint64_t>(bytes) +
+                         kH5BytesPerDataset * (local.size() + 2 * extra.size() + 4));
+    if (!err.empty())
+      err = "cannot save step " + std::to_string(k + 1) + ": " + err +
+            "; the steps saved before are intact";
+  }
+  if (mesh_->rank == 0 && err.empty())
     err = append_h5([&](const std::string &tmp) {
-      append_step_h5(tmp, k, step, ordered, rotation, extra,
-                     [&](const std::function<void(const Field &)> &write) {
-                       for (; gathered < local.size();) {
-                         Field f;
-                         if (gather_field(local[gathered++], f) != PETSC_SUCCESS)
-                           throw std::runtime_error("cannot gather field " +
-                                                    local[gathered - 1].name);
-                         write(f);
-                       }
-                       if (mesh_->has_edges()) write(te);
-                     });
+      append_step_h5(
+          tmp, k, step, ordered, rotation, extra,
+          [&](const std::function<void(const Field &)> &write) {
+            for (; gathered < local.size();) {
+              Field f;
+              if (gather_field(local[gathered++], f) != PETSC_SUCCESS)
+                throw std::runtime_error("cannot gather field " + local[gathered - 1].name);
+              write(f);
+            }
+            if (mesh_->has_edges()) write(te);
+          },
+          deflate_);
     });
+  if (mesh_->rank == 0 && !err.empty() && err.rfind("cannot save step", 0) != 0)
+    err = "cannot save step " + std::to_string(k + 1) + ": " + err;
   // The gathers rank 0 did not reach (it failed to write before), so that every rank's gathers
   // match.
   for (; gathered < local.size(); ++gathered) {
     Field f;
     PetscCall(gather_field(local[gathered], f));
   }
-  PetscCall(raise_from_root(mesh_->comm, err, PETSC_ERR_FILE_WRITE));
+  PetscCall(raise(err));
   if (mesh_->has_edges()) fields.push_back(Field{te.name, te.center, te.type, {}, te.probe});
   ++steps_written_;
   load_factors_.push_back(step.load_factor);
@@ -378,10 +411,18 @@ PetscErrorCode ResultWriter::write_modes(const std::vector<double> &load_factors
   for (std::size_t k = 0; k < modes.size(); ++k)
     PetscCall(gather_ordered(modes[k], ordered[k], rotation[k]));
   std::string err;
-  if (mesh_->rank == 0)
-    err = append_h5(
-        [&](const std::string &tmp) { append_modes_h5(tmp, load_factors, ordered, rotation); });
-  PetscCall(raise_from_root(mesh_->comm, err, PETSC_ERR_FILE_WRITE));
+  if (mesh_->rank == 0) {
+    double bytes = 0;
+    for (std::size_t k = 0; k < modes.size(); ++k)
+      bytes += 8.0 * static_cast<double>(ordered[k].size() + rotation[k].size());
+    err = check_room(join(dir_, kH5Name), h5_file_bytes() + static_cast<std::uint64_t>(bytes) +
+                                              kH5BytesPerDataset * (2 * modes.size() + 2));
+    if (err.empty())
+      err = append_h5([&](const std::string &tmp) {
+        append_modes_h5(tmp, load_factors, ordered, rotation, deflate_);
+      });
+  }
+  PetscCall(raise(err));
   num_modes_ = static_cast<int>(modes.size());
   PetscCall(write_xdmf());
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -432,6 +473,65 @@ PetscErrorCode publish_results(MPI_Comm comm, const std::string &from, const std
   }
   PetscCall(raise_from_root(comm, err, PETSC_ERR_FILE_WRITE));
   PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode check_output_room(MPI_Comm comm, const std::string &dir, OutputEstimate &e) {
+  PetscMPIInt rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  e.file_bytes = e.geometry_bytes + e.steps * e.step_bytes;
+  e.peak_bytes = 2.0 * e.file_bytes - e.step_bytes;
+  double fs[2] = {0, 0};
+  if (rank == 0) {
+    const std::uint64_t avail = free_bytes(dir), limit = file_size_limit();
+    const std::uint64_t none = std::numeric_limits<std::uint64_t>::max();
+    fs[0] = avail == none ? INFINITY : static_cast<double>(avail);
+    fs[1] = limit == none ? INFINITY : static_cast<double>(limit);
+  }
+  PetscCallMPI(MPI_Bcast(fs, 2, MPI_DOUBLE, 0, comm));
+  e.free_bytes = fs[0];
+  e.file_limit = fs[1];
+  const std::string plan = std::to_string(e.steps) +
+                           (e.upper_bound ? " step(s) at most" : " step(s)") + " of about " +
+                           format_bytes(e.step_bytes);
+  std::string what;
+  if (e.file_bytes > e.file_limit)
+    what = "solution.h5 would grow to about " + format_bytes(e.file_bytes) + " (" + plan +
+           "), past the file size limit (ulimit -f) of " + format_bytes(e.file_limit);
+  else if (e.peak_bytes > e.free_bytes)
+    what = "the run would need about " + format_bytes(e.peak_bytes) + " in '" + dir + "' (" + plan +
+           "; solution.h5 and its copy with the last step), its file system has " +
+           format_bytes(e.free_bytes) + " free";
+  if (what.empty()) PetscFunctionReturn(PETSC_SUCCESS);
+  const std::string fix = "; write fewer steps (-output_every K) or fields (-output_fields), "
+                          "compress them (-output_compression 1), or choose another folder "
+                          "(-output DIR)";
+  if (e.compressed) {
+    PetscCall(PetscPrintf(comm, "warning: output: %s uncompressed; compressed it may fit%s\n",
+                          what.c_str(), fix.c_str()));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  SETERRQ(comm, PETSC_ERR_USER_INPUT, "output: %s%s", what.c_str(), fix.c_str());
+}
+
+std::string output_estimate_json(const OutputEstimate &e) {
+  std::vector<std::string> names;
+  for (const auto &f : e.fields)
+    names.push_back(json::string(f));
+  return json::object({{"fields", json::array(names)},
+                       {"every", json::integer(e.every)},
+                       {"compression", json::integer(e.compression)},
+                       {"step_bytes", json::number(e.step_bytes)},
+                       {"steps_planned", json::integer(e.steps)},
+                       {"steps_upper_bound", json::boolean(e.upper_bound)},
+                       {"file_bytes_estimate", json::number(e.file_bytes)},
+                       {"peak_bytes_estimate", json::number(e.peak_bytes)},
+                       {"free_bytes", json::number(e.free_bytes)},
+                       {"compressed", json::boolean(e.compressed)}});
+}
+
+bool hdf5_left_unclean() {
+  return io_detail::h5_unclean_flag();
 }
 
 PetscErrorCode remove_results(MPI_Comm comm, const std::string &dir) {

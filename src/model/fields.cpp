@@ -20,6 +20,7 @@
 #include "thinshell/kernels/resultants.hpp"
 #include "thinshell/model/model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -50,14 +51,7 @@ static_assert(values_per_triangle() == OutputSettings::kResultantValuesPerTriang
 
 } // namespace
 
-std::vector<Field> Model::fields(const double *u, double lambda) const {
-  const LocalMesh &m = *mesh_;
-  const std::size_t nt = m.tri.size();
-  const kernels::Kinematics kin = settings_.linear ? kernels::Kinematics::Linear
-                                  : settings_.membrane == MembraneModel::Linear
-                                      ? kernels::Kinematics::SmallStrain
-                                      : kernels::Kinematics::Finite;
-  const bool membrane = settings_.membrane != MembraneModel::None;
+std::vector<Field> Model::field_layout() const {
   std::vector<Field> out;
   for (const auto &f : kFields)
     out.push_back({f.name, FieldCenter::Cell, f.type, {}, f.probe});
@@ -89,6 +83,24 @@ std::vector<Field> Model::fields(const double *u, double lambda) const {
   // Several sections: each triangle's thickness (the face stresses are N/t +- 6 M/t^2 with it).
   const bool thickness = sections_.sections().size() > 1;
   if (thickness) out.push_back({"thickness", FieldCenter::Cell, FieldType::Scalar, {}, false});
+  return out;
+}
+
+std::vector<Field> Model::fields(const double *u, double lambda) const {
+  const LocalMesh &m = *mesh_;
+  const std::size_t nt = m.tri.size();
+  const kernels::Kinematics kin = settings_.linear ? kernels::Kinematics::Linear
+                                  : settings_.membrane == MembraneModel::Linear
+                                      ? kernels::Kinematics::SmallStrain
+                                      : kernels::Kinematics::Finite;
+  const bool membrane = settings_.membrane != MembraneModel::None;
+  std::vector<Field> out = field_layout();
+  const bool plain = sections_.plain();
+  const int plies = sections_.any_laminate() ? sections_.max_plies() : 0;
+  const bool index =
+      std::any_of(out.begin(), out.end(), [](const Field &f) { return f.name == "failure_index"; });
+  const bool thickness =
+      std::any_of(out.begin(), out.end(), [](const Field &f) { return f.name == "thickness"; });
   for (auto &f : out)
     f.values.reserve(nt * static_cast<std::size_t>(f.components()));
   auto append = [](Field &f, const kernels::Mat3 &a) {

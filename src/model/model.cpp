@@ -5,6 +5,7 @@
 #include "terms.hpp"
 #include "thinshell/model/bending.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace thinshell {
@@ -38,6 +39,26 @@ PetscErrorCode Model::setup(const Case &c, const LocalMesh &mesh) {
   }
   supports_.finish();
   PetscCall(make_loads(c, mesh, supports_, terms_));
+  // -output_fields names fields this model has.
+  const std::vector<Field> layout = field_layout();
+  for (const std::string &name : c.output.fields) {
+    if (name == "none") continue;
+    if (std::none_of(layout.begin(), layout.end(),
+                     [&](const Field &f) { return f.name == name; })) {
+      std::string known;
+      for (const Field &f : layout)
+        known += (known.empty() ? "" : ", ") + f.name;
+      SETERRQ(mesh.comm, PETSC_ERR_USER_INPUT,
+              "option -output_fields: this model has no field '%s'; its fields are: %s (or all, "
+              "or none)",
+              name.c_str(), known.c_str());
+    }
+  }
+  PetscCheck(c.output.fields.size() <= 1 ||
+                 std::find(c.output.fields.begin(), c.output.fields.end(), "none") ==
+                     c.output.fields.end(),
+             mesh.comm, PETSC_ERR_USER_INPUT,
+             "option -output_fields: 'none' cannot be combined with field names");
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

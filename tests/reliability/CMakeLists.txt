@@ -65,3 +65,39 @@ thinshell_test(restart_no_edge_rotations ${RESTART_ERROR}
 thinshell_test(internal_error_traceback NP 2
   ARGS ${REL_CASES}/good.yaml -snes_type no_such_snes OUTPUT ${REL_RUN}/internal_error
   EXIT_CODE 1 MATCH "PETSC ERROR.*no_such_snes" LABELS reliability TIMEOUT 60)
+
+# A write that fails mid-run (issue 27): a file size limit, a full file system (a tmpfs mounted
+# for the test: skipped where the test may not mount one), and the output folder renamed away
+# after two steps. Exit 1 with one error line naming the file and errno's text, no signal, the
+# steps saved before intact and equal to an uninterrupted run's, summary.json saying so.
+foreach(mode fsize tmpfs moved)
+  foreach(np 1 2)
+    thinshell_test(write_failure_${mode}_np${np} NP ${np}
+      COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/write_failure.py
+              --thinshell $<TARGET_FILE:thinshell_exe> --mpiexec "${mpiexec_str}" --np ${np}
+              --mode ${mode} --workdir ${REL_RUN}/write_failure_${mode}_np${np} ${ROLLUP}
+      LABELS reliability TIMEOUT 300 PROPERTIES SKIP_RETURN_CODE 77)
+  endforeach()
+endforeach()
+
+# Outputs that fit (issue 27): every k-th step (and the last), a chosen set of fields, HDF5
+# compression, and the estimate of what a run writes against a file size limit (exit 2 before
+# the output folder exists). On 1 and 2 ranks.
+foreach(what every fields compression estimate)
+  foreach(np 1 2)
+    thinshell_test(output_${what}_np${np} NP ${np}
+      COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/output_options.py
+              --thinshell $<TARGET_FILE:thinshell_exe> --mpiexec "${mpiexec_str}" --np ${np}
+              --check ${PROJECT_SOURCE_DIR}/tools/check_output.py
+              --workdir ${REL_RUN}/output_${what}_np${np} --what ${what} ${ROLLUP}
+      LABELS reliability TIMEOUT 300)
+  endforeach()
+endforeach()
+# The arc-length path with -output_every larger than its steps: the steps at the limit points
+# and the last are saved, and they pass check_output.py.
+thinshell_test(output_every_arclength NP 2
+  ARGS ${PROJECT_SOURCE_DIR}/examples/hinged_roof.yaml -output_every 1000
+  OUTPUT ${REL_RUN}/output_every_arclength LABELS reliability TIMEOUT 300
+  CHECK output ${CHECK_OUT} ${REL_RUN}/output_every_arclength
+  CHECK events ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_saved_events.py
+               ${REL_RUN}/output_every_arclength)

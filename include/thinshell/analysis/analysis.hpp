@@ -60,6 +60,9 @@ public:
     options_check_ = f;
     newton_.set_options_check(std::move(f));
   }
+  /// Write the last converged step if -output_every left it unwritten (after run, also when
+  /// it stopped early: a failed Newton, a signal). Collective.
+  PetscErrorCode finish_output(ResultWriter *writer, SolveOutcome &out);
   /// The summary.json sections every analysis has: "analysis" and "stability".
   std::vector<std::pair<std::string, std::string>> summary_sections() const;
   Newton &newton() { return newton_; }
@@ -94,6 +97,25 @@ protected:
   /// The event (if any) between the last two saved steps.
   void find_events(SolveOutcome &out) const;
   virtual const char *name() const = 0;
+
+  /// A converged step -output_every did not write (yet): written when the next step passes an
+  /// event, or by finish_output when it is the last.
+  struct PendingStep {
+    StepRecord rec;
+    Vec u = nullptr;
+    std::vector<std::pair<std::string, Vec>> vectors;
+    std::size_t index = 0; ///< in out.steps
+    bool active = false;
+  };
+  PetscErrorCode write_step_now(ResultWriter *writer, const StepRecord &rec, Vec u,
+                                const std::vector<std::pair<std::string, Vec>> &vectors,
+                                SolveOutcome &out, std::size_t index);
+  PetscErrorCode keep_pending(const StepRecord &rec, Vec u,
+                              const std::vector<std::pair<std::string, Vec>> &vectors,
+                              std::size_t index);
+  void drop_pending();
+  PendingStep pending_;
+  bool write_every_step_ = false; ///< take_over: the restart's steps are all written again
 
   OptionsCheck options_check_;
   const Case *case_ = nullptr;

@@ -171,6 +171,14 @@ struct OutputSettings {
   std::string dir; ///< -output (default results/<case name>)
   std::vector<Probe> probes;
   bool resultants = true; ///< -output_resultants: write the per-triangle resultant fields
+  /// -output_fields: the fields written with each step (empty: all the model has; "none": only
+  /// the displacement and what a restart needs). The model checks the names (Model::setup).
+  std::vector<std::string> fields;
+  int every = 1; ///< -output_every k: write every k-th converged step (the last and events too)
+  static constexpr int kMaxCompression = 9;
+  int compression = 0; ///< -output_compression level: HDF5 deflate (with shuffle), 0: none
+  /// Whether field `name` is written with each step.
+  bool writes_field(const std::string &name) const;
   PetscErrorCode read(OptionReader &o, const std::string &case_name);
 };
 

@@ -90,6 +90,10 @@ struct SummaryInfo {
 /// renamed.
 class ResultWriter {
 public:
+  /// What HDF5 adds to a file per dataset besides its data (object header, links), bounded.
+  static constexpr std::uint64_t kH5BytesPerDataset = 4096;
+  /// Its typical value, for estimates (measured: about 600 bytes with the step's attributes).
+  static constexpr std::uint64_t kH5TypicalBytesPerDataset = 1024;
   /// Create (or reuse) the folder, check that it can be written, and write the rest geometry
   /// (solution.h5 and solution.xdmf with no steps; a summary.json left by an earlier run is
   /// removed, so the folder never pairs new results with an old summary).
@@ -112,8 +116,14 @@ public:
   /// the same); NaN and infinities are written as null. Collective; may be called before open() has
   /// written any step, but needs open() to have succeeded.
   PetscErrorCode write_summary(const SummaryInfo &info, const std::vector<StepRecord> &steps);
+  /// The HDF5 deflate level of solution.h5's larger datasets (-output_compression; 0: none).
+  /// Set before open().
+  void set_compression(int level) { deflate_ = level; }
   const std::string &dir() const { return dir_; }
   int steps_written() const { return steps_written_; }
+  /// The message of the first write that failed (the same on every rank; "" when none did):
+  /// the run reports it in summary.json where there is room to write it.
+  const std::string &failure() const { return failure_; }
 
   /// Buckling modes (each a Vec as write_step takes it, with its load factor): solution.h5
   /// gains /modes/<k>/displacement (nv x 3, gmsh order), with edge unknowns
@@ -135,8 +145,15 @@ private:
   /// Rank 0: copy solution.h5, let `write` add to the copy, and publish it; "" or a message.
   std::string append_h5(const std::function<void(const std::string &)> &write) const;
 
+  /// Rank 0: the size of solution.h5 now (0 when it cannot be read).
+  std::uint64_t h5_file_bytes() const;
+  /// raise_from_root for this writer's files: records the first failure (failure()).
+  PetscErrorCode raise(const std::string &root_error) const;
+
   const LocalMesh *mesh_ = nullptr;
   std::string dir_;
+  mutable std::string failure_;
+  int deflate_ = 0; ///< (written by const writers too)
   int steps_written_ = 0;
   std::vector<double> load_factors_;
   std::vector<std::vector<Field>> step_fields_; ///< per written step: its fields (no values)
@@ -165,6 +182,34 @@ PetscErrorCode write_summary_file(MPI_Comm comm, const std::string &dir, const S
 /// removed first, so that the folder never pairs the new files with an old summary until
 /// write_summary_file writes theirs. Collective; rank 0 moves.
 PetscErrorCode publish_results(MPI_Comm comm, const std::string &from, const std::string &to);
+
+/// What a run will write (the driver fills the counts, check_output_room the rest).
+struct OutputEstimate {
+  double geometry_bytes = 0; ///< the rest geometry (solution.h5 with no steps)
+  double step_bytes = 0;     ///< one step: displacement, edge rotations, state vectors, fields
+  int steps = 0;             ///< the steps it writes (at least: cutbacks may add more)
+  bool upper_bound = false;  ///< steps is a maximum (arc-length), not a count
+  bool compressed = false;   ///< -output_compression > 0: the sizes are upper bounds
+  double file_bytes = 0;     ///< solution.h5 at the end
+  double peak_bytes = 0;     ///< on disk at the last step: the file and its copy with the step
+  double free_bytes = 0;     ///< of the output file system (infinity: unknown)
+  double file_limit = 0;     ///< RLIMIT_FSIZE (infinity: none)
+  std::vector<std::string> fields; ///< the fields written with each step (-output_fields)
+  int every = 1;                   ///< -output_every
+  int compression = 0;             ///< -output_compression
+};
+
+/// Before the output folder is touched: the size of what the run will write against the free
+/// space of the output file system and the file size limit. A run that cannot fit is a user
+/// error (exit 2) with the numbers and what to change; where the sizes are upper bounds
+/// (compression) the run goes on with a warning. Collective; rank 0 looks at the file system.
+PetscErrorCode check_output_room(MPI_Comm comm, const std::string &dir, OutputEstimate &e);
+/// The estimate as summary.json's "output" member.
+std::string output_estimate_json(const OutputEstimate &e);
+
+/// Whether HDF5 failed to close a file of this process (its final flush failed): HDF5 would
+/// crash flushing it again inside MPI_Finalize, so that the driver ends such a run without it.
+bool hdf5_left_unclean();
 
 /// Remove an output folder written only as a staging area (its solution files and summary).
 /// Collective; rank 0 removes.

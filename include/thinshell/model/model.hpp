@@ -99,6 +99,9 @@ public:
   /// (its stresses s11, s22, s12 in its axes at its faces) and "failure_index" (the largest of
   /// the plies'). lambda: the load factor (the temperature scales with it).
   std::vector<Field> fields(const double *u, double lambda) const;
+  /// The fields fields() returns, without values (names, centers, types): the same on every
+  /// rank.
+  std::vector<Field> field_layout() const;
   /// Every triangle's section.
   const SectionMap &sections() const { return sections_; }
   const LocalMesh &mesh() const { return *mesh_; }

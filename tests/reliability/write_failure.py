@@ -1,0 +1,182 @@
+#!/usr/bin/env python3
+"""A write that fails mid-run is an error, not a crash (issue 27, item 1).
+
+    write_failure.py --thinshell EXE --mpiexec "MPIEXEC ARGS" --np N --mode fsize|tmpfs|moved
+                     --workdir DIR CASE.yaml [thinshell options...]
+
+1. CASE into DIR/full, uninterrupted (must exit 0): the reference steps and the size of
+   solution.h5 after each step (from the sizes of its datasets, read back with h5py).
+2. CASE again into an output that fails after a few steps:
+   fsize  the ranks run under a file size limit (RLIMIT_FSIZE, `ulimit -f`) that admits the
+          third step's copy of solution.h5 but not the fourth's;
+   tmpfs  the output folder is on a tmpfs mounted for the test, too small for the fourth step
+          (needs root and mount; otherwise the test is skipped: exit 77);
+   moved  the output folder is renamed away once two steps are saved (a folder that is gone).
+3. The failed run must exit 1 by itself, with exactly one line 'thinshell: error:' that names
+   solution.h5 (or the folder) and the reason (errno's text), no PETSc traceback, no signal, no
+   core dump; every step it saved must be readable and equal to the reference's (1e-12), no
+   *.tmp left beside them, and summary.json (where there was room) must say converged false
+   with the message of the step that could not be saved.
+"""
+import argparse
+import glob
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+
+ERROR = "thinshell: error:"
+NOISE = ("PETSC ERROR", "Segmentation", "core dumped", "signal")
+
+
+def fail(msg):
+    sys.exit("FAIL: " + msg)
+
+
+def launcher(args):
+    if args.np == 1 and args.mode != "fsize":
+        return [args.thinshell]
+    return args.mpiexec.split() + ["-n", str(args.np)]
+
+
+def steps_of(folder):
+    with h5py.File(os.path.join(folder, "solution.h5"), "r") as f:
+        n = int(f.attrs["num_steps"])
+        return [np.array(f[f"/steps/{k}/displacement"]) for k in range(n)]
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--thinshell", required=True)
+    ap.add_argument("--mpiexec", default="")
+    ap.add_argument("--np", type=int, default=1)
+    ap.add_argument("--mode", choices=("fsize", "tmpfs", "moved"), required=True)
+    ap.add_argument("--workdir", required=True)
+    ap.add_argument("case")
+    args, extra = ap.parse_known_args()
+    os.makedirs(args.workdir, exist_ok=True)
+    full = os.path.join(args.workdir, "full")
+    shutil.rmtree(full, ignore_errors=True)
+    env = dict(os.environ)
+    # Open MPI's shared-memory transport sizes its backing file with ftruncate, which a file
+    # size limit refuses: the ranks talk over tcp in this test.
+    env["OMPI_MCA_btl"] = "self,tcp"
+
+    base = launcher(args)
+    exe = [args.thinshell] if base[0] != args.thinshell else []
+    r = subprocess.run(base + exe + [args.case] + extra + ["-output", full], env=env,
+                       stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
+    if r.returncode != 0:
+        print(r.stdout[-3000:])
+        fail(f"the reference run exited {r.returncode}")
+    reference = steps_of(full)
+    if len(reference) < 6:
+        fail(f"the reference run saved {len(reference)} steps; the test needs at least 6")
+    # solution.h5 grows by about the same amount every step.
+    per_step = os.path.getsize(os.path.join(full, "solution.h5")) / (len(reference) + 1)
+
+    out = os.path.join(args.workdir, args.mode)
+    mounted = None
+    cmd = list(base)
+    if args.mode == "fsize":
+        # Room for the copy with the third step (about 4 step sizes), not for the fourth's.
+        limit = int(4.5 * per_step)
+        cmd += [sys.executable, "-c",
+                "import os, resource, sys; resource.setrlimit(resource.RLIMIT_FSIZE, "
+                f"({limit}, {limit})); os.execv(sys.argv[1], sys.argv[1:])", args.thinshell]
+        reason = "File too large"
+    elif args.mode == "tmpfs":
+        mounted = os.path.join(args.workdir, "tmpfs")
+        os.makedirs(mounted, exist_ok=True)
+        subprocess.run(["umount", mounted], stderr=subprocess.DEVNULL)
+        # The folder holds solution.h5 and its copy with the next step: about 2 (k + 1) step
+        # sizes for the k-th; room for the third, not the fourth.
+        size_kb = int(8.5 * per_step / 1024) + 64
+        m = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size_kb}k", "tmpfs", mounted],
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        if m.returncode != 0:
+            print("SKIP: cannot mount a tmpfs here: " + m.stdout.strip())
+            sys.exit(77)
+        out = os.path.join(mounted, "out")
+        cmd += exe
+        reason = "No space left on device"
+    else:
+        cmd += exe
+        reason = "No such file or directory"
+    shutil.rmtree(out, ignore_errors=True)
+    cmd += [args.case] + extra + ["-output", out]
+    print("+", " ".join(cmd), flush=True)
+    try:
+        p = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                             text=True)
+        moved = None
+        if args.mode == "moved":
+            deadline = time.time() + 300
+            while time.time() < deadline and p.poll() is None:
+                try:
+                    with open(os.path.join(out, "summary.json"), encoding="utf-8") as f:
+                        if len(json.load(f)["steps"]) >= 2:
+                            break
+                except (OSError, ValueError, KeyError):
+                    pass
+                time.sleep(0.01)
+            moved = out + ".moved"
+            shutil.rmtree(moved, ignore_errors=True)
+            os.rename(out, moved)
+        text, _ = p.communicate(timeout=600)
+        rc = p.returncode
+        print(text[-4000:])
+        folder = moved or out
+        if rc != 1:
+            fail(f"exit status {rc}, expected 1" + (" (a signal)" if rc < 0 or rc > 128 else ""))
+        errors = [l for l in text.splitlines() if l.startswith(ERROR)]
+        if len(errors) != 1:
+            fail(f"{len(errors)} error lines, expected exactly one")
+        line = errors[0]
+        if reason not in line:
+            fail(f"the error line does not give the reason '{reason}': {line}")
+        if args.mode != "moved" and "solution.h5" not in line:
+            fail(f"the error line does not name solution.h5: {line}")
+        for n in NOISE:
+            if n in text:
+                fail(f"the output holds '{n}'")
+        if glob.glob(os.path.join(folder, "core*")):
+            fail("a core file was written")
+        saved = steps_of(folder)
+        lo = 2 if args.mode == "moved" else 1
+        if not lo <= len(saved) < len(reference):
+            fail(f"{len(saved)} steps saved, expected {lo} to {len(reference) - 1}")
+        for k, u in enumerate(saved):
+            ref = reference[k]
+            err = np.max(np.abs(u - ref)) / max(np.max(np.abs(ref)), 1e-300)
+            if err > 1e-12:
+                fail(f"saved step {k} differs from the reference by {err:.3e}")
+        left = glob.glob(os.path.join(folder, "*.tmp"))
+        if left:
+            fail(f"temporary files left: {left}")
+        with open(os.path.join(folder, "summary.json"), encoding="utf-8") as f:
+            summary = json.load(f)
+        if summary.get("converged") is not False:
+            fail("summary.json does not say converged false")
+        msg = summary.get("message", "")
+        if args.mode == "moved":
+            # The folder is gone: its summary is the last one written there.
+            if not msg.startswith("running:"):
+                fail(f"summary.json's message '{msg}' is not the last good one")
+        elif f"cannot save step {len(saved) + 1}" not in msg:
+            if not (args.mode == "tmpfs" and msg.startswith("running:")):
+                fail(f"summary.json's message '{msg}' does not name the step not saved")
+        print(f"OK: exit 1, one error line, {len(saved)} step(s) intact; {line}")
+    finally:
+        if mounted:
+            subprocess.run(["umount", mounted], stderr=subprocess.DEVNULL)
+
+
+if __name__ == "__main__":
+    main()
