@@ -114,6 +114,16 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sections/CMakeLists.txt)
   add_subdirectory(sections)
 endif()
 
+# Timing in summary.json, each phase counted once, for every analysis (issue 27; tests/timing).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/timing/CMakeLists.txt)
+  add_subdirectory(timing)
+endif()
+
+# Many ranks: 1 and 8 ranks agree, the memory estimate per rank at 8 (issue 27; tests/ranks).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ranks/CMakeLists.txt)
+  add_subdirectory(ranks)
+endif()
+
 # Documentation: the links of README.md and docs/, no references outside the repository.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/docs/CMakeLists.txt)
   add_subdirectory(docs)

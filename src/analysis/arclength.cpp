@@ -220,7 +220,14 @@ PetscErrorCode ArcLengthAnalysis::run(ResultWriter *writer, SolveOutcome &out,
                                       const RestartReader *restart, const StepCallback &on_step) {
   MPI_Comm comm = model_->mesh().comm;
   const StepSettings &st = case_->steps;
+  // The solve time is the run's wall time (every solve with its assemblies and factorizations,
+  // the stability checks, recording and writing each step): summary.json's solve_s, which holds
+  // the assembly time; the summary rewritten after each step has it so far.
   const double t_start = MPI_Wtime();
+  const StepCallback timed = [&out, &on_step, t_start](const SolveOutcome &o) -> PetscErrorCode {
+    out.solve_seconds = MPI_Wtime() - t_start;
+    return on_step ? on_step(o) : PETSC_SUCCESS;
+  };
   PetscFunctionBeginUser;
   out = SolveOutcome();
   load_rate_.clear();
@@ -440,12 +447,12 @@ PetscErrorCode ArcLengthAnalysis::run(ResultWriter *writer, SolveOutcome &out,
                           k, nmax, lambda, nr.reason_text.c_str(), nr.iterations, nr.residual_norm,
                           energy_text(rec.energy).c_str(), ds_used, stab.c_str()));
     if (!tangent_ok) {
-      PetscCall(save_step(rec, u_, writer, out, on_step));
+      PetscCall(save_step(rec, u_, writer, out, timed));
       PetscCall(fail_on_tangent(writer, out, t_start));
       PetscCall(VecDestroy(&bn));
       PetscFunctionReturn(PETSC_SUCCESS);
     }
-    PetscCall(save_step(rec, u_, writer, out, on_step, {{"path_tangent", bn}}));
+    PetscCall(save_step(rec, u_, writer, out, timed, {{"path_tangent", bn}}));
     PetscCall(VecCopy(u_, un_));
     ln = lambda;
     ds = ds_next;

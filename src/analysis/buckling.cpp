@@ -44,7 +44,6 @@ private:
   std::vector<double> factors_;
   std::vector<Vec> modes_;
   int converged_ = 0;
-  double seconds_ = 0;
   std::string eps_text_;
 };
 
@@ -82,7 +81,6 @@ PetscErrorCode BucklingAnalysis::prepare() {
   Mat J = assembler_->matrix(), K0 = nullptr, K1 = nullptr;
   Vec q;
   PetscFunctionBeginUser;
-  const double t0 = MPI_Wtime();
   // Prebuckling: K0 u0 = q, the linear response to the loads at load factor 1.
   PetscCall(VecZeroEntries(u_));
   PetscCall(assembler_->impose_constraints(u_, 0.0));
@@ -245,13 +243,16 @@ PetscErrorCode BucklingAnalysis::prepare() {
   PetscCall(MatDestroy(&K0));
   PetscCall(MatDestroy(&K1));
   PetscCall(VecDestroy(&q));
-  seconds_ = MPI_Wtime() - t0;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 PetscErrorCode BucklingAnalysis::run(ResultWriter *writer, SolveOutcome &out,
                                      const RestartReader *restart, const StepCallback &on_step) {
   MPI_Comm comm = model_->mesh().comm;
+  // The solve time of run(): writing the prebuckling state and the modes. The driver adds the
+  // time of prepare(), which did the computation (before the output folder opened, so that a
+  // case without compression is an error that writes nothing).
+  const double t_start = MPI_Wtime();
   PetscFunctionBeginUser;
   out = SolveOutcome();
   PetscCheck(!restart, comm, PETSC_ERR_USER_INPUT,
@@ -278,7 +279,7 @@ PetscErrorCode BucklingAnalysis::run(ResultWriter *writer, SolveOutcome &out,
                                  json::integer(static_cast<long long>(writer ? modes_.size() : 0))},
                                 {"eigensolver", json::string(eps_text_)}}));
   out.converged = true;
-  out.solve_seconds = seconds_;
+  out.solve_seconds = MPI_Wtime() - t_start;
   if (on_step) PetscCall(on_step(out));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -41,6 +41,14 @@ PetscErrorCode LoadControlAnalysis::run(ResultWriter *writer, SolveOutcome &out,
                                         const RestartReader *restart, const StepCallback &on_step) {
   MPI_Comm comm = model_->mesh().comm;
   Vec u_prev, u_last;
+  // The solve time is the run's wall time (Newton with its assemblies and factorizations, the
+  // predictors, the stability checks, recording and writing each step): summary.json's solve_s,
+  // which holds the assembly time; the summary rewritten after each step has it so far.
+  const double t_start = MPI_Wtime();
+  const StepCallback timed = [&out, &on_step, t_start](const SolveOutcome &o) -> PetscErrorCode {
+    out.solve_seconds = MPI_Wtime() - t_start;
+    return on_step ? on_step(o) : PETSC_SUCCESS;
+  };
   PetscFunctionBeginUser;
   out = SolveOutcome();
   load_rate_.clear();
@@ -135,7 +143,7 @@ PetscErrorCode LoadControlAnalysis::run(ResultWriter *writer, SolveOutcome &out,
                               "iteration(s), |F| %.3e, %s%s\n",
                               k, nsteps, lam, nr.reason_text.c_str(), nr.iterations,
                               nr.residual_norm, energy_text(rec.energy).c_str(), stab.c_str()));
-        PetscCall(save_step(rec, u_, writer, out, on_step));
+        PetscCall(save_step(rec, u_, writer, out, timed));
         PetscCall(VecCopy(u_prev, u_last));
         lambda_last = from;
         done = lam;
@@ -221,7 +229,7 @@ PetscErrorCode LoadControlAnalysis::run(ResultWriter *writer, SolveOutcome &out,
         failed.residual_norm = nr.residual_norm;
         out.steps.push_back(failed);
         out.converged = false;
-        out.solve_seconds = newton_.seconds();
+        out.solve_seconds = MPI_Wtime() - t_start;
         PetscCall(VecDestroy(&u_prev));
         PetscCall(VecDestroy(&u_last));
         PetscFunctionReturn(PETSC_SUCCESS);
@@ -234,7 +242,7 @@ PetscErrorCode LoadControlAnalysis::run(ResultWriter *writer, SolveOutcome &out,
     }
   }
   if (!stopped) out.converged = true;
-  out.solve_seconds = newton_.seconds();
+  out.solve_seconds = MPI_Wtime() - t_start;
   PetscCall(VecDestroy(&u_prev));
   PetscCall(VecDestroy(&u_last));
   PetscFunctionReturn(PETSC_SUCCESS);
