@@ -66,9 +66,10 @@ thinshell_test(internal_error_traceback NP 2
   ARGS ${REL_CASES}/good.yaml -snes_type no_such_snes OUTPUT ${REL_RUN}/internal_error
   EXIT_CODE 1 MATCH "PETSC ERROR.*no_such_snes" LABELS reliability TIMEOUT 60)
 
-# A write that fails mid-run (issue 27): a file size limit, a full file system (a tmpfs mounted
-# for the test: skipped where the test may not mount one), and the output folder renamed away
-# after two steps. Exit 1 with one error line naming the file and errno's text, no signal, the
+# A write that fails mid-run (issue 27), once two steps are saved: a file size limit set on the
+# ranks, a file system filled up (a tmpfs mounted for the test: skipped where the test may not
+# mount one), and the output folder renamed away. The roll-up in 100 steps, so that the run is
+# still going when the output stops taking more. Exit 1 with one error line naming the file and errno's text, no signal, the
 # steps saved before intact and equal to an uninterrupted run's, summary.json saying so.
 foreach(mode fsize tmpfs moved)
   foreach(np 1 2)
@@ -76,6 +77,7 @@ foreach(mode fsize tmpfs moved)
       COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/write_failure.py
               --thinshell $<TARGET_FILE:thinshell_exe> --mpiexec "${mpiexec_str}" --np ${np}
               --mode ${mode} --workdir ${REL_RUN}/write_failure_${mode}_np${np} ${ROLLUP}
+              -load_steps 100 -mesh_size 0.15
       LABELS reliability TIMEOUT 300 PROPERTIES SKIP_RETURN_CODE 77)
   endforeach()
 endforeach()

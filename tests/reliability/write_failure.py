@@ -6,12 +6,13 @@
 
 1. CASE into DIR/full, uninterrupted (must exit 0): the reference steps and the size of
    solution.h5 after each step (from the sizes of its datasets, read back with h5py).
-2. CASE again into an output that fails after a few steps:
-   fsize  the ranks run under a file size limit (RLIMIT_FSIZE, `ulimit -f`) that admits the
-          third step's copy of solution.h5 but not the fourth's;
-   tmpfs  the output folder is on a tmpfs mounted for the test, too small for the fourth step
-          (needs root and mount; otherwise the test is skipped: exit 77);
-   moved  the output folder is renamed away once two steps are saved (a folder that is gone).
+2. CASE again; once two steps are saved (the run has passed its check of the output size before
+   the first step), the output stops taking more:
+   fsize  a file size limit (RLIMIT_FSIZE, prlimit on every rank) that does not admit the copy
+          of solution.h5 with the third step;
+   tmpfs  the output folder is on a tmpfs mounted for the test, and a file fills it but for less
+          than the third step needs (needs root and mount; otherwise the test is skipped: exit 77);
+   moved  the output folder is renamed away (a folder that is gone).
 3. The failed run must exit 1 by itself, with exactly one line 'thinshell: error:' that names
    solution.h5 (or the folder) and the reason (errno's text), no PETSc traceback, no signal, no
    core dump; every step it saved must be readable and equal to the reference's (1e-12), no
@@ -22,6 +23,7 @@ import argparse
 import glob
 import json
 import os
+import resource
 import shutil
 import signal
 import subprocess
@@ -40,9 +42,24 @@ def fail(msg):
 
 
 def launcher(args):
-    if args.np == 1 and args.mode != "fsize":
+    if args.np == 1:
         return [args.thinshell]
     return args.mpiexec.split() + ["-n", str(args.np)]
+
+
+def rank_pids(thinshell, out):
+    """The processes of the run writing into out (the ranks, not mpiexec)."""
+    r = subprocess.run(["pgrep", "-f", out], stdout=subprocess.PIPE, text=True)
+    pids = []
+    for pid in r.stdout.split():
+        try:
+            with open(f"/proc/{pid}/exe") as _:
+                pass
+            if os.path.realpath(f"/proc/{pid}/exe") == os.path.realpath(thinshell):
+                pids.append(int(pid))
+        except OSError:
+            pass
+    return pids
 
 
 def steps_of(folder):
@@ -85,30 +102,24 @@ def main():
     mounted = None
     cmd = list(base)
     if args.mode == "fsize":
-        # Room for the copy with the third step (about 4 step sizes), not for the fourth's.
-        limit = int(4.5 * per_step)
-        cmd += [sys.executable, "-c",
-                "import os, resource, sys; resource.setrlimit(resource.RLIMIT_FSIZE, "
-                f"({limit}, {limit})); os.execv(sys.argv[1], sys.argv[1:])", args.thinshell]
         reason = "File too large"
     elif args.mode == "tmpfs":
         mounted = os.path.join(args.workdir, "tmpfs")
         os.makedirs(mounted, exist_ok=True)
         subprocess.run(["umount", mounted], stderr=subprocess.DEVNULL)
-        # The folder holds solution.h5 and its copy with the next step: about 2 (k + 1) step
-        # sizes for the k-th; room for the third, not the fourth.
-        size_kb = int(8.5 * per_step / 1024) + 64
+        # Room for the whole run as its estimate counts it (the file and its copy at the last
+        # step), so that it starts; the filler takes most of it later.
+        size_kb = int(2.5 * per_step * (len(reference) + 2) / 1024) + 256
         m = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size_kb}k", "tmpfs", mounted],
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         if m.returncode != 0:
             print("SKIP: cannot mount a tmpfs here: " + m.stdout.strip())
             sys.exit(77)
         out = os.path.join(mounted, "out")
-        cmd += exe
         reason = "No space left on device"
     else:
-        cmd += exe
         reason = "No such file or directory"
+    cmd += exe
     shutil.rmtree(out, ignore_errors=True)
     cmd += [args.case] + extra + ["-output", out]
     print("+", " ".join(cmd), flush=True)
@@ -116,16 +127,36 @@ def main():
         p = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                              text=True)
         moved = None
-        if args.mode == "moved":
-            deadline = time.time() + 300
-            while time.time() < deadline and p.poll() is None:
-                try:
-                    with open(os.path.join(out, "summary.json"), encoding="utf-8") as f:
-                        if len(json.load(f)["steps"]) >= 2:
-                            break
-                except (OSError, ValueError, KeyError):
-                    pass
-                time.sleep(0.01)
+        deadline = time.time() + 300
+        while time.time() < deadline and p.poll() is None:
+            try:
+                with open(os.path.join(out, "summary.json"), encoding="utf-8") as f:
+                    if len(json.load(f)["steps"]) >= 2:
+                        break
+            except (OSError, ValueError, KeyError):
+                pass
+            time.sleep(0.01)
+        if args.mode == "fsize":
+            # The copy with the third step holds about four step sizes.
+            limit = int(3.5 * per_step)
+            pids = rank_pids(args.thinshell, out)
+            if len(pids) != args.np:
+                fail(f"found {len(pids)} rank processes of the run, expected {args.np}")
+            for pid in pids:
+                resource.prlimit(pid, resource.RLIMIT_FSIZE, (limit, limit))
+        elif args.mode == "tmpfs":
+            st = os.statvfs(mounted)
+            free = st.f_bavail * st.f_frsize
+            left = max(0, free - int(1.5 * per_step))
+            try:  # the run writes meanwhile: the file system may fill before the filler does
+                with open(os.path.join(mounted, "filler"), "wb") as f:
+                    while left > 0:
+                        n = min(left, 1 << 20)
+                        f.write(b"\0" * n)
+                        left -= n
+            except OSError:
+                pass
+        else:
             moved = out + ".moved"
             shutil.rmtree(moved, ignore_errors=True)
             os.rename(out, moved)
@@ -149,7 +180,7 @@ def main():
         if glob.glob(os.path.join(folder, "core*")):
             fail("a core file was written")
         saved = steps_of(folder)
-        lo = 2 if args.mode == "moved" else 1
+        lo = 2
         if not lo <= len(saved) < len(reference):
             fail(f"{len(saved)} steps saved, expected {lo} to {len(reference) - 1}")
         for k, u in enumerate(saved):
@@ -170,7 +201,9 @@ def main():
             if not msg.startswith("running:"):
                 fail(f"summary.json's message '{msg}' is not the last good one")
         elif f"cannot save step {len(saved) + 1}" not in msg:
-            if not (args.mode == "tmpfs" and msg.startswith("running:")):
+            # The output may have filled between the writer's check and HDF5's write: then the
+            # run ends at once after the one line, and the last summary written stays.
+            if not msg.startswith("running:"):
                 fail(f"summary.json's message '{msg}' does not name the step not saved")
         print(f"OK: exit 1, one error line, {len(saved)} step(s) intact; {line}")
     finally:
