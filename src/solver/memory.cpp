@@ -25,9 +25,13 @@ double mem_available() {
 
 double predicted_memory(double unknowns, double nonzeros, int ranks, FactorKind factor) {
   const double n = std::max(2.0, unknowns);
-  double total = ranks * 60e6;
+  // 60 MB a rank of its own, and the libraries' code (about 80 MB, shared by the ranks of a
+  // machine: counted once). The factor's fit is raised by 1.2 to bound what was measured, not
+  // to match it: at 1.15e5 unknowns the largest rank used 1.11 times its share on 1, 2 and 8
+  // ranks (tests/ranks measures the proportional set size of each rank).
+  double total = ranks * 60e6 + 80e6;
   if (factor != FactorKind::None)
-    total += (factor == FactorKind::Cholesky ? 0.65 : 1.0) * 640.0 * n * std::log(n) *
+    total += 1.2 * (factor == FactorKind::Cholesky ? 0.65 : 1.0) * 640.0 * n * std::log(n) *
              (ranks > 1 ? 1.17 : 1.0);
   else
     total += 4 * 12.0 * nonzeros + 40 * 8.0 * n;
