@@ -124,6 +124,9 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ranks/CMakeLists.txt)
   add_subdirectory(ranks)
 endif()
 
+# The fuzz corpus (issue 27): mutated examples and meshes on 1 and 2 ranks (tests/fuzz).
+add_subdirectory(fuzz)
+
 # Documentation: the links of README.md and docs/, no references outside the repository.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/docs/CMakeLists.txt)
   add_subdirectory(docs)

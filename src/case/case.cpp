@@ -41,6 +41,43 @@ const char *const kPrefixes[] = {"section_",     "mesh_",      "model_",   "mate
                                  "reference_",   "memory_",    "analysis", "arclength", "buckling",
                                  "imperfection", "stability_", "solver",   "accuracy"};
 
+// The first words (up to the first '_') of the options PETSc and SLEPc 3.18 and the packages
+// they drive read: their objects' prefixes and global options (-ksp_type, -log_view,
+// -malloc_debug, -on_error_abort, ...) and the nested prefixes of their solvers (-sub_, -mg_,
+// -fieldsplit_, -st_, -redundant_, ...), generously. An option that starts with none of them and
+// with no thinshell prefix is read by nobody: it is an error before anything runs, not after the
+// first solve (by then the output folder is written).
+const char kPetscWords[] =
+    " adapt adaptor all ao asm blas bv check checkfunctionlist checkstack citations coarse "
+    " compare conv convest da debug debugger default device disable display dll dm dmcomposite "
+    " dmnetwork dmplex dmsnes dmts down draw drawaxis ds eps error fas fieldsplit fn fp gamg gdsw "
+    " get global globaltonatural glvis h help history hpddm hwloc hypre info interp is "
+    " islocaltoglobalmapping ksp levels lg library lme log malloc mat matconvert matis matload "
+    " matmatmatmult matmatmult matmattransmult matptap matrart matstash mattransposematmult "
+    " memory mfn mg ml mpi mpidump mumps nep no noise noshared not nox npc objects omp on openmp "
+    " options papi partition pc pep petsc petscds petscdualspace petscfe petscfv petsclimiter "
+    " petscpartitioner petscsection petscsf petscspace pf popen print psubcomm python random "
+    " redundant rg saws schur section sf shared skip slepc snes splitreduction st stag start stop "
+    " sub superlu svd sys tao telescope tmp tmpdir ts up use v vec vecload vecscatter vecstash "
+    " version view viewer viewfromoptions x ";
+
+bool petsc_word(const char *name) {
+  const char *us = std::strchr(name, '_');
+  const std::string word =
+      " " + std::string(name, us ? static_cast<std::size_t>(us - name) : std::strlen(name)) + " ";
+  return word.size() > 2 && std::strstr(kPetscWords, word.c_str()) != nullptr;
+}
+
+// A thinshell option group named alone (-bc, -material: a YAML key with nothing under it).
+bool group_word(const char *name) {
+  for (const char *p : kPrefixes) {
+    const std::size_t n = std::strlen(p);
+    if (p[n - 1] == '_' && std::strlen(name) == n - 1 && std::strncmp(name, p, n - 1) == 0)
+      return true;
+  }
+  return false;
+}
+
 // -accuracy remeshes the .geo at smaller and smaller sizes and estimates the probes' errors.
 PetscErrorCode check_accuracy_case(MPI_Comm comm, const Case &c) {
   PetscFunctionBeginUser;
@@ -187,6 +224,8 @@ PetscErrorCode check_unused_options(MPI_Comm comm, bool all, const char *defer,
     bool ours = all && !(defer && std::strncmp(nm, defer, std::strlen(defer)) == 0);
     for (const char *p : kPrefixes)
       ours = ours || std::strncmp(nm, p, std::strlen(p)) == 0;
+    ours = ours || group_word(nm) ||
+           (!petsc_word(nm) && !(defer && std::strncmp(nm, defer, std::strlen(defer)) == 0));
     // SLEPc's options of the stability check (-stability_eps_monitor, ...) are read when the
     // first step is checked (which checks them).
     for (const char *p : kStabilitySlepc)

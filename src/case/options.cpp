@@ -5,7 +5,9 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
 
 namespace thinshell {
@@ -45,11 +47,54 @@ std::string fmt(double v) {
   return s.str();
 }
 
+namespace {
+
+// A value for a message: control characters as \n, \t or \xNN, at most 80 characters.
+std::string escaped(const char *v) {
+  std::string s;
+  for (const char *c = v; *c && s.size() < 80; ++c) {
+    const auto u = static_cast<unsigned char>(*c);
+    if (u == '\n')
+      s += "\\n";
+    else if (u == '\t')
+      s += "\\t";
+    else if (u < 32 || u == 127) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", u);
+      s += hex;
+    } else
+      s += *c;
+  }
+  return s + (std::strlen(v) > 80 ? "..." : "");
+}
+
+} // namespace
+
 PetscErrorCode OptionReader::string(const char *name, const char *help, const std::string &def,
                                     std::string &value, PetscBool *set) {
   char buf[PETSC_MAX_PATH_LEN];
   PetscOptionItems *PetscOptionsObject = items_;
   PetscFunctionBeginUser;
+  // The value whole (PetscOptionsString below cuts it at the buffer's size): every thinshell
+  // option is a line of text, so a control character but a tab (a newline from a YAML "\n") is
+  // an error that shows it, and so is a value longer than the buffer.
+  const char *raw = nullptr;
+  PetscBool given = PETSC_FALSE;
+  PetscCall(PetscOptionsFindPair(nullptr, nullptr, name, &raw, &given));
+  if (given && raw) {
+    const std::size_t n = std::strlen(raw);
+    PetscCheck(n < sizeof buf, comm_, PETSC_ERR_USER_INPUT,
+               "option %s: the value is %zu characters long, more than the %zu thinshell reads "
+               "('%s')",
+               name, n, sizeof buf - 1, escaped(raw).c_str());
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto u = static_cast<unsigned char>(raw[i]);
+      PetscCheck((u >= 32 && u != 127) || u == '\t', comm_, PETSC_ERR_USER_INPUT,
+                 "option %s: the value holds a control character (\\x%02x) at position %zu: "
+                 "'%s'; values are one line of text",
+                 name, u, i + 1, escaped(raw).c_str());
+    }
+  }
   PetscCall(PetscStrncpy(buf, def.c_str(), sizeof buf));
   PetscCall(PetscOptionsString(name, help, "thinshell", buf, buf, sizeof buf, set));
   value = buf;

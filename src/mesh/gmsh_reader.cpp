@@ -1,9 +1,12 @@
 // Mesh input through the gmsh C++ API: .msh (2 and 4, ASCII and binary) and .geo meshed here.
 #include "thinshell/mesh/surface_mesh.hpp"
 
+#include "msh_check.hpp"
+
 #include <gmsh.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <mutex>
 #include <numeric>
@@ -13,6 +16,12 @@
 namespace thinshell {
 
 namespace {
+
+std::string fmt_g(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
 
 std::string extension(const std::string &path) {
   const auto dot = path.find_last_of('.');
@@ -76,6 +85,56 @@ const char *dim_word(int dim) {
   return dim == 0 ? "point" : dim == 1 ? "curve" : "surface";
 }
 
+// Coordinates beyond this make the squared lengths of the checks and the model overflow.
+constexpr double kMaxCoordinate = 1e150;
+// A .geo meshed at -mesh_size h whose extent is more than this many h would not fit in memory
+// (at least as many triangles, squared on a surface): gmsh would mesh until killed.
+constexpr double kMaxExtentPerSize = 1e8;
+
+std::string point_text(const double *x) {
+  std::ostringstream s;
+  s << "(" << x[0] << ", " << x[1] << ", " << x[2] << ")";
+  return s.str();
+}
+
+// The element types gmsh knows, for the structure check of a .msh.
+msh_check::ElementType element_type(int type) {
+  try {
+    std::string name;
+    int dim, order, nodes, primary;
+    std::vector<double> local;
+    gmsh::model::mesh::getElementProperties(type, name, dim, order, nodes, local, primary);
+    return {nodes, dim};
+  } catch (...) {
+    return {0, 0};
+  }
+}
+
+// Before a .geo is meshed: a finite geometry within kMaxCoordinate, and at -mesh_size h an
+// extent of at most kMaxExtentPerSize h.
+void check_geometry(const std::string &path, double mesh_size) {
+  double lo[3], hi[3];
+  try {
+    gmsh::model::getBoundingBox(-1, -1, lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+  } catch (...) {
+    return; // no entities: "no triangles" below
+  }
+  double extent = 0;
+  for (int d = 0; d < 3; ++d) {
+    if (lo[d] > hi[d]) return; // an empty box
+    if (!(std::fabs(lo[d]) <= kMaxCoordinate && std::fabs(hi[d]) <= kMaxCoordinate))
+      throw MeshError("mesh file '" + path + "': the geometry spans " + point_text(lo) + " to " +
+                      point_text(hi) + ", beyond +-" + fmt_g(kMaxCoordinate) +
+                      " where squared lengths overflow; check the points' coordinates");
+    extent = std::max(extent, hi[d] - lo[d]);
+  }
+  if (mesh_size > 0 && extent > kMaxExtentPerSize * mesh_size)
+    throw MeshError("mesh file '" + path + "': -mesh_size " + fmt_g(mesh_size) + " is " +
+                    fmt_g(mesh_size / extent) + " of the geometry's extent " + fmt_g(extent) +
+                    ": gmsh would make more than " + fmt_g(kMaxExtentPerSize * kMaxExtentPerSize) +
+                    " triangles; give a size above " + fmt_g(extent / kMaxExtentPerSize));
+}
+
 } // namespace
 
 SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts) {
@@ -108,10 +167,14 @@ SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts) {
   std::vector<std::size_t> node_tags;
   std::vector<double> coords, param;
   gmsh::vectorpair physicals;
+  // gmsh trusts a .msh's counts (one off corrupts its heap): its structure first.
+  const msh_check::MshFacts facts =
+      ext == ".msh" ? msh_check::check_file(path, element_type) : msh_check::MshFacts();
   try {
     gmsh::open(path);
     GmshSession::check();
     if (ext == ".geo") {
+      check_geometry(path, opts.mesh_size);
       if (opts.mesh_size > 0) {
         gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
         gmsh::option::setNumber("Mesh.MeshSizeMax", opts.mesh_size);
@@ -146,6 +209,8 @@ SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts) {
       }
     }
     gmsh::model::mesh::getNodes(node_tags, coords, param, -1, -1, false, false);
+  } catch (const MeshError &) {
+    throw;
   } catch (...) {
     // gmsh says only "Error loading" for a .msh cut short; say what that usually means.
     throw MeshError("cannot read mesh '" + path + "': " + GmshSession::errors() +
@@ -167,6 +232,18 @@ SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts) {
       auto &v = others[name];
       v.insert(v.end(), elem_tags[i].begin(), elem_tags[i].end());
     }
+  }
+  // What the file holds beside the triangles of a family (gmsh's API reports a family by the
+  // type of its first element).
+  for (const auto &[type, tags] : facts.other_surface_elements) {
+    std::string name;
+    int edim, order, nn, np;
+    std::vector<double> lc;
+    gmsh::model::mesh::getElementProperties(type, name, edim, order, nn, lc, np);
+    auto &v = others[name];
+    v.insert(v.end(), tags.begin(), tags.end());
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
   }
   if (!others.empty()) {
     std::string msg = "mesh '" + path + "' has surface elements that are not 3-node triangles:";
@@ -193,6 +270,22 @@ SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts) {
   std::vector<std::size_t> used(tri_nodes);
   std::sort(used.begin(), used.end());
   used.erase(std::unique(used.begin(), used.end()), used.end());
+  {
+    // Two triangles with one element tag: the output (in file order, by tag) and the
+    // partition's bookkeeping need each tag once.
+    std::vector<std::size_t> tags(mesh.tri_tag);
+    std::sort(tags.begin(), tags.end());
+    const auto dup = std::adjacent_find(tags.begin(), tags.end());
+    if (dup != tags.end()) {
+      const std::size_t first = *dup;
+      const auto n = tags.size() -
+                     static_cast<std::size_t>(std::unique(tags.begin(), tags.end()) - tags.begin());
+      throw MeshError("mesh '" + path + "': " + std::to_string(n) +
+                      " triangle element tag(s) used more than once, the first " +
+                      std::to_string(first) +
+                      "; every element needs a tag of its own (renumber the elements in gmsh)");
+    }
+  }
   std::unordered_map<std::size_t, int> vertex_of;
   vertex_of.reserve(used.size());
   mesh.node_tag = used;
@@ -205,6 +298,27 @@ SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts) {
     for (int d = 0; d < 3; ++d)
       mesh.x[v][d] = coords[3 * it->second + d];
     vertex_of[used[v]] = static_cast<int>(v);
+  }
+  {
+    // Coordinates a triangle uses: finite, and small enough to square.
+    std::vector<std::size_t> bad;
+    for (std::size_t v = 0; v < used.size(); ++v)
+      for (int d = 0; d < 3; ++d)
+        if (!(std::fabs(mesh.x[v][d]) <= kMaxCoordinate)) {
+          bad.push_back(v);
+          break;
+        }
+    if (!bad.empty()) {
+      std::string msg = "mesh '" + path + "': " + std::to_string(bad.size()) +
+                        " node(s) with a coordinate that is not a finite number within +-" +
+                        fmt_g(kMaxCoordinate) + ": gmsh node ";
+      for (std::size_t k = 0; k < bad.size() && k < 3; ++k)
+        msg += (k ? ", " : "") + std::to_string(mesh.node_tag[bad[k]]) + " at " +
+               point_text(mesh.x[bad[k]].data());
+      msg += bad.size() > 3 ? ", ..." : "";
+      msg += "; every node a triangle uses needs finite coordinates";
+      throw MeshError(msg);
+    }
   }
   const std::size_t nt = mesh.tri_tag.size();
   mesh.tri.resize(nt);

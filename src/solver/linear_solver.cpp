@@ -25,10 +25,16 @@ namespace thinshell {
 namespace {
 
 // Set a PETSc option as thinshell's default unless the user gave it (a PETSc option that the
-// policy defaults must be one of PetscChoices::names()).
+// policy defaults must be one of PetscChoices::names()). It counts as used: thinshell's own
+// default is no misspelling, even when the solve that would read it never runs (a residual
+// that is not finite stops Newton before its first linear solve).
 PetscErrorCode default_option(const PetscChoices &user, const char *name, const char *value) {
   PetscFunctionBeginUser;
-  if (!user.given(name)) PetscCall(PetscOptionsSetValue(nullptr, name, value));
+  if (!user.given(name)) {
+    PetscBool set;
+    PetscCall(PetscOptionsSetValue(nullptr, name, value));
+    PetscCall(PetscOptionsHasName(nullptr, nullptr, name, &set)); // marks it used
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
