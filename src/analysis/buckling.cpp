@@ -96,7 +96,9 @@ PetscErrorCode BucklingAnalysis::prepare() {
   KSPConvergedReason kr;
   PetscCall(KSPGetConvergedReason(k, &kr));
   PetscCheck(kr > 0, comm, PETSC_ERR_NOT_CONVERGED,
-             "-analysis buckling: the prebuckling solve failed (%s)", KSPConvergedReasons[kr]);
+             "-analysis buckling: the prebuckling solve failed (%s); check that the loads are "
+             "finite and of a sensible size and that the supports hold the structure",
+             KSPConvergedReasons[kr]);
   // Its record: the linear model's residual and energy (-q.u0 / 2).
   {
     Vec r;

@@ -88,9 +88,9 @@ PetscErrorCode error_handler(MPI_Comm comm, int line, const char *fun, const cha
     return n;
   }
   if (n == PETSC_ERR_MEM) return n;
-  // User input errors, and files that cannot be written (a full disk, a folder gone): the
-  // message names the file and the reason.
-  if (n == PETSC_ERR_USER_INPUT || n == PETSC_ERR_FILE_WRITE) {
+  // User input errors, files that cannot be written (a full disk, a folder gone: the message
+  // names the file and the reason), and a solve that failed (the message says which).
+  if (n == PETSC_ERR_USER_INPUT || n == PETSC_ERR_FILE_WRITE || n == PETSC_ERR_NOT_CONVERGED) {
     if (p == PETSC_ERROR_INITIAL) {
       PetscMPIInt rank = 0;
       if (comm != MPI_COMM_NULL) MPI_Comm_rank(comm, &rank);
