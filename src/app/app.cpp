@@ -189,37 +189,6 @@ std::string events_json(const std::vector<StabilityEvent> &events) {
   return json::array(items);
 }
 
-/// The sizes of what the run writes (check_output_room compares them with the file system).
-OutputEstimate estimate_output(const Case &c, const LocalMesh &mesh, const Model &model) {
-  OutputEstimate e;
-  const double nv = static_cast<double>(mesh.global_vertices);
-  const double nt = static_cast<double>(mesh.global_triangles);
-  const double ne = mesh.has_edges() ? static_cast<double>(mesh.global_edges) : 0.0;
-  const double per_dataset = static_cast<double>(ResultWriter::kH5TypicalBytesPerDataset);
-  e.geometry_bytes = 8.0 * (4.0 * nv + 4.0 * nt) + (ne > 0 ? 8.0 * (2.0 * ne + 3.0 * nt) : 0.0) +
-                     8.0 * per_dataset;
-  const bool arclength = c.steps.control == LoadControl::ArcLength;
-  double state = 8.0 * (3.0 * nv + ne) + per_dataset;       // the displacement (and edge rotations)
-  e.step_bytes = state * (arclength ? 2.0 : 1.0);           // arc-length: the path's tangent too
-  if (ne > 0) e.step_bytes += 8.0 * 3.0 * nt + per_dataset; // triangle_edge_rotation
-  for (const Field &f : model.field_layout())
-    if (c.output.writes_field(f.name)) {
-      e.step_bytes +=
-          8.0 * f.components() * (f.center == FieldCenter::Cell ? nt : nv) + per_dataset;
-      e.fields.push_back(f.name);
-    }
-  const int steps = c.analysis == AnalysisKind::Buckling ? 1 : c.steps.steps;
-  const int every = std::max(1, c.output.every);
-  e.steps = steps / every + (steps % every != 0 ? 1 : 0); // and the last
-  if (c.analysis == AnalysisKind::Buckling)               // the modes: a displacement each
-    e.geometry_bytes += c.buckling.modes * state;
-  e.upper_bound = arclength;
-  e.compressed = c.output.compression > 0;
-  e.every = every;
-  e.compression = c.output.compression;
-  return e;
-}
-
 /// The restart folder must not be the output folder: opening the output starts it afresh.
 PetscErrorCode check_restart_folder(MPI_Comm comm, const Case &c) {
   PetscFunctionBeginUser;
@@ -317,7 +286,7 @@ PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &re
   const double prepare_s = MPI_Wtime() - t_prepare;
   // PETSc reads some options only inside the first solve (-snes_test_jacobian, -mat_mumps_*,
   // -ksp_view, ...): the solver checks for unused options right after it.
-  OutputEstimate output = estimate_output(c, mesh, model);
+  OutputEstimate output = estimate_output(c, mesh, model.field_layout());
   PetscCall(check_output_room(comm, c.output.dir, output));
   ResultWriter writer;
   writer.set_compression(c.output.compression);

@@ -16,22 +16,10 @@ H5Id h5_group(hid_t loc, const std::string &name) {
               "cannot create group " + name);
 }
 
-// The deflate level of the datasets being written (write_geometry_h5, append_step_h5 and
-// append_modes_h5 set it for their call; rank 0 writes one file at a time).
-int g_deflate = 0;
-
-class DeflateScope {
-public:
-  explicit DeflateScope(int level) { g_deflate = level; }
-  ~DeflateScope() { g_deflate = 0; }
-  DeflateScope(const DeflateScope &) = delete;
-  DeflateScope &operator=(const DeflateScope &) = delete;
-};
-
 /// A dataset of the given shape, written whole; chunked (about 1 MB a chunk, whole rows) with
-/// byte shuffle and deflate when g_deflate > 0 and it has kMinChunkedValues values or more.
+/// byte shuffle and deflate when deflate > 0 and it has kMinChunkedValues values or more.
 void h5_dataset(hid_t loc, const std::string &name, hid_t file_type, hid_t mem_type,
-                const std::vector<hsize_t> &dims, const void *data) {
+                const std::vector<hsize_t> &dims, const void *data, int deflate) {
   H5Id space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose,
              "cannot create dataspace");
   H5Id plist(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "cannot create dataset properties");
@@ -40,13 +28,13 @@ void h5_dataset(hid_t loc, const std::string &name, hid_t file_type, hid_t mem_t
     values *= dims[d];
     if (d > 0) row *= dims[d];
   }
-  if (g_deflate > 0 && values >= kMinChunkedValues) {
+  if (deflate > 0 && values >= kMinChunkedValues) {
     std::vector<hsize_t> chunk = dims;
     chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(dims[0], (1u << 17) / row));
     h5_check(H5Pset_chunk(plist, static_cast<int>(chunk.size()), chunk.data()),
              "cannot chunk dataset " + name);
     h5_check(H5Pset_shuffle(plist), "cannot shuffle dataset " + name);
-    h5_check(H5Pset_deflate(plist, static_cast<unsigned>(g_deflate)),
+    h5_check(H5Pset_deflate(plist, static_cast<unsigned>(deflate)),
              "cannot compress dataset " + name);
   }
   H5Id set(H5Dcreate2(loc, name.c_str(), file_type, space, H5P_DEFAULT, plist, H5P_DEFAULT),
@@ -58,9 +46,9 @@ void h5_dataset(hid_t loc, const std::string &name, hid_t file_type, hid_t mem_t
 
 /// A 1-d (cols == 0) or 2-d dataset, written whole.
 void h5_dataset(hid_t loc, const std::string &name, hid_t file_type, hid_t mem_type, hsize_t rows,
-                hsize_t cols, const void *data) {
+                hsize_t cols, const void *data, int deflate) {
   h5_dataset(loc, name, file_type, mem_type,
-             cols ? std::vector<hsize_t>{rows, cols} : std::vector<hsize_t>{rows}, data);
+             cols ? std::vector<hsize_t>{rows, cols} : std::vector<hsize_t>{rows}, data, deflate);
 }
 
 /// A scalar attribute (replaced when it exists).
@@ -85,7 +73,6 @@ void h5_string_attribute(hid_t loc, const char *name, const std::string &value) 
 } // namespace
 
 void write_geometry_h5(const std::string &path, const Geometry &g, int deflate) {
-  DeflateScope scope(deflate);
   H5Id file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
             "cannot create the file");
   {
@@ -96,17 +83,20 @@ void write_geometry_h5(const std::string &path, const Geometry &g, int deflate) 
     h5_attribute(file, "num_steps", H5T_STD_I64LE, H5T_NATIVE_INT64, &steps);
     const hsize_t nv = g.node_tag.size(), nt = g.tri_tag.size();
     H5Id geometry = h5_group(file, "/geometry");
-    h5_dataset(geometry, "coordinates", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, nv, 3, g.x.data());
-    h5_dataset(geometry, "node_tags", H5T_STD_U64LE, H5T_NATIVE_UINT64, nv, 0, g.node_tag.data());
+    h5_dataset(geometry, "coordinates", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, nv, 3, g.x.data(),
+               deflate);
+    h5_dataset(geometry, "node_tags", H5T_STD_U64LE, H5T_NATIVE_UINT64, nv, 0, g.node_tag.data(),
+               deflate);
     H5Id topology = h5_group(file, "/topology");
-    h5_dataset(topology, "triangles", H5T_STD_I64LE, H5T_NATIVE_INT64, nt, 3, g.tri.data());
-    h5_dataset(topology, "triangle_tags", H5T_STD_U64LE, H5T_NATIVE_UINT64, nt, 0,
-               g.tri_tag.data());
+    h5_dataset(topology, "triangles", H5T_STD_I64LE, H5T_NATIVE_INT64, nt, 3, g.tri.data(),
+               deflate);
+    h5_dataset(topology, "triangle_tags", H5T_STD_U64LE, H5T_NATIVE_UINT64, nt, 0, g.tri_tag.data(),
+               deflate);
     if (!g.edges.empty()) {
       h5_dataset(topology, "edges", H5T_STD_I64LE, H5T_NATIVE_INT64, g.edges.size() / 2, 2,
-                 g.edges.data());
+                 g.edges.data(), deflate);
       h5_dataset(topology, "triangle_edges", H5T_STD_I64LE, H5T_NATIVE_INT64, nt, 3,
-                 g.tri_edges.data());
+                 g.tri_edges.data(), deflate);
     }
     H5Id steps_group = h5_group(file, "/steps");
   }
@@ -120,26 +110,26 @@ void append_step_h5(const std::string &path, int k, const StepRecord &step,
                     const std::vector<NamedVector> &extra,
                     const std::function<void(const std::function<void(const Field &)> &)> &fields,
                     int deflate) {
-  DeflateScope scope(deflate);
   H5Id file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "cannot open the file");
   {
     const std::string name = "/steps/" + std::to_string(k);
     H5Id group = h5_group(file, name);
     for (const NamedVector &v : extra) {
       h5_dataset(group, v.name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.vertex.size() / 3, 3,
-                 v.vertex.data());
+                 v.vertex.data(), deflate);
       if (!v.edge.empty())
         h5_dataset(group, v.name + "_edge", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.edge.size(), 0,
-                   v.edge.data());
+                   v.edge.data(), deflate);
     }
-    h5_dataset(group, "displacement", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, u.size() / 3, 3, u.data());
+    h5_dataset(group, "displacement", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, u.size() / 3, 3, u.data(),
+               deflate);
     if (!edge_rotation.empty())
       h5_dataset(group, "edge_rotation", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, edge_rotation.size(), 0,
-                 edge_rotation.data());
+                 edge_rotation.data(), deflate);
     fields([&](const Field &f) {
       h5_dataset(group, f.name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
                  field_shape(f, f.values.size() / static_cast<std::size_t>(f.components())),
-                 f.values.data());
+                 f.values.data(), deflate);
     });
     const std::int64_t its = step.newton_iterations, steps = k + 1;
     h5_attribute(group, "load_factor", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &step.load_factor);
@@ -166,7 +156,6 @@ void append_step_h5(const std::string &path, int k, const StepRecord &step,
 void append_modes_h5(const std::string &path, const std::vector<double> &load_factors,
                      const std::vector<std::vector<double>> &u,
                      const std::vector<std::vector<double>> &edge_rotation, int deflate) {
-  DeflateScope scope(deflate);
   H5Id file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "cannot open the file");
   {
     if (H5Lexists(file, "/modes", H5P_DEFAULT) <= 0) H5Id modes = h5_group(file, "/modes");
@@ -174,10 +163,10 @@ void append_modes_h5(const std::string &path, const std::vector<double> &load_fa
       const std::string name = "/modes/" + std::to_string(k);
       H5Id group = h5_group(file, name);
       h5_dataset(group, "displacement", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, u[k].size() / 3, 3,
-                 u[k].data());
+                 u[k].data(), deflate);
       if (!edge_rotation[k].empty())
         h5_dataset(group, "edge_rotation", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
-                   edge_rotation[k].size(), 0, edge_rotation[k].data());
+                   edge_rotation[k].size(), 0, edge_rotation[k].data(), deflate);
       h5_attribute(group, "load_factor", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &load_factors[k]);
     }
     const std::int64_t n = static_cast<std::int64_t>(u.size());

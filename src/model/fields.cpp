@@ -108,6 +108,15 @@ std::vector<Field> Model::fields(const double *u, double lambda) const {
       for (int j = 0; j < 3; ++j)
         f.values.push_back(a(i, j));
   };
+  // The fields every triangle has (kFields' order).
+  auto append_common = [&](const kernels::Resultants &r) {
+    append(out[0], r.N);
+    append(out[1], r.M);
+    append(out[2], r.top);
+    append(out[3], r.bottom);
+    out[4].values.push_back(r.von_mises_top);
+    out[5].values.push_back(r.von_mises_bottom);
+  };
   std::vector<Eigen::Matrix2d> db;
   if (curvature_) curvature_->curvature_change(u, db);
   for (std::size_t t = 0; t < nt; ++t) {
@@ -121,14 +130,8 @@ std::vector<Field> Model::fields(const double *u, double lambda) const {
     const int ti = static_cast<int>(t);
     const SectionData &sec = sections_.section(ti);
     if (plain) {
-      const kernels::Resultants r = kernels::triangle_resultants(
-          kernels::membrane_rest(X), uu, dbt, sec.E, sec.nu, sec.thickness, kin, membrane);
-      append(out[0], r.N);
-      append(out[1], r.M);
-      append(out[2], r.top);
-      append(out[3], r.bottom);
-      out[4].values.push_back(r.von_mises_top);
-      out[5].values.push_back(r.von_mises_bottom);
+      append_common(kernels::triangle_resultants(kernels::membrane_rest(X), uu, dbt, sec.E, sec.nu,
+                                                 sec.thickness, kin, membrane));
       if (thickness) out.back().values.push_back(sec.thickness);
       continue;
     }
@@ -137,12 +140,7 @@ std::vector<Field> Model::fields(const double *u, double lambda) const {
     const kernels::Vec3 MT = lambda * (sec.dT0 * st.MT0 + sec.dTg * st.MTg);
     const kernels::SectionResultants r = kernels::triangle_resultants_section(
         kernels::membrane_rest(X), uu, dbt, st.A, st.B, st.D, NT, MT, sec.thickness, kin, membrane);
-    append(out[0], r.N);
-    append(out[1], r.M);
-    append(out[2], r.top);
-    append(out[3], r.bottom);
-    out[4].values.push_back(r.von_mises_top);
-    out[5].values.push_back(r.von_mises_bottom);
+    append_common(r);
     append(out[6], r.strain);
     append(out[7], r.curvature);
     if (thickness) out.back().values.push_back(sec.thickness);

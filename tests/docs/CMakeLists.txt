@@ -23,5 +23,6 @@ set_tests_properties(source_file_lengths PROPERTIES LABELS docs TIMEOUT 60)
 add_test(NAME source_file_lengths_detects
          COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_file_lengths.py
                  ${PROJECT_SOURCE_DIR} 1)
+# (Passes only when it reports files over the limit, not on any failure of the checker.)
 set_tests_properties(source_file_lengths_detects PROPERTIES LABELS docs TIMEOUT 60
-                     WILL_FAIL TRUE)
+                     PASS_REGULAR_EXPRESSION "file\\(s\\) checked, [1-9][0-9]* over 1 lines")

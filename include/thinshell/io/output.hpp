@@ -199,6 +199,13 @@ struct OutputEstimate {
   int compression = 0;             ///< -output_compression
 };
 
+/// The counts of what the run of case c on mesh writes: the rest geometry, one step (the
+/// displacement, edge rotations, the arc-length's tangent and the fields of `layout`, the
+/// model's fields, that -output_fields keeps) and the number of steps -output_every saves (the
+/// buckling modes count as geometry). check_output_room fills in the rest.
+OutputEstimate estimate_output(const Case &c, const LocalMesh &mesh,
+                               const std::vector<Field> &layout);
+
 /// Before the output folder is touched: the size of what the run will write against the free
 /// space of the output file system and the file size limit. A run that cannot fit is a user
 /// error (exit 2) with the numbers and what to change; where the sizes are upper bounds
