@@ -124,6 +124,9 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ranks/CMakeLists.txt)
   add_subdirectory(ranks)
 endif()
 
+# Open MPI's start-up of a run without mpiexec: what it sets, never under mpiexec (tests/startup).
+add_subdirectory(startup)
+
 # The fuzz corpus (issue 27): mutated examples and meshes on 1 and 2 ranks (tests/fuzz).
 add_subdirectory(fuzz)
 

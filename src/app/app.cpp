@@ -153,6 +153,39 @@ std::string memory_json(MPI_Comm comm) {
                        {"peak_rss_all_ranks_gb", json::number(all)}});
 }
 
+// A run started without a launcher (a singleton: `thinshell case.yaml`) need not pay Open MPI's
+// network start-up: here MPI_Init took 0.28-0.40 s, most of it choosing the messaging layer (pml),
+// the rest forking an orted; 0.02 s with ob1 and an isolated singleton (no orted). A launcher sets
+// one of the variables below (Open MPI's mpiexec/mpirun: OMPI_COMM_WORLD_SIZE; PMIx, also srun
+// --mpi=pmix: PMIX_RANK; PMI, MPICH's hydra or srun --mpi=pmi2: PMI_RANK, PMI_SIZE; any srun task:
+// SLURM_STEP_ID); under it nothing is touched, so a cluster run keeps the transports its site
+// chose. A variable the user set wins. Called before MPI_Init; summary.json's "mpi_startup" says
+// what it set.
+struct MpiStartup {
+  bool singleton = false;
+  std::vector<std::pair<std::string, std::string>> set; // (variable, JSON string value)
+};
+MpiStartup mpi_startup;
+
+void prepare_singleton_mpi() {
+#ifdef OPEN_MPI
+  for (const char *launcher :
+       {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE", "SLURM_STEP_ID"})
+    if (std::getenv(launcher)) return;
+  mpi_startup.singleton = true;
+  const std::pair<const char *, const char *> settings[] = {
+      {"OMPI_MCA_pml", "ob1"}, {"OMPI_MCA_ess_singleton_isolated", "1"}};
+  for (const auto &[name, value] : settings)
+    if (!std::getenv(name) && ::setenv(name, value, /*overwrite=*/0) == 0)
+      mpi_startup.set.emplace_back(name, json::string(value));
+#endif
+}
+
+std::string mpi_startup_json() {
+  return json::object({{"singleton", json::boolean(mpi_startup.singleton)},
+                       {"set", json::object(mpi_startup.set)}});
+}
+
 // summary.json's "sections": each section with triangles, its A, B, D in its material frame.
 std::string sections_json(const SectionMap &map) {
   std::vector<std::pair<std::string, std::string>> out;
@@ -314,6 +347,7 @@ PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &re
     info.timing.total_s = MPI_Wtime() - t_start;
     info.sections = analysis->summary_sections();
     info.sections.emplace_back("memory", memory_json(comm));
+    info.sections.emplace_back("mpi_startup", mpi_startup_json());
     info.sections.emplace_back("output", output_estimate_json(output));
     info.sections.emplace_back("sections", sections_json(model.sections()));
     info.sections.emplace_back("events", events_json(out.events));
@@ -408,6 +442,7 @@ int run(int argc, char **argv) {
   // Past a file size limit (ulimit -f) a write fails with EFBIG, reported like a full disk,
   // instead of the signal killing the run.
   std::signal(SIGXFSZ, SIG_IGN);
+  prepare_singleton_mpi();
   if (SlepcInitialize(&pargc, &pargv, nullptr, help.c_str())) return 1;
   PetscPushErrorHandler(error_handler, nullptr);
   install_interrupt_handlers();
