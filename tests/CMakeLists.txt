@@ -127,6 +127,9 @@ endif()
 # Open MPI's start-up of a run without mpiexec: what it sets, never under mpiexec (tests/startup).
 add_subdirectory(startup)
 
+# Recovered resultants and the error estimate (issue 25): tests/recovery.
+add_subdirectory(recovery)
+
 # The fuzz corpus (issue 27): mutated examples and meshes on 1 and 2 ranks (tests/fuzz).
 add_subdirectory(fuzz)
 

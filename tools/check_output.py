@@ -29,7 +29,9 @@ Reads solution.xdmf with xml.etree, follows its HDF5 references with h5py and ch
     to the largest displacement component of the step; so does the probe's distance (relative
     to 1 + distance), when summary.json gives one; a probe's cell values ("moment",
     "membrane_force", ...) are those of the field on the triangle under the point (one of the
-    nearest triangles) to --probe-tol relative to the field's largest component.
+    nearest triangles) to --probe-tol relative to the field's largest component, and its
+    recovered values ("moment_nodal", ...) the node field interpolated there (one surface
+    section only: where groups meet a triangle keeps its own group's value).
 With --compare OTHER_DIR, OTHER_DIR is checked the same way and then compared: same mesh arrays
 (exactly), same load factors, converged flags and step counts; displacements, edge rotations,
 fields, probe values and energies equal to --rtol (relative to the largest component of the
@@ -596,8 +598,12 @@ class Output:
         _, d2 = closest_points(np.asarray(p["point"], dtype=float), a, b, c)
         diag = float(np.linalg.norm(self.x.max(axis=0) - self.x.min(axis=0)))
         near = np.flatnonzero(d2 <= d2.min() + (1e-12 * diag) ** 2)
+        bary, _ = closest_points(np.asarray(p["point"], dtype=float), a, b, c)
         for key, v in cells.items():
             fld = self.fields[k].get(key)
+            if key.endswith("_nodal"):
+                self._check_probe_nodal(k, name, key, v, fld, near, bary, probe_tol, where)
+                continue
             if fld is None and key in RESULTANTS and not any(n in self.fields[k]
                                                              for n in RESULTANTS):
                 continue  # -output_resultants false: the probes only
@@ -616,6 +622,32 @@ class Output:
                 fail(f"{where}: step {k} probe {name}: {key} {want.tolist()} is not the value of "
                      f"any nearest triangle {near.tolist()} (closest differs by {min(errs):.3g}, "
                      f"field scale {scale:.3g})")
+
+
+    def _check_probe_nodal(self, k, name, key, v, fld, near, bary, probe_tol, where):
+        """A probe's recovered value ("moment_nodal", ...): the node field interpolated at the
+        point on one of the nearest triangles. Where surface groups meet, a triangle's corner
+        holds its own group's value and the node field their mean: not compared there."""
+        declared = self.summary.get("output", {}).get("fields")
+        if fld is None and (declared is not None and key not in declared or
+                            not any(n.endswith("_nodal") for n in self.fields[k])):
+            return  # not written (-output_fields, -output_resultants false): the probes only
+        if fld is None or fld["center"] != "Node":
+            fail(f"{where}: step {k} probe {name} reports {key!r}, which step {k} has no node "
+                 "field of")
+        if len(self.summary.get("sections", {})) > 1:
+            return
+        want = np.array([np.nan if e is None else e for e in np.ravel(v)], dtype=float)
+        arr = fld["array"].reshape(len(self.x), -1)
+        scale = max(float(np.abs(arr).max()), 1e-300)
+        errs = []
+        for t in near:
+            val = sum(bary[t, j] * arr[self.tri[t, j]] for j in range(3))
+            errs.append(float(np.max(np.abs(val - want))) if val.size == want.size else np.inf)
+        if not min(errs) <= probe_tol * scale:
+            fail(f"{where}: step {k} probe {name}: {key} {want.tolist()} is not the node field "
+                 f"interpolated on any nearest triangle {near.tolist()} (closest differs by "
+                 f"{min(errs):.3g}, field scale {scale:.3g})")
 
 
 def resultant_floor(fields, name):

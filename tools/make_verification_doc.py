@@ -676,12 +676,14 @@ def main():
       "section's, and the web meeting the flanges off their middle shares the shear and "
       "the flanges' stress differently (within the 2 % of its check).\n")
     tables(SECTION_STUDIES)
-    # The accuracy-on-demand section (tools/accuracy_table.py prints its table) is kept as it is,
+    # The accuracy-on-demand section (tools/accuracy_table.py prints its table) and the error
+    # estimate's (docs/verification/error_estimate.md) are kept as they are,
     # its relative links rewritten from docs/verification/ to docs/.
-    accuracy = os.path.join(vdir, "accuracy.md")
-    if os.path.exists(accuracy):
-        with open(accuracy) as f:
-            out.append(f.read().rstrip("\n").replace("](../", "]("))
+    for name in ("accuracy.md", "error_estimate.md"):
+        kept = os.path.join(vdir, name)
+        if os.path.exists(kept):
+            with open(kept) as f:
+                out.append(f.read().rstrip("\n").replace("](../", "]("))
     path = os.path.join(docs, "VERIFICATION.md")
     with open(path + ".tmp", "w") as f:
         f.write("\n".join(out) + "\n")

@@ -5,6 +5,8 @@
 //                               kernels, scatter into the matrix, off-rank exchange, assembly
 //   BM_JacobianKernels/<case>   the same Model::evaluate with a sink that only touches each
 //                               element Hessian: the kernels alone, the floor of the assembly
+//   BM_Recovery/<case>          the patch recovery of the resultants and the error estimate
+//                               from them (src/assembly/recovery.cpp), as every step does
 //   BM_MatZeroEntries/<case>, BM_MatAssembly/<case> (MatAssemblyBegin/End of the assembled
 //                               matrix, as the Jacobian calls it), BM_Residual/<case>
 // Cases hinge, morley, midedge, and morley_section (an isotropic section of its own) and
@@ -23,6 +25,7 @@
 #include <benchmark/benchmark.h>
 
 #include "thinshell/assembly/assembler.hpp"
+#include "thinshell/assembly/recovery.hpp"
 #include "thinshell/case/case.hpp"
 #include "thinshell/model/bending.hpp"
 
@@ -196,6 +199,24 @@ void BM_JacobianKernels(benchmark::State &state, const ModelCase *mc) {
   set_counters(state, p);
 }
 
+void BM_Recovery(benchmark::State &state, const ModelCase *mc) {
+  Problem &p = problem(*mc);
+  const std::vector<Field> fields = p.model.fields(p.local.data(), p.lambda);
+  std::vector<const Field *> in;
+  for (const char *n : {"membrane_force", "moment", "stress_top", "stress_bottom"})
+    for (const Field &f : fields)
+      if (f.name == n) in.push_back(&f);
+  std::vector<CornerField> corners;
+  std::vector<Field> nodal;
+  ErrorEstimate est;
+  timed(state, [&] {
+    BENCH_CHECK(recover_fields(p.mesh, in, 2, corners, nodal));
+    BENCH_CHECK(estimate_error(p.mesh, *in[0], *in[1], corners[0], corners[1],
+                               [&](int t) -> const Eigen::Matrix<double, 6, 6> & { return p.model.compliance(t); }, est));
+  });
+  state.counters["estimate"] = est.total;
+}
+
 void BM_MatZeroEntries(benchmark::State &state, const ModelCase *mc) {
   Problem &p = problem(*mc);
   Mat J = p.assembler.matrix();
@@ -236,6 +257,7 @@ int main(int argc, char **argv) {
   using Fn = void (*)(benchmark::State &, const ModelCase *);
   const std::pair<const char *, Fn> benches[] = {{"BM_JacobianAssembly/", BM_JacobianAssembly},
                                                  {"BM_JacobianKernels/", BM_JacobianKernels},
+                                                 {"BM_Recovery/", BM_Recovery},
                                                  {"BM_MatZeroEntries/", BM_MatZeroEntries},
                                                  {"BM_MatAssembly/", BM_MatAssembly},
                                                  {"BM_Residual/", BM_Residual}};

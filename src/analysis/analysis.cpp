@@ -1,5 +1,8 @@
 #include "thinshell/analysis/analysis.hpp"
 
+#include "thinshell/assembly/recovery.hpp"
+#include "thinshell/kernels/resultants.hpp"
+
 #include <algorithm>
 
 #include "thinshell/io/json.hpp"
@@ -120,15 +123,22 @@ PetscErrorCode Analysis::record_step(Vec u, double lambda, const NewtonResult &n
   std::vector<double> local;
   PetscCall(assembler_->local_values(u, lambda, local));
   // The stress resultants of the state: written with the step, and reported by the probes.
-  rec.fields = std::make_shared<const std::vector<Field>>(model_->fields(local.data(), lambda));
+  std::vector<Field> fields = model_->fields(local.data(), lambda);
+  // The recovered (nodal) resultants and the error estimate from them.
+  std::vector<CornerField> corners;
+  PetscCall(recover_resultants(fields, corners, rec));
+  rec.fields = std::make_shared<const std::vector<Field>>(std::move(fields));
   std::vector<const Field *> probe_fields;
   for (const Field &f : *rec.fields)
     if (f.probe) probe_fields.push_back(&f);
+  std::vector<const CornerField *> probe_corners;
+  for (const CornerField &f : corners)
+    if (f.name == "membrane_force" || f.name == "moment") probe_corners.push_back(&f);
   for (const auto &p : case_->output.probes) {
     ProbeResult pr{p.name, p.point, {0, 0, 0}};
     double dist;
     PetscCall(probe_displacement(model_->mesh(), local.data(), p.point, pr.displacement, &dist,
-                                 &probe_fields, &pr.cells));
+                                 &probe_fields, &pr.cells, &probe_corners));
     pr.distance = dist;
     rec.probes.push_back(pr);
   }
@@ -137,6 +147,48 @@ PetscErrorCode Analysis::record_step(Vec u, double lambda, const NewtonResult &n
   for (const Field &f : *rec.fields)
     if (case_->output.writes_field(f.name)) kept.push_back(f);
   rec.fields = kept.empty() ? nullptr : std::make_shared<const std::vector<Field>>(std::move(kept));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Analysis::recover_resultants(std::vector<Field> &fields,
+                                            std::vector<CornerField> &corners,
+                                            StepRecord &rec) {
+  PetscFunctionBeginUser;
+  auto find = [&](const char *name) -> const Field * {
+    for (const Field &f : fields)
+      if (f.name == name) return &f;
+    return nullptr;
+  };
+  std::vector<const Field *> in;
+  for (const char *n : {"membrane_force", "moment", "stress_top", "stress_bottom"})
+    in.push_back(find(n));
+  PetscCheck(std::all_of(in.begin(), in.end(), [](const Field *f) { return f != nullptr; }),
+             PETSC_COMM_SELF, PETSC_ERR_PLIB, "recover_resultants: a resultant field is missing");
+  std::vector<Field> nodal;
+  const LocalMesh &mesh = model_->mesh();
+  PetscCall(recover_fields(mesh, in, 2, corners, nodal)); // corners: N and M
+  // The von Mises values of the nodal face stresses.
+  for (int face = 0; face < 2; ++face) {
+    const Field &s = nodal[2 + face];
+    Field vm{face == 0 ? "von_mises_top_nodal" : "von_mises_bottom_nodal", FieldCenter::Node,
+             FieldType::Scalar, {}, false};
+    vm.values.reserve(s.values.size() / 9);
+    for (std::size_t v = 0; v < s.values.size() / 9; ++v)
+      vm.values.push_back(kernels::von_mises(Eigen::Map<const kernels::Mat3>(&s.values[9 * v]).transpose()));
+    nodal.push_back(std::move(vm));
+  }
+  ErrorEstimate est;
+  PetscCall(estimate_error(mesh, *in[0], *in[1], corners[0], corners[1],
+                           [this](int t) -> const Eigen::Matrix<double, 6, 6> & { return model_->compliance(t); }, est));
+  for (Field &f : nodal)
+    fields.push_back(std::move(f));
+  eta_ = est.eta;
+  fields.push_back({"error_estimate", FieldCenter::Cell, FieldType::Scalar, std::move(est.eta), false});
+  rec.error_estimate = est.total;
+  rec.error_estimate_relative = est.relative();
+  rec.json.emplace_back("error_estimate",
+                        json::object({{"total", json::number(est.total)},
+                                      {"relative", json::number(est.relative())}}));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

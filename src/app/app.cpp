@@ -109,6 +109,23 @@ bool is_case_file(const char *arg) {
          (n > 4 && std::strcmp(arg + n - 4, ".yml") == 0);
 }
 
+} // namespace
+
+bool probe_quantity(const Reference &r, const ProbeResult &p, double &v) {
+  if (r.displacement()) {
+    v = p.displacement[r.component];
+    return true;
+  }
+  for (const auto &c : p.cells)
+    if (c.first == r.field && r.component < static_cast<int>(c.second.size())) {
+      v = c.second[r.component];
+      return true;
+    }
+  return false;
+}
+
+namespace {
+
 PetscErrorCode report_reference(const Case &c, const SolveOutcome &out, bool print,
                                 SummaryInfo &info) {
   PetscFunctionBeginUser;
@@ -116,15 +133,16 @@ PetscErrorCode report_reference(const Case &c, const SolveOutcome &out, bool pri
     PetscFunctionReturn(PETSC_SUCCESS);
   for (const auto &p : out.steps.back().probes) {
     if (p.name != c.reference.probe) continue;
-    const double v = p.displacement[c.reference.component];
+    double v;
+    if (!probe_quantity(c.reference, p, v)) continue;
     // One sign convention everywhere: (computed - reference) / |reference|.
     const double err = (v - c.reference.value) / std::abs(c.reference.value);
-    const char comp = "xyz"[c.reference.component];
     if (print)
       PetscCall(PetscPrintf(
-          PETSC_COMM_WORLD, "probe %s: u_%c = %.8g, reference %.8g%s%s%s, relative error %+.3e\n",
-          p.name.c_str(), comp, v, c.reference.value, c.reference.source.empty() ? "" : " (",
-          c.reference.source.c_str(), c.reference.source.empty() ? "" : ")", err));
+          PETSC_COMM_WORLD, "probe %s: %s = %.8g, reference %.8g%s%s%s, relative error %+.3e\n",
+          p.name.c_str(), c.reference.quantity_name().c_str(), v, c.reference.value,
+          c.reference.source.empty() ? "" : " (", c.reference.source.c_str(),
+          c.reference.source.empty() ? "" : ")", err));
     info.extra.emplace_back("reference_value", c.reference.value);
     info.extra.emplace_back("reference_computed", v);
     info.extra.emplace_back("reference_relative_error", err);
@@ -258,6 +276,45 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/// The area of the mesh, and with `triangles` every triangle's centroid, area and error
+/// estimate (eta, per local triangle; empty: none) on rank 0. Collective.
+PetscErrorCode gather_estimate(const LocalMesh &mesh, const std::vector<double> &eta,
+                               bool triangles, RunResult &result) {
+  PetscFunctionBeginUser;
+  std::vector<double> mine;
+  double area = 0;
+  for (std::size_t t = 0; t < mesh.tri.size(); ++t) {
+    const auto &a = mesh.x[mesh.tri[t][0]], &b = mesh.x[mesh.tri[t][1]], &c = mesh.x[mesh.tri[t][2]];
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    const double A = 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    area += A;
+    if (!triangles) continue;
+    for (int d = 0; d < 3; ++d)
+      mine.push_back((a[d] + b[d] + c[d]) / 3.0);
+    mine.push_back(A);
+    mine.push_back(t < eta.size() ? eta[t] : 0.0);
+  }
+  PetscCallMPI(MPI_Allreduce(&area, &result.area, 1, MPI_DOUBLE, MPI_SUM, mesh.comm));
+  if (!triangles) PetscFunctionReturn(PETSC_SUCCESS);
+  int n = static_cast<int>(mine.size());
+  std::vector<int> counts(mesh.size), displs(mesh.size, 0);
+  PetscCallMPI(MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, mesh.comm));
+  std::vector<double> all;
+  if (mesh.rank == 0) {
+    for (int q = 1; q < mesh.size; ++q)
+      displs[q] = displs[q - 1] + counts[q - 1];
+    all.resize(static_cast<std::size_t>(displs[mesh.size - 1] + counts[mesh.size - 1]));
+  }
+  PetscCallMPI(MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(),
+                           MPI_DOUBLE, 0, mesh.comm));
+  result.triangles.clear();
+  for (std::size_t i = 0; i + 5 <= all.size(); i += 5)
+    result.triangles.push_back({{all[i], all[i + 1], all[i + 2]}, all[i + 3], all[i + 4]});
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 } // namespace
 
 PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &request,
@@ -273,6 +330,7 @@ PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &re
   LocalMesh mesh;
   MeshReadOptions ropts;
   ropts.mesh_size = c.mesh.size;
+  ropts.size_field = request.size_field;
   const BendingModelInfo &bending = bending_model(c.model.bending);
   PetscCall(load_local_mesh(comm, c.mesh.file, ropts, c.mesh.partition, mesh, bending.flaps,
                             bending.edges));
@@ -388,6 +446,11 @@ PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &re
   if (request.report && analysis->last_reactions())
     PetscCall(print_reactions(comm, *analysis->last_reactions()));
   PetscCall(report_reference(c, out, request.report, info));
+  if (request.report && !out.steps.empty() && out.steps.back().converged &&
+      std::isfinite(out.steps.back().error_estimate))
+    PetscCall(PetscPrintf(comm, "error estimate (resultants, energy norm): %.4g, relative %.3e\n",
+                          out.steps.back().error_estimate,
+                          out.steps.back().error_estimate_relative));
   PetscCall(writer.write_summary(info, out.steps));
   if (request.report)
     PetscCall(PetscPrintf(comm,
@@ -419,6 +482,15 @@ PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &re
   for (auto &s : result.steps)
     s.fields.reset();
   result.steps_written = writer.steps_written();
+  result.triangles_total = mesh.global_triangles;
+  for (auto it = out.steps.rbegin(); it != out.steps.rend(); ++it)
+    if (it->converged) {
+      result.error_estimate = it->error_estimate;
+      result.error_estimate_relative = it->error_estimate_relative;
+      break;
+    }
+  PetscCall(gather_estimate(mesh, analysis->error_per_triangle(), request.gather_estimate,
+                            result));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

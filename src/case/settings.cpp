@@ -273,13 +273,39 @@ bool OutputSettings::writes_field(const std::string &name) const {
   return std::find(fields.begin(), fields.end(), name) != fields.end();
 }
 
+std::string Reference::quantity_name() const {
+  if (displacement()) return std::string("u_") + "xyz"[component];
+  return field + "_" + "xyz"[component / 3] + "xyz"[component % 3];
+}
+
 PetscErrorCode Reference::read(OptionReader &o) {
   PetscFunctionBeginUser;
   PetscCall(o.string("-reference_probe",
                      "probe compared with a reference value at the end of the run", "", probe));
-  PetscCall(o.choice<int>("-reference_component", "displacement component compared",
-                          {{"x", 0}, {"y", 1}, {"z", 2}}, component));
-  PetscCall(o.real("-reference_value", "the reference displacement", value));
+  PetscCall(o.choice<std::string>(
+      "-reference_field",
+      "the probe's quantity compared: its displacement, or its recovered or triangle's moment or "
+      "membrane force",
+      {{"displacement", "displacement"},
+       {"moment_nodal", "moment_nodal"},
+       {"membrane_force_nodal", "membrane_force_nodal"},
+       {"moment", "moment"},
+       {"membrane_force", "membrane_force"}},
+      field));
+  const std::vector<std::pair<const char *, int>> vec = {{"x", 0}, {"y", 1}, {"z", 2}};
+  const std::vector<std::pair<const char *, int>> ten = {
+      {"xx", 0}, {"xy", 1}, {"xz", 2}, {"yx", 3}, {"yy", 4},
+      {"yz", 5}, {"zx", 6}, {"zy", 7}, {"zz", 8}};
+  if (!displacement()) component = -1; // a tensor's component has no default
+  PetscCall(o.choice<int>("-reference_component",
+                          displacement() ? "component compared (x, y, z)"
+                                         : "tensor component compared (xx, xy, .., zz)",
+                          displacement() ? vec : ten, component));
+  PetscCheck(component >= 0, o.comm(), PETSC_ERR_USER_INPUT,
+             "option -reference_component: -reference_field %s is a tensor: give its component "
+             "(xx, xy, xz, yx, yy, yz, zx, zy, zz)",
+             field.c_str());
+  PetscCall(o.real("-reference_value", "the reference value of the quantity", value));
   PetscCall(o.string("-reference_source", "where the reference value comes from", "", source));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -349,8 +375,8 @@ PetscErrorCode AccuracySettings::read(OptionReader &o) {
   std::string s;
   PetscBool set = PETSC_FALSE;
   PetscCall(o.string("-accuracy",
-                     "relative error wanted on every probe: solve on finer and finer meshes of "
-                     "the .geo (from -mesh_size) until the Richardson estimate is below it",
+                     "relative error wanted on every probe: solve on finer meshes of the .geo "
+                     "(adaptive by default) until the Richardson estimate is below it",
                      "0", s, &set));
   if (set) {
     double v;
@@ -369,6 +395,10 @@ PetscErrorCode AccuracySettings::read(OptionReader &o) {
   PetscCall(o.real("-accuracy_refine", refine_help.c_str(), refine,
                    {[](double v) { return v > 1 && v <= 4; },
                     "the refinement factor must lie in (1, 4] (2 halves h, 1.4 is gentler)"}));
+  PetscCall(o.boolean("-accuracy_adapt",
+                      "accuracy: refine where the error estimate says (a size field for gmsh) "
+                      "instead of everywhere",
+                      adapt));
   PetscCall(o.real("-accuracy_max_unknowns",
                    "accuracy: the largest mesh (unknowns) the loop may solve (0: the largest "
                    "whose predicted memory fits)",

@@ -13,7 +13,8 @@ namespace thinshell {
 PetscErrorCode probe_displacement(const LocalMesh &mesh, const double *u_local, const Vec3 &point,
                                   Vec3 &disp, double *distance,
                                   const std::vector<const Field *> *cell_fields,
-                                  std::vector<std::pair<std::string, std::vector<double>>> *cells) {
+                                  std::vector<std::pair<std::string, std::vector<double>>> *cells,
+                                  const std::vector<const CornerField *> *corner_fields) {
   PetscFunctionBeginUser;
   PetscCheck(mesh.global_triangles > 0, mesh.comm, PETSC_ERR_ARG_WRONG,
              "probe at (%g, %g, %g): the mesh has no triangles", point[0], point[1], point[2]);
@@ -68,6 +69,14 @@ PetscErrorCode probe_displacement(const LocalMesh &mesh, const double *u_local, 
                  f->name.c_str());
       out.resize(out.size() + static_cast<std::size_t>(f->components()), 0.0);
     }
+  if (corner_fields)
+    for (const CornerField *f : *corner_fields) {
+      PetscCheck(f->values.size() == 3 * mesh.tri.size() * f->components(), PETSC_COMM_SELF,
+                 PETSC_ERR_ARG_SIZ,
+                 "probe_displacement: field '%s' is not a corner field of this rank's triangles",
+                 f->name.c_str());
+      out.resize(out.size() + static_cast<std::size_t>(f->components()), 0.0);
+    }
   if (mesh.rank == root) {
     const auto &v = mesh.tri[best_t];
     for (int d = 0; d < 3; ++d)
@@ -78,6 +87,14 @@ PetscErrorCode probe_displacement(const LocalMesh &mesh, const double *u_local, 
       for (const Field *f : *cell_fields)
         for (int c = 0; c < f->components(); ++c)
           out[at++] = f->values[static_cast<std::size_t>(best_t) * f->components() + c];
+    if (corner_fields)
+      for (const CornerField *f : *corner_fields) {
+        const int nc = f->components();
+        const double *cv = &f->values[static_cast<std::size_t>(best_t) * 3 * nc];
+        for (int c = 0; c < nc; ++c)
+          out[at++] = best_cp.bary[0] * cv[c] + best_cp.bary[1] * cv[nc + c] +
+                      best_cp.bary[2] * cv[2 * nc + c];
+      }
   }
   PetscCallMPI(MPI_Bcast(out.data(), static_cast<int>(out.size()), MPI_DOUBLE, root, mesh.comm));
   for (int d = 0; d < 3; ++d)
@@ -89,6 +106,12 @@ PetscErrorCode probe_displacement(const LocalMesh &mesh, const double *u_local, 
       for (const Field *f : *cell_fields) {
         cells->emplace_back(
             f->name, std::vector<double>(out.begin() + at, out.begin() + at + f->components()));
+        at += f->components();
+      }
+    if (corner_fields)
+      for (const CornerField *f : *corner_fields) {
+        cells->emplace_back(f->name + "_nodal", std::vector<double>(out.begin() + at,
+                                                                    out.begin() + at + f->components()));
         at += f->components();
       }
   }

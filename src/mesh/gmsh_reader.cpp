@@ -32,6 +32,12 @@ std::string extension(const std::string &path) {
   return ext;
 }
 
+// gmsh is one global state: one session at a time.
+std::mutex &gmsh_mutex() {
+  static std::mutex m;
+  return m;
+}
+
 // One gmsh session for the scope of a read; gmsh keeps global state.
 class GmshSession {
 public:
@@ -137,6 +143,22 @@ void check_geometry(const std::string &path, double mesh_size) {
 
 } // namespace
 
+double geometry_extent(const std::string &path) {
+  std::lock_guard<std::mutex> lock(gmsh_mutex());
+  GmshSession session;
+  double lo[3], hi[3];
+  try {
+    gmsh::open(path);
+    gmsh::model::getBoundingBox(-1, -1, lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+  } catch (...) {
+    return 0;
+  }
+  double extent = 0;
+  for (int d = 0; d < 3; ++d)
+    if (hi[d] >= lo[d] && std::isfinite(hi[d] - lo[d])) extent = std::max(extent, hi[d] - lo[d]);
+  return extent;
+}
+
 SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts) {
   {
     std::ifstream f(path);
@@ -156,8 +178,7 @@ SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts) {
                       "' is not a gmsh mesh: it does not start with $MeshFormat");
   }
 
-  static std::mutex gmsh_mutex; // gmsh is one global state
-  std::lock_guard<std::mutex> lock(gmsh_mutex);
+  std::lock_guard<std::mutex> lock(gmsh_mutex());
   GmshSession session;
   SurfaceMesh mesh;
   mesh.source = path;
@@ -174,13 +195,25 @@ SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts) {
     gmsh::open(path);
     GmshSession::check();
     if (ext == ".geo") {
-      check_geometry(path, opts.mesh_size);
-      if (opts.mesh_size > 0) {
+      const SizeField *sf = opts.size_field && !opts.size_field->empty() ? opts.size_field : nullptr;
+      check_geometry(path, sf ? sf->min() : opts.mesh_size);
+      if (opts.mesh_size > 0 || sf) {
         gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
-        gmsh::option::setNumber("Mesh.MeshSizeMax", opts.mesh_size);
+        gmsh::option::setNumber("Mesh.MeshSizeMax", sf ? sf->max() : opts.mesh_size);
         gmsh::option::setNumber("Mesh.MeshSizeMin", 0);
       }
+      if (sf) {
+        // The field alone: no size from the curves' lengths or curvature (gmsh's defaults).
+        gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 0);
+        gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
+        gmsh::model::mesh::setSizeCallback(
+            [sf](int, int, double x, double y, double z) { return sf->at(x, y, z); });
+      }
       gmsh::model::mesh::generate(2);
+      if (sf) {
+        gmsh::model::mesh::removeSizeCallback();
+        gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 1);
+      }
       GmshSession::check();
     }
     gmsh::model::getPhysicalGroups(physicals);

@@ -17,6 +17,7 @@
 // strain, and the tensors stay in the rest plane (kernels::Kinematics::Linear); with
 // -model_membrane linear the strain is the small strain, pushed to the deformed surface.
 #include "thinshell/kernels/laminate.hpp"
+#include "thinshell/kernels/recovery.hpp"
 #include "thinshell/kernels/resultants.hpp"
 #include "thinshell/model/model.hpp"
 
@@ -51,7 +52,45 @@ static_assert(values_per_triangle() == OutputSettings::kResultantValuesPerTriang
 
 } // namespace
 
+std::vector<Field> Model::recovered_layout() {
+  std::vector<Field> out;
+  for (const char *n : {"membrane_force", "moment", "stress_top", "stress_bottom"})
+    out.push_back({std::string(n) + "_nodal", FieldCenter::Node, FieldType::Tensor, {}, false});
+  for (const char *n : {"von_mises_top_nodal", "von_mises_bottom_nodal"})
+    out.push_back({n, FieldCenter::Node, FieldType::Scalar, {}, false});
+  out.push_back({"error_estimate", FieldCenter::Cell, FieldType::Scalar, {}, false});
+  return out;
+}
+
 std::vector<Field> Model::field_layout() const {
+  std::vector<Field> out = raw_layout();
+  for (auto &f : recovered_layout())
+    out.push_back(std::move(f));
+  return out;
+}
+
+const Eigen::Matrix<double, 6, 6> &Model::compliance(int t) const {
+  const bool membrane = settings_.membrane != MembraneModel::None;
+  if (sections_.plain()) {
+    if (section_compliance_.empty())
+      for (const SectionData &sec : sections_.sections()) {
+        const kernels::Mat3 A = membrane
+                                    ? kernels::isotropic_stiffness(sec.E, sec.nu, sec.thickness)
+                                    : kernels::Mat3(kernels::Mat3::Zero());
+        const double t3 = sec.thickness * sec.thickness * sec.thickness / 12.0;
+        section_compliance_.push_back(kernels::section_compliance(
+            A, kernels::Mat3::Zero(), kernels::isotropic_stiffness(sec.E, sec.nu, t3)));
+      }
+    return section_compliance_[sections_.of_triangle(t)];
+  }
+  const kernels::SectionStiffness st = sections_.rest_frame(t);
+  compliance_scratch_ = membrane ? kernels::section_compliance(st.A, st.B, st.D)
+                                 : kernels::section_compliance(kernels::Mat3::Zero(),
+                                                               kernels::Mat3::Zero(), st.D);
+  return compliance_scratch_;
+}
+
+std::vector<Field> Model::raw_layout() const {
   std::vector<Field> out;
   for (const auto &f : kFields)
     out.push_back({f.name, FieldCenter::Cell, f.type, {}, f.probe});
@@ -94,7 +133,7 @@ std::vector<Field> Model::fields(const double *u, double lambda) const {
                                       ? kernels::Kinematics::SmallStrain
                                       : kernels::Kinematics::Finite;
   const bool membrane = settings_.membrane != MembraneModel::None;
-  std::vector<Field> out = field_layout();
+  std::vector<Field> out = raw_layout();
   const bool plain = sections_.plain();
   const int plies = sections_.any_laminate() ? sections_.max_plies() : 0;
   const bool index =

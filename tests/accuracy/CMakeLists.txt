@@ -1,4 +1,4 @@
-# Accuracy on demand (issue 13): -accuracy tol on the plates and Scordelis-Lo with morley ends
+# Accuracy on demand (issues 13, 25): -accuracy tol on the plates and Scordelis-Lo with morley ends
 # with a true error (against the published answer) at most 1.5 tol and an estimate within a
 # factor 3 of it; an unreachable target ends with exit 1 and the best estimate; 2 ranks.
 # Small starting meshes (plates h = a/8, the roof h = 2): about 30 s of CPU in all.
@@ -27,7 +27,22 @@ foreach(tol 1e-2 1e-3)
 endforeach()
 thinshell_accuracy(clamped_1e-2_np2 plate_clamped 1e-2 NP 2 ARGS -mesh_size 0.125
                    CHECK check ${CHECK_ACC} ${ACC_RUN}/clamped_1e-2_np2 1e-2)
-# Out of reach: h = 1/8, 1/16, 1/32 (7483 unknowns) fit, the next (about 3e4) does not.
+# Out of reach (uniform meshes): h = 1/8, 1/16, 1/32 (7483 unknowns) fit, the next (about 3e4)
+# does not.
 thinshell_accuracy(unreachable plate_simply_supported 1e-6 EXIT_CODE 1
-                   ARGS -mesh_size 0.125 -accuracy_max_unknowns 10000
+                   ARGS -mesh_size 0.125 -accuracy_max_unknowns 10000 -accuracy_adapt false
                    CHECK check ${CHECK_ACC} ${ACC_RUN}/unreachable 1e-6 --unreached)
+
+# Issue 25: adaptive meshes (the default) and uniform ones (-accuracy_adapt false) on the clamped
+# square under a central point load, where the error concentrates at the load (the reference,
+# Timoshenko's 0.0056 P a^2 / D, has three digits: a target of 1e-2); the recovered edge moment
+# of the clamped square as the accuracy quantity (-reference_field moment_nodal, uniform meshes:
+# on adapted meshes its convergence oscillates, docs/guide/accuracy.md).
+thinshell_accuracy(point_adapt_1e-2 plate_clamped_point 1e-2 MATCH "accuracy: mesh 4 "
+                   CHECK check ${CHECK_ACC} ${ACC_RUN}/point_adapt_1e-2 1e-2)
+thinshell_accuracy(point_uniform_1e-2 plate_clamped_point 1e-2 ARGS -accuracy_adapt false
+                   CHECK check ${CHECK_ACC} ${ACC_RUN}/point_uniform_1e-2 1e-2)
+thinshell_test(accuracy_edge_moment_1e-3 NP 1
+               ARGS ${CMAKE_CURRENT_SOURCE_DIR}/clamped_edge_moment.yaml -accuracy 1e-3
+               -accuracy_adapt false OUTPUT ${ACC_RUN}/edge_moment_1e-3 ${ACC}
+               CHECK check ${CHECK_ACC} ${ACC_RUN}/edge_moment_1e-3 1e-3)

@@ -4,8 +4,10 @@
 usage: check_accuracy.py OUTPUT_DIR TARGET [--unreached] [--probe=NAME]
 
 Reached (the default): the loop says it reached TARGET, on at least three meshes; the true
-error of the finest value (against the case's -reference_value) is at most 1.5 TARGET, and the
-reference probe's (--probe, default the first) estimated error is within a factor of 3 of the true error.
+error of its answer (the finest value or the extrapolated one, against the case's
+-reference_value) is at most 1.5 TARGET; the reference probe's (--probe, default the first)
+error bar is at least a third of that true error, and where the answer is the finest value (and
+the convergence not oscillating) within a factor of 3 of it.
 --unreached: the loop says it did not reach TARGET, with a message and the best estimate (the
 estimated error of every probe after at least three meshes), and the output folder holds the
 last solved mesh.
@@ -31,7 +33,7 @@ def main():
         sys.exit(f"{folder}: target {acc['target']} is not {target}")
     meshes = acc["meshes"]
     for m in meshes:
-        print(f"  h {m['h']:<10g} unknowns {m['unknowns']:>7d}  {m['seconds']:.3g} s  "
+        print(f"  h {m['h_effective']:<10.4g} unknowns {m['unknowns']:>7d}  {m['seconds']:.3g} s  "
               f"{m['probes']}  {m['note']}")
     if len(meshes) < 3:
         sys.exit(f"{folder}: only {len(meshes)} mesh(es): an estimate needs three")
@@ -53,18 +55,31 @@ def main():
         sys.exit(f"{folder}: target {target:g} not reached: {acc['message']}")
     extra = s["extra"]
     probe = next((a.split("=", 1)[1] for a in sys.argv if a.startswith("--probe=")), next(iter(est)))
-    true = abs(extra["reference_computed"] - extra["reference_value"]) / abs(
-        extra["reference_value"])
+    ref = extra["reference_value"]
+    # The loop's answer: the finest value or the extrapolated one (its error bar then from two
+    # extrapolations); a vector is the displacement (the reference component: z here).
+    kind = acc["answer_kind"][probe]
+    answer = acc["answer"][probe]
+    if isinstance(answer, list):
+        answer = answer[2]
+    finest_true = abs(extra["reference_computed"] - ref) / abs(ref)
+    true = abs(answer - ref) / abs(ref)
     e = est[probe]
     ratio = e / true if true > 0 else math.inf
     print(f"{s['case']} on {s['ranks']} rank(s): target {target:g}, {len(meshes)} meshes, "
-          f"finest {meshes[-1]['unknowns']} unknowns: true error {true:.3e}, estimated {e:.3e} "
-          f"(estimate / true {ratio:.2f}), order {acc['order']}")
+          f"finest {meshes[-1]['unknowns']} unknowns: answer ({kind}) {answer:.7g}, true error "
+          f"{true:.3e}, estimated {e:.3e} (estimate / true {ratio:.2f}), finest mesh's true error "
+          f"{finest_true:.3e}, order {acc['order']}")
     if not true <= 1.5 * target:
         sys.exit(f"{folder}: true error {true:.3e} exceeds 1.5 x target {target:g}")
-    if not (1 / 3 <= ratio <= 3):
+    # The finest value's estimate against its true error; an extrapolated answer's bar is a bound
+    # (its true error is often far below it, down to the reference's own digits).
+    if kind == "finest" and not acc["oscillating"][probe] and not (1 / 3 <= ratio <= 3):
         sys.exit(f"{folder}: estimate {e:.3e} is not within a factor 3 of the true error "
                  f"{true:.3e}")
+    if not true <= max(3 * e, 1.5 * target):
+        sys.exit(f"{folder}: the error bar {e:.3e} of the {kind} answer is below a third of its "
+                 f"true error {true:.3e}")
 
 
 if __name__ == "__main__":

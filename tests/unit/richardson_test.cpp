@@ -64,3 +64,41 @@ TEST(Richardson, GrowingDifferencesGiveNoEstimate) {
 
 } // namespace
 } // namespace thinshell
+
+namespace thinshell {
+namespace {
+
+// Meshes whose sizes shrink by different ratios (adaptive meshes, gmsh's coarse meshes): with
+// the measured ratios the order and the limit are exact; with a nominal ratio they are not.
+TEST(RichardsonRatios, MeasuredRatiosRecoverOrderAndLimit) {
+  const double f_inf = -2.5, C = 0.7, h1 = 0.2;
+  for (double p : {1.0, 2.0, 2.7})
+    for (double r1 : {1.3, 2.0}) {
+      const double r2 = 3.1;
+      const double h2 = h1 / r1, h3 = h2 / r2;
+      auto f = [&](double h) { return std::vector<double>{f_inf + C * std::pow(h, p)}; };
+      const Richardson e = richardson(f(h1), f(h2), f(h3), r1, r2, 2);
+      EXPECT_NEAR(e.order, p, 1e-9) << "r1 " << r1;
+      EXPECT_TRUE(e.asymptotic || p < 1.0 + 1e-12) << e.why;
+      if (e.asymptotic) {
+        EXPECT_NEAR(e.extrapolated[0], f_inf, 1e-9);
+        EXPECT_NEAR(e.error, C * std::pow(h3, p) / std::abs(f_inf), 1e-9);
+      }
+      const Richardson nominal = richardson(f(h1), f(h2), f(h3), 2, 2);
+      if (std::abs(r1 - 2) > 0.1) EXPECT_GT(std::abs(nominal.order - p), 0.1);
+    }
+}
+
+// Differences of opposite signs: not asymptotic, an oscillation whose error bound is the range
+// of the three values (the larger difference over the finest value).
+TEST(RichardsonRatios, OscillationIsBoundedByTheRange) {
+  const Richardson e = richardson({1.01}, {0.997}, {1.0005}, 2, 2);
+  EXPECT_FALSE(e.asymptotic);
+  EXPECT_TRUE(e.oscillating);
+  EXPECT_NEAR(e.error, 0.013 / 1.0005, 1e-12);
+  const Richardson m = richardson({1.1}, {1.05}, {1.025}, 2, 2);
+  EXPECT_FALSE(m.oscillating);
+}
+
+} // namespace
+} // namespace thinshell

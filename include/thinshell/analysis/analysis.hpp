@@ -70,6 +70,8 @@ public:
   Vec solution() const { return u_; }
   /// The reactions and equilibrium check of the last recorded step (null before one).
   const Reactions *last_reactions() const { return have_reactions_ ? &reactions_ : nullptr; }
+  /// The error estimate per local triangle of the last recorded step (empty before one).
+  const std::vector<double> &error_per_triangle() const { return eta_; }
   /// The rest surface and supports, measured at setup (the advice and the solver policy).
   const SceneGeometry &scene() const { return scene_; }
 
@@ -79,6 +81,11 @@ protected:
   /// with -model_linear).
   PetscErrorCode record_step(Vec u, double lambda, const NewtonResult &nr, StepRecord &rec,
                              Vec linear_about = nullptr);
+  /// The recovered resultants of a state's fields (appended to them: the nodal fields and the
+  /// error estimate; corners: the recovered values at every triangle's corners, for the
+  /// probes) and the error estimate in rec.
+  PetscErrorCode recover_resultants(std::vector<Field> &fields, std::vector<CornerField> &corners,
+                                    StepRecord &rec);
   /// Negative eigenvalues and the eigenvalue nearest zero of the tangent at (u, lambda), from
   /// ksp's last factorization (refactor: assemble and factor the tangent at (u, lambda) first).
   PetscErrorCode stability(Vec u, double lambda, bool refactor, StepRecord &rec);
@@ -131,6 +138,7 @@ protected:
   std::vector<double> load_rate_; ///< dlambda/ds at each saved step (NaN: unknown)
   Reactions reactions_;           ///< of the last recorded step
   bool have_reactions_ = false;
+  std::vector<double> eta_; ///< error_per_triangle()
 };
 
 /// The analysis the case asks for (-analysis, -load_control).

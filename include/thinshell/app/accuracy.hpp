@@ -1,8 +1,11 @@
-// Accuracy on demand (-accuracy tol): solve the case on meshes of the .geo refined by a fixed
-// factor, estimate each probe's error and observed order from the last three solves
-// (Richardson extrapolation), and stop at the first mesh whose estimated error is at most tol
-// for every probe, with the finest mesh's output in the output folder and an "accuracy"
-// section in its summary.json.
+// Accuracy on demand (-accuracy tol): solve the case on finer and finer meshes of the .geo
+// (adaptive by default: gmsh remeshes with a size field from the error estimate of the
+// resultants; uniform with -accuracy_adapt false), estimate each probe's error and observed
+// order from the last three solves (Richardson extrapolation with the meshes' measured size
+// ratios), choose the next mesh from the target and that order, and stop at the first mesh
+// where every probe's answer (the finest value, or the extrapolated one with its own error bar
+// from two extrapolations) is within tol, with the finest mesh's output in the output folder
+// and an "accuracy" section in its summary.json.
 #pragma once
 
 #include "thinshell/case/case.hpp"
@@ -23,6 +26,9 @@ struct Richardson {
   double error = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> extrapolated; ///< f_inf = f3 + d2 / (r^p - 1) (f3 when not asymptotic)
   bool asymptotic = false;          ///< the checks passed: the estimate may be trusted
+  /// The differences changed sign: error is the range of the three values (the larger
+  /// difference over the finest value), a bound where the oscillation decays.
+  bool oscillating = false;
   std::string why;                  ///< why not asymptotic ("" when it is)
 };
 
@@ -33,6 +39,12 @@ struct Richardson {
 /// [0.5, 2] times the expected one. A quantity that did not change to round-off is converged.
 Richardson richardson(const std::vector<double> &f1, const std::vector<double> &f2,
                       const std::vector<double> &f3, double r, double expected);
+/// The same for meshes whose sizes shrink by r1 from the first to the second and by r2 from the
+/// second to the third (adaptive meshes: the measured ratios, not a nominal one): the order
+/// solves |d1| / |d2| = (r1^p - 1) r2^p / (r2^p - 1), the error of f3 is |d2| / ((r2^p - 1)
+/// |f_inf|).
+Richardson richardson(const std::vector<double> &f1, const std::vector<double> &f2,
+                      const std::vector<double> &f3, double r1, double r2, double expected);
 
 /// The order in which the displacement at a point converges under the bending model (its
 /// registry entry: 2 for every model; morley: Morley's element, O(h^2) in the deflection; hinge

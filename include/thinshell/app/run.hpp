@@ -5,8 +5,11 @@
 
 #include "thinshell/case/case.hpp"
 #include "thinshell/io/output.hpp"
+#include "thinshell/mesh/size_field.hpp"
 #include "thinshell/solver/memory.hpp"
 
+#include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -19,6 +22,17 @@ struct RunRequest {
   /// When the memory estimate exceeds the limit, return with RunResult::memory_exceeded set
   /// (nothing written) instead of a user error.
   bool soft_memory = false;
+  /// Mesh the .geo with this size field (rank 0's; the accuracy loop's adaptive meshes).
+  const SizeField *size_field = nullptr;
+  /// Gather the last converged step's error estimate per triangle to rank 0
+  /// (RunResult::triangles).
+  bool gather_estimate = false;
+};
+
+/// One triangle of a solved mesh and its error estimate (RunRequest::gather_estimate).
+struct EstimatedTriangle {
+  std::array<double, 3> centroid;
+  double area = 0, eta = 0;
 };
 
 /// What one run produced, for the caller to report or to compare across meshes.
@@ -40,7 +54,18 @@ struct RunResult {
   SummaryInfo summary;
   std::vector<StepRecord> steps;
   int steps_written = 0;
+  PetscInt triangles_total = 0; ///< triangles of the mesh (all ranks)
+  double area = 0;              ///< its rest area
+  /// The error estimate of the last converged step: total and relative (NaN: none).
+  double error_estimate = std::numeric_limits<double>::quiet_NaN();
+  double error_estimate_relative = std::numeric_limits<double>::quiet_NaN();
+  /// gather_estimate: every triangle's, on rank 0 (empty elsewhere).
+  std::vector<EstimatedTriangle> triangles;
 };
+
+/// The reference quantity r (its field and component) of probe p; false where p does not report
+/// the field.
+bool probe_quantity(const Reference &r, const ProbeResult &p, double &v);
 
 /// Run the case c once as `request` says. A failed or interrupted solve is not an error: it
 /// comes back in result.status and message. Collective.

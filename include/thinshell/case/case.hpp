@@ -184,11 +184,19 @@ struct OutputSettings {
 
 /// A reference value to compare one probe component with at the end of the run.
 struct Reference {
-  std::string probe;  ///< -reference_probe
-  int component = 2;  ///< -reference_component x|y|z
+  std::string probe; ///< -reference_probe
+  /// -reference_field: "displacement" or a field the probes report ("moment_nodal",
+  /// "membrane_force_nodal", "moment", "membrane_force"): the compared quantity's field.
+  std::string field = "displacement";
+  /// -reference_component: x|y|z for the displacement (0, 1, 2), xx|xy|..|zz for a tensor
+  /// (3 i + j).
+  int component = 2;
   double value = 0.0; ///< -reference_value
   std::string source; ///< -reference_source: where the value comes from (free text)
   bool active() const { return !probe.empty(); }
+  bool displacement() const { return field == "displacement"; }
+  /// "u_z", "moment_nodal_yy": the quantity's name in messages.
+  std::string quantity_name() const;
   PetscErrorCode read(OptionReader &o);
 };
 
@@ -226,8 +234,13 @@ struct SolverSettings {
 /// (src/app/accuracy.cpp).
 struct AccuracySettings {
   double target = 0;       ///< -accuracy: relative error wanted on every probe (0: off)
-  double refine = 2;       ///< -accuracy_refine: factor by which h shrinks from mesh to mesh
+  /// -accuracy_refine: factor by which the mesh size shrinks from mesh to mesh (adaptive: the
+  /// square root of the growth of the triangle count) until the estimate chooses the next.
+  double refine = 2;
   double max_unknowns = 0; ///< -accuracy_max_unknowns (0: the largest that fits in memory)
+  /// -accuracy_adapt: refine where the error estimate says (gmsh remeshes the .geo with a size
+  /// field from it) instead of everywhere.
+  bool adapt = true;
   bool active() const { return target > 0; }
   PetscErrorCode read(OptionReader &o);
 };

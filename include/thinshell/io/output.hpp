@@ -55,6 +55,10 @@ struct StepRecord {
   /// Arc-length: dlambda/ds of the path's tangent at this state (its sign says whether the load
   /// rises along the path); NaN under load control.
   double load_rate = std::numeric_limits<double>::quiet_NaN();
+  /// The error estimate of the resultants (assembly/recovery.hpp): the energy norm of the
+  /// recovered minus the raw resultants, and that over the resultants' norm.
+  double error_estimate = std::numeric_limits<double>::quiet_NaN();
+  double error_estimate_relative = std::numeric_limits<double>::quiet_NaN();
   std::vector<ProbeResult> probes;
   /// Further members of this step's object in summary.json: (key, raw JSON value).
   std::vector<std::pair<std::string, std::string>> json;
@@ -285,10 +289,13 @@ PetscErrorCode check_probes(const LocalMesh &mesh, const std::vector<Probe> &pro
 /// interpolation with the closest point's barycentric coordinates. u_local holds 3 values per
 /// local vertex (owned, then ghosts, as in LocalMesh). Collective. Sets *distance to the
 /// distance of the point from the rest surface. With cell_fields (Cell fields of this rank's
-/// triangles, the same list on every rank), *cells receives each one's values on that triangle.
+/// triangles, the same list on every rank), *cells receives each one's values on that triangle;
+/// with corner_fields (recovered fields, the same list on every rank) also each one's value
+/// interpolated at the point like the displacement, named "<name>_nodal", after them.
 PetscErrorCode
 probe_displacement(const LocalMesh &mesh, const double *u_local, const Vec3 &point, Vec3 &disp,
                    double *distance, const std::vector<const Field *> *cell_fields = nullptr,
-                   std::vector<std::pair<std::string, std::vector<double>>> *cells = nullptr);
+                   std::vector<std::pair<std::string, std::vector<double>>> *cells = nullptr,
+                   const std::vector<const CornerField *> *corner_fields = nullptr);
 
 } // namespace thinshell

@@ -3,6 +3,8 @@
 // gmsh element or node tags at fault.
 #pragma once
 
+#include "thinshell/mesh/size_field.hpp"
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -99,7 +101,14 @@ struct Topology {
 /// Options for reading a mesh.
 struct MeshReadOptions {
   double mesh_size = 0.0; ///< target element size for .geo files (0: as in the .geo)
+  /// A .geo meshed with this size field instead (adaptive refinement; mesh_size then bounds it
+  /// from above where positive). Only the rank that reads the mesh needs it.
+  const SizeField *size_field = nullptr;
 };
+
+/// The largest side of a .geo's bounding box (0 where gmsh cannot tell): the accuracy loop's
+/// scale for its first mesh. Does not mesh.
+double geometry_extent(const std::string &path);
 
 /// Read a .msh (formats 2 and 4, ASCII or binary) or a .geo (meshed in-process) through the gmsh
 /// API; check it and orient it consistently. Throws MeshError.

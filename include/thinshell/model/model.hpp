@@ -101,7 +101,18 @@ public:
   std::vector<Field> fields(const double *u, double lambda) const;
   /// The fields fields() returns, without values (names, centers, types): the same on every
   /// rank.
+  std::vector<Field> raw_layout() const;
+  /// The fields recovered from them (src/assembly/recovery.cpp, written beside them): the nodal
+  /// "<name>_nodal" of membrane_force, moment, stress_top and stress_bottom and the von Mises
+  /// values of the nodal stresses, and the cell field "error_estimate" (the energy norm of the
+  /// recovered minus the raw resultants per triangle).
+  static std::vector<Field> recovered_layout();
+  /// Every field a step writes (raw_layout, then recovered_layout): -output_fields' names.
   std::vector<Field> field_layout() const;
+  /// The section's compliance of local triangle t in its rest frame (kernels/recovery.hpp's
+  /// section_compliance): the error estimate's energy norm. The reference stays valid until the
+  /// next call (isotropic sections: one matrix per section, computed once).
+  const Eigen::Matrix<double, 6, 6> &compliance(int t) const;
   /// Every triangle's section.
   const SectionMap &sections() const { return sections_; }
   const LocalMesh &mesh() const { return *mesh_; }
@@ -118,6 +129,8 @@ private:
   ModelSettings settings_;
   MeshSupports supports_;
   SectionMap sections_;
+  mutable std::vector<Eigen::Matrix<double, 6, 6>> section_compliance_; ///< compliance()'s
+  mutable Eigen::Matrix<double, 6, 6> compliance_scratch_;
   bool edge_dofs_ = false;
   std::vector<std::unique_ptr<Term>> terms_; ///< in evaluation order
   const MembraneTerm *membrane_ = nullptr;   ///< the membrane among terms_, or null

@@ -1,0 +1,69 @@
+// The size field of the adaptive meshes (src/mesh/size_field.cpp): nearest-sample lookup, and
+// the equidistribution of the error estimate (equal errors per triangle for the count asked).
+#include "thinshell/mesh/size_field.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace thinshell {
+namespace {
+
+TEST(SizeField, NearestSample) {
+  std::vector<std::array<double, 3>> pts;
+  std::vector<double> sizes;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < 500; ++i) {
+    pts.push_back({u(rng), u(rng), 0.1 * u(rng)});
+    sizes.push_back(0.01 + u(rng));
+  }
+  const SizeField f(pts, sizes);
+  for (int k = 0; k < 200; ++k) {
+    const double x = 1.4 * u(rng) - 0.2, y = 1.4 * u(rng) - 0.2, z = u(rng) - 0.5;
+    std::size_t best = 0;
+    double bd = 1e300;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const double d = std::pow(pts[i][0] - x, 2) + std::pow(pts[i][1] - y, 2) +
+                       std::pow(pts[i][2] - z, 2);
+      if (d < bd) {
+        bd = d;
+        best = i;
+      }
+    }
+    EXPECT_DOUBLE_EQ(f.at(x, y, z), sizes[best]);
+  }
+  SizeField g = f;
+  g.set_scale(0.5);
+  EXPECT_DOUBLE_EQ(g.at(0.3, 0.3, 0), 0.5 * f.at(0.3, 0.3, 0));
+  EXPECT_DOUBLE_EQ(g.max(), 0.5 * f.max());
+  EXPECT_THROW(SizeField({{0, 0, 0}}, {0.0}), std::invalid_argument);
+}
+
+// Triangles of one size with errors eta_T ~ h^2: the adapted sizes give the count asked (within
+// the clamps) and equal errors: h'^2 eta_T / h^2 the same for every triangle.
+TEST(SizeField, EquidistributesTheError) {
+  std::vector<std::array<double, 3>> c;
+  std::vector<double> area, eta;
+  for (int i = 0; i < 100; ++i) {
+    c.push_back({0.01 * i, 0, 0});
+    area.push_back(1e-4);
+    eta.push_back(1e-3 * (1 + 0.05 * i)); // within the clamps' range
+  }
+  const double want = 400;
+  const SizeField f = adapted_size_field(c, area, eta, want);
+  const double side = 2.0 / std::sqrt(std::sqrt(3.0)) * std::sqrt(1e-4);
+  double count = 0, first = -1;
+  for (int i = 0; i < 100; ++i) {
+    const double h = f.at(c[i][0], 0, 0);
+    count += (side / h) * (side / h);
+    const double e_new = eta[i] * (h / side) * (h / side); // eta ~ h^2
+    if (first < 0) first = e_new;
+    EXPECT_NEAR(e_new / first, 1.0, 1e-9);
+  }
+  EXPECT_NEAR(count, want, 1e-6 * want);
+}
+
+} // namespace
+} // namespace thinshell
