@@ -650,13 +650,33 @@ class Output:
                  f"{min(errs):.3g}, field scale {scale:.3g})")
 
 
+def estimate_floor(summary, k, ntri):
+    """The scale a triangle's error estimate is compared at: 1e-3 of the resultants' norm per
+    triangle (norm / sqrt(triangles), the norm from summary.json's total and relative estimate
+    of the step written as h5 step k). Where the recovered resultants equal the raw ones (a
+    uniform membrane state) the estimate is round-off, and its relative differences noise."""
+    for st in summary.get("steps", []):
+        if st.get("h5_step") != k:
+            continue
+        e = st.get("error_estimate") or {}
+        total, rel = e.get("total"), e.get("relative")
+        if not total or not rel or not rel > 0:
+            return 0.0
+        norm = total * math.sqrt(max(1.0 / (rel * rel) - 1.0, 0.0))
+        return 1e-3 * norm / math.sqrt(max(ntri, 1))
+    return 0.0
+
+
 def resultant_floor(fields, name):
     """The scale below which a stress resultant is round-off: the membrane force N and the moment
     M of a step are compared relative to the surface stress they are part of (sigma = N/t +-
     6 M/t^2), not to their own largest value alone. In pure bending N is round-off of the
     bending strain (about 1e-10 of the bending stress times t), and comparing it relative to
     itself would compare noise. t comes from the fields themselves: 6 |M| / t^2 is half the
-    difference of the surface stresses, taken at the triangle of the largest moment."""
+    difference of the surface stresses, taken at the triangle of the largest moment. The
+    recovered node fields (membrane_force_nodal, moment_nodal) take their cell field's floor."""
+    if name.endswith("_nodal"):
+        name = name[: -len("_nodal")]
     if name not in ("membrane_force", "moment") or not {"moment", "stress_top",
                                                          "stress_bottom"} <= set(fields):
         return 0.0
@@ -711,7 +731,13 @@ def compare(a, b, rtol, log, floors=None):
             xa, xb = fa[name]["array"], fb[name]["array"]
             if fa[name]["center"] != fb[name]["center"] or xa.shape != xb.shape:
                 fail(f"{where}: step {k} field {name}: center or shape differs")
-            floor = max(resultant_floor(fa, name), (floors or {}).get(name, 0.0))
+            # A recovered node field takes its cell field's floor (--floor moment=.. holds for
+            # moment_nodal too).
+            base = name[: -len("_nodal")] if name.endswith("_nodal") else name
+            floor = max(resultant_floor(fa, name), (floors or {}).get(name, 0.0),
+                        (floors or {}).get(base, 0.0))
+            if name == "error_estimate":
+                floor = max(floor, estimate_floor(a.summary, k, len(a.tri)))
             worst = max(worst, agree(xa, xb, f"step {k} field {name}", floor))
     sa, sb = a.summary, b.summary
     for key in ("vertices", "triangles", "hinges", "unknowns"):
@@ -752,7 +778,8 @@ def compare(a, b, rtol, log, floors=None):
                 field = a.fields[j][key]["array"] if 0 <= j < len(a.fields) and key in a.fields[
                     j] else va
                 floor = resultant_floor(a.fields[j], key) if 0 <= j < len(a.fields) else 0.0
-                floor = max(floor, (floors or {}).get(key, 0.0))
+                base = key[: -len("_nodal")] if key.endswith("_nodal") else key
+                floor = max(floor, (floors or {}).get(key, 0.0), (floors or {}).get(base, 0.0))
                 fscale = max(float(np.abs(field).max()), floor, 1e-300)
                 if va.shape != vb.shape or not float(np.abs(va - vb).max()) <= rtol * fscale:
                     fail(f"{where}: summary step {k} probe {n} {key}: {va.tolist()} vs "

@@ -192,6 +192,71 @@ PetscErrorCode Analysis::recover_resultants(std::vector<Field> &fields,
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode Analysis::dual_error_per_triangle(const Vec3 &point, int component,
+                                                 std::vector<double> &eta) {
+  PetscFunctionBeginUser;
+  eta.clear();
+  const LocalMesh &mesh = model_->mesh();
+  ProbeTriangle hit;
+  PetscCall(find_probe_triangle(mesh, point, hit));
+  // The dual load: a unit force at the point along the component, on its triangle's vertices by
+  // the barycentric weights; zero on the held dofs (their rows are the identity's).
+  Vec b, z, mask;
+  PetscCall(assembler_->create_vector(&b));
+  PetscCall(VecDuplicate(b, &z));
+  PetscCall(VecDuplicate(b, &mask));
+  PetscCall(VecZeroEntries(b));
+  if (mesh.rank == hit.root)
+    for (int k = 0; k < 3; ++k)
+      PetscCall(VecSetValue(b, assembler_->nodes().gdof(mesh.tri[hit.triangle][k]) + component,
+                            hit.bary[k], ADD_VALUES));
+  PetscCall(VecAssemblyBegin(b));
+  PetscCall(VecAssemblyEnd(b));
+  PetscCall(assembler_->free_mask(mask));
+  PetscCall(VecPointwiseMult(b, b, mask));
+  // The solver's last operator: the tangent at (about) the converged state.
+  PetscCall(KSPSolve(ksp(), b, z));
+  KSPConvergedReason reason;
+  PetscCall(KSPGetConvergedReason(ksp(), &reason));
+  PetscReal zmax = 0;
+  PetscCall(VecNorm(z, NORM_INFINITY, &zmax));
+  if (reason > 0 && zmax > 0 && std::isfinite(zmax)) {
+    // z as a displacement of 1e-9 of the surface's size: its resultants are the linear ones.
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+    for (const auto &x : mesh.x)
+      for (int d = 0; d < 3; ++d) {
+        lo[d] = std::min(lo[d], x[d]);
+        hi[d] = std::max(hi[d], x[d]);
+      }
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, lo, 3, MPI_DOUBLE, MPI_MIN, mesh.comm));
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, hi, 3, MPI_DOUBLE, MPI_MAX, mesh.comm));
+    const double size = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+    PetscCall(VecScale(z, 1e-9 * size / zmax));
+    std::vector<double> local;
+    PetscCall(assembler_->local_values(z, 0.0, local));
+    const std::vector<Field> fields = model_->fields(local.data(), 0.0);
+    const Field *N = nullptr, *M = nullptr;
+    for (const Field &f : fields) {
+      if (f.name == "membrane_force") N = &f;
+      if (f.name == "moment") M = &f;
+    }
+    std::vector<CornerField> corners;
+    std::vector<Field> nodal;
+    PetscCall(recover_fields(mesh, {N, M}, 2, corners, nodal));
+    ErrorEstimate est;
+    PetscCall(estimate_error(mesh, *N, *M, corners[0], corners[1],
+                             [this](int t) -> const Eigen::Matrix<double, 6, 6> & {
+                               return model_->compliance(t);
+                             },
+                             est));
+    eta = std::move(est.eta);
+  }
+  PetscCall(VecDestroy(&b));
+  PetscCall(VecDestroy(&z));
+  PetscCall(VecDestroy(&mask));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode Analysis::factor_tangent(Vec u, double lambda) {
   KSP k = ksp();
   Mat J = assembler_->matrix();

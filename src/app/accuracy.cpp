@@ -487,6 +487,14 @@ PetscErrorCode run_accuracy(MPI_Comm comm, const Case &c, int &status) {
     req.soft_memory = true;
     req.gather_estimate = c.accuracy.adapt && k == 0;
     req.size_field = (c.accuracy.adapt && k > 0) ? &field : nullptr;
+    // The adaptive meshes aim at the reference probe's displacement component where there is
+    // one (goal-oriented), else at the resultants' energy norm.
+    if (c.reference.active() && c.reference.displacement())
+      for (const auto &p : c.output.probes)
+        if (p.name == c.reference.probe) {
+          req.goal = &p;
+          req.goal_component = c.reference.component;
+        }
     RunResult res;
     PetscCall(run_once(comm, c, req, res));
     if (res.memory_exceeded) {

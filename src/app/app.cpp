@@ -489,8 +489,18 @@ PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &re
       result.error_estimate_relative = it->error_estimate_relative;
       break;
     }
-  PetscCall(gather_estimate(mesh, analysis->error_per_triangle(), request.gather_estimate,
-                            result));
+  std::vector<double> eta = analysis->error_per_triangle();
+  if (request.gather_estimate && request.goal && result.converged) {
+    std::vector<double> dual;
+    PetscCall(analysis->dual_error_per_triangle(request.goal->point, request.goal_component, dual));
+    int ok = dual.size() == eta.size(), all = 0;
+    PetscCallMPI(MPI_Allreduce(&ok, &all, 1, MPI_INT, MPI_MIN, comm));
+    if (all)
+      for (std::size_t t = 0; t < eta.size(); ++t)
+        eta[t] = std::sqrt(eta[t] * dual[t]);
+    result.goal_oriented = all != 0;
+  }
+  PetscCall(gather_estimate(mesh, eta, request.gather_estimate, result));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -10,17 +10,10 @@
 
 namespace thinshell {
 
-PetscErrorCode probe_displacement(const LocalMesh &mesh, const double *u_local, const Vec3 &point,
-                                  Vec3 &disp, double *distance,
-                                  const std::vector<const Field *> *cell_fields,
-                                  std::vector<std::pair<std::string, std::vector<double>>> *cells,
-                                  const std::vector<const CornerField *> *corner_fields) {
+PetscErrorCode find_probe_triangle(const LocalMesh &mesh, const Vec3 &point, ProbeTriangle &hit) {
   PetscFunctionBeginUser;
   PetscCheck(mesh.global_triangles > 0, mesh.comm, PETSC_ERR_ARG_WRONG,
              "probe at (%g, %g, %g): the mesh has no triangles", point[0], point[1], point[2]);
-  PetscCheck(u_local || mesh.num_local() == 0, PETSC_COMM_SELF, PETSC_ERR_ARG_NULL,
-             "probe_displacement: no displacement array");
-
   // The nearest local triangle; among equal distances the smallest gmsh tag, so that the winner
   // (and hence the interpolated value) does not depend on the partition.
   const double inf = std::numeric_limits<double>::infinity();
@@ -57,6 +50,29 @@ PetscErrorCode probe_displacement(const LocalMesh &mesh, const double *u_local, 
   PetscCheck(root != std::numeric_limits<int>::max(), mesh.comm, PETSC_ERR_PLIB,
              "probe at (%g, %g, %g): no nearest triangle found (distance %g)", point[0], point[1],
              point[2], global_d2);
+  hit = ProbeTriangle();
+  hit.root = root;
+  hit.distance2 = global_d2;
+  if (mesh.rank == root) {
+    hit.triangle = best_t;
+    for (int k = 0; k < 3; ++k)
+      hit.bary[k] = best_cp.bary[k];
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode probe_displacement(const LocalMesh &mesh, const double *u_local, const Vec3 &point,
+                                  Vec3 &disp, double *distance,
+                                  const std::vector<const Field *> *cell_fields,
+                                  std::vector<std::pair<std::string, std::vector<double>>> *cells,
+                                  const std::vector<const CornerField *> *corner_fields) {
+  PetscFunctionBeginUser;
+  PetscCheck(u_local || mesh.num_local() == 0, PETSC_COMM_SELF, PETSC_ERR_ARG_NULL,
+             "probe_displacement: no displacement array");
+  ProbeTriangle hit;
+  PetscCall(find_probe_triangle(mesh, point, hit));
+  const int root = hit.root, best_t = hit.triangle;
+  const double global_d2 = hit.distance2;
 
   // The displacement, then the cell fields' values of the winning triangle.
   std::vector<double> out(3, 0.0);
@@ -80,8 +96,8 @@ PetscErrorCode probe_displacement(const LocalMesh &mesh, const double *u_local, 
   if (mesh.rank == root) {
     const auto &v = mesh.tri[best_t];
     for (int d = 0; d < 3; ++d)
-      out[d] = best_cp.bary[0] * u_local[3 * v[0] + d] + best_cp.bary[1] * u_local[3 * v[1] + d] +
-               best_cp.bary[2] * u_local[3 * v[2] + d];
+      out[d] = hit.bary[0] * u_local[3 * v[0] + d] + hit.bary[1] * u_local[3 * v[1] + d] +
+               hit.bary[2] * u_local[3 * v[2] + d];
     std::size_t at = 3;
     if (cell_fields)
       for (const Field *f : *cell_fields)
@@ -92,8 +108,8 @@ PetscErrorCode probe_displacement(const LocalMesh &mesh, const double *u_local, 
         const int nc = f->components();
         const double *cv = &f->values[static_cast<std::size_t>(best_t) * 3 * nc];
         for (int c = 0; c < nc; ++c)
-          out[at++] = best_cp.bary[0] * cv[c] + best_cp.bary[1] * cv[nc + c] +
-                      best_cp.bary[2] * cv[2 * nc + c];
+          out[at++] = hit.bary[0] * cv[c] + hit.bary[1] * cv[nc + c] +
+                      hit.bary[2] * cv[2 * nc + c];
       }
   }
   PetscCallMPI(MPI_Bcast(out.data(), static_cast<int>(out.size()), MPI_DOUBLE, root, mesh.comm));

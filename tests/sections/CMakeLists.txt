@@ -78,9 +78,11 @@ section_case(bimetal_strip
         12 0.005 0.5)
 # (The free plate's resultants and the clamped plate's displacement are round-off: compared
 # against the moment E alpha dTg t^2 / (12 (1 - nu)) = 1.19e-5, its face stress 0.71, and the
-# free plate's deflection 7.5e-4.)
+# free plate's deflection 7.5e-4; the recovered fields take their cell fields' floors, and the
+# error estimate of round-off resultants is round-off: against 1e-9, the estimate of a moment
+# error of 1e-5 over the plate.)
 set(THERMAL_FLOORS membrane_force=1e-3 moment=1.2e-5 stress_top=0.72 stress_bottom=0.72
-                   von_mises_top=0.72 von_mises_bottom=0.72)
+                   von_mises_top=0.72 von_mises_bottom=0.72 error_estimate=1e-9)
 section_case(thermal_free CHECK thermal_free @DIR@ 1e-5 1 0.01 1e-3 1e4 FLOORS ${THERMAL_FLOORS})
 section_case(thermal_clamped CHECK thermal_clamped @DIR@ 1e4 0.3 1e-5 1 0.01 1e-3 2
              EQUILIBRIUM --groups left,right,bottom,top
@@ -117,9 +119,9 @@ thinshell_test(accuracy_sections NP 2
 # case's h = 1/8).
 set(BIMETAL_ARC 1.4e5:1.4e5:7e4:0:0.04:0:1.2e-6:0/1.0e5:1.0e5:5e4:0:0.06:0:1.9e-5:0)
 # (A free strip's resultants are round-off, compared against its thermal resultants N_T = 30,
-# M_T = 0.52 and face stresses 6 M_T / t^2 = 310.)
+# M_T = 0.52 and face stresses 6 M_T / t^2 = 310; its error estimate against 1e-6.)
 set(BIMETAL_FLOORS membrane_force=30 moment=0.52 stress_top=310 stress_bottom=310
-                   von_mises_top=310 von_mises_bottom=310)
+                   von_mises_top=310 von_mises_bottom=310 error_estimate=1e-6)
 section_case(bimetal_arc CHECK bimetal_arc @DIR@ ${BIMETAL_ARC} 12 1e-3 250 FLOORS ${BIMETAL_FLOORS})
 
 # The examples of sections, laminates, temperature and junctions (README), without warnings:

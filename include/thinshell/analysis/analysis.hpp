@@ -72,6 +72,13 @@ public:
   const Reactions *last_reactions() const { return have_reactions_ ? &reactions_ : nullptr; }
   /// The error estimate per local triangle of the last recorded step (empty before one).
   const std::vector<double> &error_per_triangle() const { return eta_; }
+  /// The goal-oriented weight of a probe's displacement component (the accuracy loop's adaptive
+  /// meshes): the error estimate per local triangle of the dual problem, the tangent under a
+  /// unit force at the point along the component (supports held), solved with the solver's
+  /// last operator; empty where that solve fails. The error of the probe's value is about
+  /// sum_T eta_T(u) eta_T(z) (docs/guide/accuracy.md#adaptive-refinement). Collective.
+  PetscErrorCode dual_error_per_triangle(const Vec3 &point, int component,
+                                         std::vector<double> &eta);
   /// The rest surface and supports, measured at setup (the advice and the solver policy).
   const SceneGeometry &scene() const { return scene_; }
 

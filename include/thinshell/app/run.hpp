@@ -27,6 +27,10 @@ struct RunRequest {
   /// Gather the last converged step's error estimate per triangle to rank 0
   /// (RunResult::triangles).
   bool gather_estimate = false;
+  /// With gather_estimate: weigh each triangle's estimate by the dual problem of this probe's
+  /// displacement component (goal-oriented: sqrt(eta_T(u) eta_T(z))); null: the energy norm's.
+  const Probe *goal = nullptr;
+  int goal_component = 2;
 };
 
 /// One triangle of a solved mesh and its error estimate (RunRequest::gather_estimate).
@@ -59,6 +63,7 @@ struct RunResult {
   /// The error estimate of the last converged step: total and relative (NaN: none).
   double error_estimate = std::numeric_limits<double>::quiet_NaN();
   double error_estimate_relative = std::numeric_limits<double>::quiet_NaN();
+  bool goal_oriented = false; ///< the gathered estimate is weighed by the goal's dual
   /// gather_estimate: every triangle's, on rank 0 (empty elsewhere).
   std::vector<EstimatedTriangle> triangles;
 };

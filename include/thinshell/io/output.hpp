@@ -284,6 +284,16 @@ private:
 /// point. Collective.
 PetscErrorCode check_probes(const LocalMesh &mesh, const std::vector<Probe> &probes);
 
+/// The triangle a probe at a rest point reads: the nearest over all ranks (among equal
+/// distances the smallest gmsh tag), on rank `root`, where `triangle` is its local index and
+/// `bary` the closest point's barycentric coordinates (elsewhere triangle = -1). Collective.
+struct ProbeTriangle {
+  int root = -1, triangle = -1;
+  std::array<double, 3> bary{{0, 0, 0}};
+  double distance2 = 0;
+};
+PetscErrorCode find_probe_triangle(const LocalMesh &mesh, const Vec3 &point, ProbeTriangle &hit);
+
 /// Interpolate the displacement at a rest point: the nearest triangle over all ranks (distance
 /// from the point to the triangle; among equal distances the smallest gmsh tag), linear
 /// interpolation with the closest point's barycentric coordinates. u_local holds 3 values per

@@ -38,13 +38,15 @@ inline Eigen::Vector3d patch_basis(const Vec3 &x, const Vec3 &origin, const Vec3
   return {1.0, t1.dot(d) / s, t2.dot(d) / s};
 }
 
-/// Whether the 3 x 3 Gram matrix of a patch determines a linear fit: at least three samples not
-/// on one line. The product of its eigenvalues over the cube of their mean (det G / (tr G / 3)^3)
-/// bounds the smallest over the largest from below.
+/// Whether the 3 x 3 Gram matrix of a patch determines a linear fit well: at least three samples
+/// far enough from one line. The product of its eigenvalues over the cube of their mean
+/// (det G / (tr G / 3)^3, about 0.2 for an interior vertex's patch, 0.03 for a boundary vertex's
+/// half patch) bounds the smallest over the largest from below; below 1e-4 the fit would
+/// amplify round-off (the order of the sums over the ranks) by 1e4 or more.
 inline bool patch_fit_ok(const Eigen::Matrix3d &G) {
   if (!(G(0, 0) >= 3.0 - 1e-12)) return false; // G(0, 0) counts the samples
   const double tr = G.trace() / 3.0;
-  return G.determinant() > 1e-9 * tr * tr * tr;
+  return G.determinant() > 1e-4 * tr * tr * tr;
 }
 
 /// The Voigt vector (n11, n22, n12, m11, m22, m12) of a membrane force and a moment (3 x 3
