@@ -5,8 +5,9 @@ usage: tools/accuracy_table.py [--exe build/thinshell] [--out results/accuracy_t
                                [--np 1] [CASE:H0 ...]
 
 Runs `thinshell examples/CASE.yaml -mesh_size H0 -accuracy TOL` for TOL = 1e-2 and 1e-3 and
-prints a markdown table: the meshes, the finest mesh's unknowns, the loop's total time, the
-reference probe's estimated error, its true error against the case's -reference_value, their
+prints a markdown table: the meshes (their effective sizes sqrt(area / triangles), "a" marking
+the adapted ones), the finest mesh's unknowns, the loop's total time, the reference probe's
+estimated error, the true error of the loop's answer against the case's -reference_value, their
 ratio and whether the loop reached the target (exit status 0) or stopped (1).
 """
 import json
@@ -62,8 +63,12 @@ def main():
             est = acc["estimated_error"][probe]
             order = acc["order"][probe]
             ref = extra.get("reference_value")
-            true = abs(extra["reference_computed"] - ref) / abs(ref) if ref else None
-            hs = ", ".join(f"{m['h']:g}" for m in acc["meshes"])
+            # The loop's answer (the finest value, or the extrapolated one), its z component.
+            ans = acc["answer"][probe]
+            ans = ans[2] if isinstance(ans, list) else ans
+            true = abs(ans - ref) / abs(ref) if ref and ans is not None else None
+            hs = ", ".join(f"{m['h_effective']:.3g}{'a' if m['adaptive'] else ''}"
+                           for m in acc["meshes"])
             fmt = lambda v, f: "n/a" if v is None else format(v, f)
             ratio = est / true if est is not None and true else None
             rows.append(f"| {case} | {tol} | {hs} | {acc['meshes'][-1]['unknowns']} | "

@@ -376,11 +376,10 @@ def main():
     w("**Point loads.** Kirchhoff theory gives a finite deflection under a point load (only the "
       "moments are log-singular), and the discrete model converges to it, more slowly and less "
       "regularly than under a uniform load (the stencil at the load point carries the "
-      "singularity). The clamped square's reference 0.0056 P a^2/D is tabulated to 3 digits "
-      "only (0.00560). Values near 0.00561 are quoted elsewhere (not checked here); against "
-      "0.00561 the h = 1/128 result would be within about 0.2 %, so part of the remaining "
-      "error against 0.0056 may be the reference's rounding, and the study cannot tell the "
-      "converged value to better than a few tenths of a percent. All four point-load cases are within 1 % "
+      "singularity). The clamped square's reference is the series of "
+      "tests/solver/plate_series.py, 0.00561202 P a^2/D (Timoshenko tabulates 0.0056; the "
+      "tables below computed against 0.0056 are 0.21 % higher than against the series until "
+      "tools/verify.sh is run again). All four point-load cases are within 1 % "
       "at the ctest sizes (h = 1/64 squares, 1/32 disks). The mid-edge models at h = 1/64: "
       f"simply supported midedge {em(st, 'plate_ss_point', 'midedge', 0.015625)}, morley "
       f"{em(st, 'plate_ss_point', 'morley', 0.015625)}; clamped midedge "
@@ -679,7 +678,7 @@ def main():
     # The accuracy-on-demand section (tools/accuracy_table.py prints its table) and the error
     # estimate's (docs/verification/error_estimate.md) are kept as they are,
     # its relative links rewritten from docs/verification/ to docs/.
-    for name in ("accuracy.md", "error_estimate.md"):
+    for name in ("accuracy.md", "adaptive.md", "error_estimate.md"):
         kept = os.path.join(vdir, name)
         if os.path.exists(kept):
             with open(kept) as f:

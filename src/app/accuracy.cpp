@@ -147,7 +147,7 @@ bool reached(const Case &c, const std::vector<ProbeEstimate> &est) {
   bool any = false;
   for (const auto &e : est) {
     if (e.excluded) continue;
-    if (!e.available || !(e.est.asymptotic || e.est.oscillating) ||
+    if (!e.available || !(e.est.asymptotic || e.est.oscillating || e.est.bounded) ||
         !(e.error() <= c.accuracy.target))
       return false;
     any = true;
@@ -185,6 +185,7 @@ std::string probe_text(const Case &c, const ProbeEstimate &e) {
     s += ", extrapolated " + fmt("%.6g", e.est.extrapolated[k]) + " +- " +
          fmt("%.1e", e.extrapolated_error());
   if (e.est.oscillating) s += " oscillating: the range of the last three";
+  else if (e.est.bounded) s += " faster than expected: bounded by the last change";
   else if (!e.est.asymptotic) s += " not asymptotic: " + e.est.why;
   return s;
 }
@@ -210,6 +211,7 @@ std::string estimates_json(const std::vector<ProbeEstimate> &est, const std::str
     if (w == "order" && e.available) v = json::number(e.est.order);
     if (w == "asymptotic" && e.available) v = json::boolean(e.est.asymptotic);
     if (w == "oscillating" && e.available) v = json::boolean(e.est.oscillating);
+    if (w == "bounded" && e.available) v = json::boolean(e.est.bounded);
     if (w == "extrapolated" && e.available && e.est.asymptotic) v = values_json(e.est.extrapolated);
     if (w == "extrapolated_error" && e.extrapolated()) v = json::number(e.extrapolated_error());
     if (w == "answer" && e.available) v = values_json(e.answer());
@@ -276,6 +278,7 @@ struct Loop {
                          {"order", estimates_json(est, "order")},
                          {"asymptotic", estimates_json(est, "asymptotic")},
                          {"oscillating", estimates_json(est, "oscillating")},
+                         {"bounded", estimates_json(est, "bounded")},
                          {"finest", estimates_json(est, "finest")},
                          {"extrapolated", estimates_json(est, "extrapolated")},
                          {"extrapolated_error", estimates_json(est, "extrapolated_error")},
@@ -303,6 +306,7 @@ struct Loop {
              (std::isfinite(e.error()) ? fmt("%.2e", e.error()) : "n/a") + ")";
         if (std::string(e.kind()) == "extrapolated") s += ", finest mesh " + fmt("%.6g", e.finest[k]);
         if (e.est.oscillating) s += " (oscillating: the range of the last three meshes)";
+        else if (e.est.bounded) s += " (faster than expected: bounded by the last change)";
         else if (!e.est.asymptotic) s += " (not asymptotic: " + e.est.why + ")";
       }
     }

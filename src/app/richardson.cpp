@@ -108,6 +108,13 @@ Richardson richardson(const std::vector<double> &f1, const std::vector<double> &
   const double ninf = norm(inf);
   out.error = ninf > 0 ? n2 / (qq * ninf) : std::numeric_limits<double>::quiet_NaN();
   if (out.asymptotic) out.extrapolated = inf;
+  // Differences shrinking faster than twice the expected order: not trusted as an order, but
+  // bounded: the error of the finest value is taken as at least its last change (|d2|, beyond
+  // the expected order's |d2| / (r2^p - 1)).
+  if (monotone && out.order > 2 * expected && n3 > 0) {
+    out.bounded = true;
+    out.error = std::max(out.error, n2 / n3);
+  }
   return out;
 }
 

@@ -9,6 +9,8 @@ Square of side 1 centred at the origin, load q = 1, D = 1. Simply supported: Lev
 deflections of symmetric edge moments on x = +-1/2 and y = +-1/2 (Levy series in cos(m pi x) and
 cos(n pi y), m, n odd), whose amplitudes make the edge slopes vanish, projected on cos(m pi s)
 (Timoshenko section 44, solved here as a linear system with N terms instead of by hand).
+clamped_point_center: the clamped square under a central point load the same way (the simply
+supported plate's Navier series and the edge moments for its slopes): 0.00561202 P a^2/D.
 Checks: w_center = 0.00406235 (simply supported) and 0.00126532 (clamped) q a^4/D, the values of
 docs/benchmarks.md section 1. Results with N = 100: simply supported M_x = M_y = 0.0478864 q a^2
 at the center; clamped 0.0229051 q a^2 at the center and M_x = -0.0513337 q a^2 at the middle of
@@ -86,6 +88,30 @@ class SquarePlate:
         return -(wxx + self.nu * wyy), -(wyy + self.nu * wxx)
 
 
+def clamped_point_center(nu, N=100, terms=20000):
+    """The clamped square's center deflection under a central point load P (times P a^2 / D): the
+    simply supported plate's Navier series (terms odd m, n up to 2 terms) plus the edge moments
+    of SquarePlate's system with the point load's edge slopes as its right-hand side. N = 50,
+    100, 200 agree to 1e-11: 0.00561202 (Timoshenko's table: 0.0056)."""
+    p = SquarePlate("simply_supported", nu, N=N)
+    m, al = p.m, p.al
+    n = np.arange(1, 2 * terms, 2).astype(float)
+    sn = (-1.0) ** ((n - 1) / 2)
+    # w_ss = sum 4 cos(m pi x) cos(n pi y) / (pi^4 (m^2 + n^2)^2); its slope at y = 1/2 per m.
+    theta = np.array([np.sum(4 / (np.pi ** 4 * (mm * mm + n * n) ** 2) * (-n * np.pi * sn))
+                      for mm in m])
+    xg, wg = np.polynomial.legendre.leggauss(1000)
+    xg, wg = 0.5 * xg, 0.5 * wg
+    g = p._G(xg)[0]
+    I = 2 * (np.cos(np.pi * np.outer(m, xg)) * wg) @ g.T
+    sech2 = np.exp(-2 * al) * 4 / (1 + np.exp(-2 * al)) ** 2
+    A = np.diag(m * np.pi * (np.tanh(al) + al * sech2)) - (
+        m * np.pi * (-1) ** ((m - 1) / 2))[None, :] * I
+    b = np.linalg.solve(A, -theta)
+    w_ss = sum(np.sum(4 / (np.pi ** 4 * (mm * mm + n * n) ** 2)) for mm in n)
+    return w_ss + 2 * np.sum(b * p._G(0.0)[0])
+
+
 if __name__ == "__main__":
     for support in ("simply_supported", "clamped"):
         p = SquarePlate(support, 0.3)
@@ -94,3 +120,4 @@ if __name__ == "__main__":
         me = p.moments(0.5, 0)
         print(f"{support}: w_center {w:.8f} q a^4/D, center M_x {mc[0]:.7f} M_y {mc[1]:.7f}, "
               f"edge middle M_x {me[0]:.7f} M_y {me[1]:.7f} q a^2")
+    print(f"clamped, central point load: w_center {clamped_point_center(0.3):.8f} P a^2/D")

@@ -102,3 +102,18 @@ TEST(RichardsonRatios, OscillationIsBoundedByTheRange) {
 
 } // namespace
 } // namespace thinshell
+
+namespace thinshell {
+namespace {
+
+// Differences that shrink far faster than the expected order: not asymptotic, but bounded by
+// the last change.
+TEST(RichardsonRatios, FasterThanExpectedIsBoundedByTheLastChange) {
+  const Richardson e = richardson({1.01}, {1.0001}, {1.0000001}, 2, 2);
+  EXPECT_FALSE(e.asymptotic);
+  EXPECT_TRUE(e.bounded);
+  EXPECT_GE(e.error, 0.99 * 0.0000999);
+}
+
+} // namespace
+} // namespace thinshell

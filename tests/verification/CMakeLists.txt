@@ -24,10 +24,10 @@ set(VERIFY_CHECK LABELS verification TIMEOUT 60)
 #    Squares at h = 1/64 (the examples' size), disks at h = 1/32. The examples' (and the default)
 #    morley model: nonlinear path on 1 rank, -model_linear on 2 ranks; errors there
 #    (docs/VERIFICATION.md): ss point +0.35 %, disk uniform +0.27 %, disk point +0.81 %, and
-#    clamped point +0.99 % (against 0.0056, tabulated to 3 digits, so itself uncertain by up to
-#    0.09 %): Morley's element converges at order 1.2-1.5 under a point load (+0.44 % at
-#    h = 1/128), so that case is checked within 1.5 %. The hinge model on 1 rank: ss point
-#    +0.13 %, clamped point +0.56 %, disk uniform +0.06 %, disk point +0.38 %.
+#    clamped point +0.77 % (against the series' 0.00561202 of tests/solver/plate_series.py;
+#    +0.99 % against Timoshenko's 0.0056): Morley's element converges at order 1.2-1.5 under a
+#    point load (+0.22 % at h = 1/128), so that case is checked within 1.5 %. The hinge model on
+#    1 rank: ss point +0.13 %, clamped point +0.34 %, disk uniform +0.06 %, disk point +0.38 %.
 foreach(c plate_ss_point plate_clamped_point disk_clamped disk_clamped_point)
   set(tol 0.01)
   if(c STREQUAL plate_clamped_point)

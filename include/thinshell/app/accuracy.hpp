@@ -29,6 +29,9 @@ struct Richardson {
   /// The differences changed sign: error is the range of the three values (the larger
   /// difference over the finest value), a bound where the oscillation decays.
   bool oscillating = false;
+  /// The differences shrink faster than twice the expected order: error is at least the last
+  /// change |d2| / |f3| (a bound, not an extrapolation).
+  bool bounded = false;
   std::string why;                  ///< why not asymptotic ("" when it is)
 };
 
