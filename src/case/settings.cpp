@@ -298,8 +298,8 @@ PetscErrorCode Reference::read(OptionReader &o) {
       {"yz", 5}, {"zx", 6}, {"zy", 7}, {"zz", 8}};
   if (!displacement()) component = -1; // a tensor's component has no default
   PetscCall(o.choice<int>("-reference_component",
-                          displacement() ? "component compared (x, y, z)"
-                                         : "tensor component compared (xx, xy, .., zz)",
+                          displacement() ? "the displacement component compared"
+                                         : "the tensor component of -reference_field compared",
                           displacement() ? vec : ten, component));
   PetscCheck(component >= 0, o.comm(), PETSC_ERR_USER_INPUT,
              "option -reference_component: -reference_field %s is a tensor: give its component "
