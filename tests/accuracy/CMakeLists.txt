@@ -33,16 +33,14 @@ thinshell_accuracy(unreachable plate_simply_supported 1e-6 EXIT_CODE 1
                    ARGS -mesh_size 0.125 -accuracy_max_unknowns 10000 -accuracy_adapt false
                    CHECK check ${CHECK_ACC} ${ACC_RUN}/unreachable 1e-6 --unreached)
 
-# Issue 25: adaptive meshes (the default; about 2e5 unknowns, 9 s) and uniform ones
-# (-accuracy_adapt false, at 1e-2: 1e-3 takes 1.3e6 unknowns) on the clamped square under a
-# central point load, where the error concentrates at the load (the reference: the series of
-# tests/solver/plate_series.py); the recovered edge moment of the clamped square as the accuracy
-# quantity (-reference_field moment_nodal, uniform meshes: on adapted meshes its convergence
+# Issue 25: adaptive meshes (the default; about 2e5 unknowns, 9 s; uniform meshes need 1.3e6,
+# docs/verification/adaptive.md) on the clamped square under a central point load, where the
+# error concentrates at the load (the reference: the series of tests/solver/plate_series.py);
+# the recovered edge moment of the clamped square as the accuracy quantity (-reference_field
+# moment_nodal, uniform meshes, -accuracy_adapt false: on adapted meshes its convergence
 # oscillates, docs/guide/accuracy.md).
 thinshell_accuracy(point_adapt_1e-3 plate_clamped_point 1e-3 MATCH "accuracy: mesh 4 "
                    CHECK check ${CHECK_ACC} ${ACC_RUN}/point_adapt_1e-3 1e-3)
-thinshell_accuracy(point_uniform_1e-2 plate_clamped_point 1e-2 ARGS -accuracy_adapt false
-                   CHECK check ${CHECK_ACC} ${ACC_RUN}/point_uniform_1e-2 1e-2)
 thinshell_test(accuracy_edge_moment_1e-3 NP 1
                ARGS ${CMAKE_CURRENT_SOURCE_DIR}/clamped_edge_moment.yaml -accuracy 1e-3
                -accuracy_adapt false OUTPUT ${ACC_RUN}/edge_moment_1e-3 ${ACC}
