@@ -211,8 +211,9 @@ void BM_Recovery(benchmark::State &state, const ModelCase *mc) {
   ErrorEstimate est;
   timed(state, [&] {
     BENCH_CHECK(recover_fields(p.mesh, in, 2, corners, nodal));
-    BENCH_CHECK(estimate_error(p.mesh, *in[0], *in[1], corners[0], corners[1],
-                               [&](int t) -> const Eigen::Matrix<double, 6, 6> & { return p.model.compliance(t); }, est));
+    BENCH_CHECK(estimate_error(
+        p.mesh, *in[0], *in[1], corners[0], corners[1],
+        [&](int t) -> const Eigen::Matrix<double, 6, 6> & { return p.model.compliance(t); }, est));
   });
   state.counters["estimate"] = est.total;
 }

@@ -151,8 +151,7 @@ PetscErrorCode Analysis::record_step(Vec u, double lambda, const NewtonResult &n
 }
 
 PetscErrorCode Analysis::recover_resultants(std::vector<Field> &fields,
-                                            std::vector<CornerField> &corners,
-                                            StepRecord &rec) {
+                                            std::vector<CornerField> &corners, StepRecord &rec) {
   PetscFunctionBeginUser;
   auto find = [&](const char *name) -> const Field * {
     for (const Field &f : fields)
@@ -170,20 +169,26 @@ PetscErrorCode Analysis::recover_resultants(std::vector<Field> &fields,
   // The von Mises values of the nodal face stresses.
   for (int face = 0; face < 2; ++face) {
     const Field &s = nodal[2 + face];
-    Field vm{face == 0 ? "von_mises_top_nodal" : "von_mises_bottom_nodal", FieldCenter::Node,
-             FieldType::Scalar, {}, false};
+    Field vm{face == 0 ? "von_mises_top_nodal" : "von_mises_bottom_nodal",
+             FieldCenter::Node,
+             FieldType::Scalar,
+             {},
+             false};
     vm.values.reserve(s.values.size() / 9);
     for (std::size_t v = 0; v < s.values.size() / 9; ++v)
-      vm.values.push_back(kernels::von_mises(Eigen::Map<const kernels::Mat3>(&s.values[9 * v]).transpose()));
+      vm.values.push_back(
+          kernels::von_mises(Eigen::Map<const kernels::Mat3>(&s.values[9 * v]).transpose()));
     nodal.push_back(std::move(vm));
   }
   ErrorEstimate est;
-  PetscCall(estimate_error(mesh, *in[0], *in[1], corners[0], corners[1],
-                           [this](int t) -> const Eigen::Matrix<double, 6, 6> & { return model_->compliance(t); }, est));
+  PetscCall(estimate_error(
+      mesh, *in[0], *in[1], corners[0], corners[1],
+      [this](int t) -> const Eigen::Matrix<double, 6, 6> & { return model_->compliance(t); }, est));
   for (Field &f : nodal)
     fields.push_back(std::move(f));
   eta_ = est.eta;
-  fields.push_back({"error_estimate", FieldCenter::Cell, FieldType::Scalar, std::move(est.eta), false});
+  fields.push_back(
+      {"error_estimate", FieldCenter::Cell, FieldType::Scalar, std::move(est.eta), false});
   rec.error_estimate = est.total;
   rec.error_estimate_relative = est.relative();
   rec.json.emplace_back("error_estimate",
@@ -244,11 +249,10 @@ PetscErrorCode Analysis::dual_error_per_triangle(const Vec3 &point, int componen
     std::vector<Field> nodal;
     PetscCall(recover_fields(mesh, {N, M}, 2, corners, nodal));
     ErrorEstimate est;
-    PetscCall(estimate_error(mesh, *N, *M, corners[0], corners[1],
-                             [this](int t) -> const Eigen::Matrix<double, 6, 6> & {
-                               return model_->compliance(t);
-                             },
-                             est));
+    PetscCall(estimate_error(
+        mesh, *N, *M, corners[0], corners[1],
+        [this](int t) -> const Eigen::Matrix<double, 6, 6> & { return model_->compliance(t); },
+        est));
     eta = std::move(est.eta);
   }
   PetscCall(VecDestroy(&b));

@@ -53,8 +53,8 @@ struct ProbeEstimate {
   bool available = false; ///< three meshes solved
   bool scalar = false;    ///< the reference probe: its quantity, else the displacement vector
   std::vector<double> finest;
-  Richardson est;                ///< on the finest three meshes
-  std::vector<double> previous;  ///< the extrapolation of the three before (four meshes)
+  Richardson est;               ///< on the finest three meshes
+  std::vector<double> previous; ///< the extrapolation of the three before (four meshes)
   bool previous_asymptotic = false;
   /// The answer: the extrapolated value where both extrapolations are asymptotic, with the
   /// relative difference of the two as its error bar; else the finest value with its estimate.
@@ -75,7 +75,9 @@ struct ProbeEstimate {
     const double e = est.error;
     return extrapolated() ? std::min(e, extrapolated_error()) : e;
   }
-  std::vector<double> answer() const { return extrapolated() && extrapolated_error() < est.error ? est.extrapolated : finest; }
+  std::vector<double> answer() const {
+    return extrapolated() && extrapolated_error() < est.error ? est.extrapolated : finest;
+  }
   const char *kind() const {
     return extrapolated() && extrapolated_error() < est.error ? "extrapolated" : "finest";
   }
@@ -117,7 +119,8 @@ std::vector<ProbeEstimate> estimate(const Case &c, const std::vector<MeshRecord>
     return meshes[a].family == meshes[a + 1].family && meshes[a + 1].family == meshes[a + 2].family;
   };
   auto triple = [&](std::size_t a, std::size_t i) {
-    const std::vector<double> f1 = probe_value(c, meshes[a], i), f2 = probe_value(c, meshes[a + 1], i),
+    const std::vector<double> f1 = probe_value(c, meshes[a], i),
+                              f2 = probe_value(c, meshes[a + 1], i),
                               f3 = probe_value(c, meshes[a + 2], i);
     return richardson(f1, f2, f3, meshes[a].h_effective / meshes[a + 1].h_effective,
                       meshes[a + 1].h_effective / meshes[a + 2].h_effective, p_exp);
@@ -175,8 +178,7 @@ std::string fmt(const char *f, double v) {
 /// The mesh line's probe part: "center u_z 1.2663e-06  est. error 8.9e-04 (order 2.00)".
 std::string probe_text(const Case &c, const ProbeEstimate &e) {
   const int k = shown_component(e.finest);
-  std::string s = e.name + " " + shown_name(c, e.finest.size(), k) + " " +
-                  fmt("%.6g", e.finest[k]);
+  std::string s = e.name + " " + shown_name(c, e.finest.size(), k) + " " + fmt("%.6g", e.finest[k]);
   if (e.excluded) return s + "  (near zero: not estimated)";
   if (!e.available) return s + "  est. error n/a (three meshes of one family needed)";
   s += "  est. error " + (std::isfinite(e.est.error) ? fmt("%.2e", e.est.error) : "n/a");
@@ -184,9 +186,12 @@ std::string probe_text(const Case &c, const ProbeEstimate &e) {
   if (e.extrapolated())
     s += ", extrapolated " + fmt("%.6g", e.est.extrapolated[k]) + " +- " +
          fmt("%.1e", e.extrapolated_error());
-  if (e.est.oscillating) s += " oscillating: the range of the last three";
-  else if (e.est.bounded) s += " faster than expected: bounded by the last change";
-  else if (!e.est.asymptotic) s += " not asymptotic: " + e.est.why;
+  if (e.est.oscillating)
+    s += " oscillating: the range of the last three";
+  else if (e.est.bounded)
+    s += " faster than expected: bounded by the last change";
+  else if (!e.est.asymptotic)
+    s += " not asymptotic: " + e.est.why;
   return s;
 }
 
@@ -243,7 +248,8 @@ struct Loop {
       const MeshRecord &m = meshes[k];
       std::vector<std::pair<std::string, std::string>> q;
       for (std::size_t i = 0; i < m.probes.size(); ++i)
-        if (std::isfinite(m.quantity[i])) q.emplace_back(m.probes[i].name, json::number(m.quantity[i]));
+        if (std::isfinite(m.quantity[i]))
+          q.emplace_back(m.probes[i].name, json::number(m.quantity[i]));
       ms.push_back(json::object({{"h", json::number(m.h)},
                                  {"h_effective", json::number(m.h_effective)},
                                  {"adaptive", json::boolean(m.adaptive)},
@@ -262,31 +268,31 @@ struct Loop {
     std::vector<std::string> bias;
     for (const auto &b : bias_warnings)
       bias.push_back(json::string(b));
-    return json::object({{"target", json::number(c->accuracy.target)},
-                         {"refine", json::number(c->accuracy.refine)},
-                         {"adapt", json::boolean(c->accuracy.adapt)},
-                         {"quantity", json::string(c->reference.active()
-                                                       ? c->reference.probe + " " +
-                                                             c->reference.quantity_name()
-                                                       : "")},
-                         {"expected_order", json::number(expected_order(c->model.bending))},
-                         {"max_unknowns", json::number(max_unknowns)},
-                         {"reached", json::boolean(reached)},
-                         {"message", json::string(message)},
-                         {"estimated_error", estimates_json(est, "error")},
-                         {"finest_error", estimates_json(est, "finest_error")},
-                         {"order", estimates_json(est, "order")},
-                         {"asymptotic", estimates_json(est, "asymptotic")},
-                         {"oscillating", estimates_json(est, "oscillating")},
-                         {"bounded", estimates_json(est, "bounded")},
-                         {"finest", estimates_json(est, "finest")},
-                         {"extrapolated", estimates_json(est, "extrapolated")},
-                         {"extrapolated_error", estimates_json(est, "extrapolated_error")},
-                         {"answer", estimates_json(est, "answer")},
-                         {"answer_kind", estimates_json(est, "answer_kind")},
-                         {"notes", estimates_json(est, "note")},
-                         {"model_bias_warnings", json::array(bias)},
-                         {"meshes", json::array(ms)}});
+    return json::object(
+        {{"target", json::number(c->accuracy.target)},
+         {"refine", json::number(c->accuracy.refine)},
+         {"adapt", json::boolean(c->accuracy.adapt)},
+         {"quantity", json::string(c->reference.active()
+                                       ? c->reference.probe + " " + c->reference.quantity_name()
+                                       : "")},
+         {"expected_order", json::number(expected_order(c->model.bending))},
+         {"max_unknowns", json::number(max_unknowns)},
+         {"reached", json::boolean(reached)},
+         {"message", json::string(message)},
+         {"estimated_error", estimates_json(est, "error")},
+         {"finest_error", estimates_json(est, "finest_error")},
+         {"order", estimates_json(est, "order")},
+         {"asymptotic", estimates_json(est, "asymptotic")},
+         {"oscillating", estimates_json(est, "oscillating")},
+         {"bounded", estimates_json(est, "bounded")},
+         {"finest", estimates_json(est, "finest")},
+         {"extrapolated", estimates_json(est, "extrapolated")},
+         {"extrapolated_error", estimates_json(est, "extrapolated_error")},
+         {"answer", estimates_json(est, "answer")},
+         {"answer_kind", estimates_json(est, "answer_kind")},
+         {"notes", estimates_json(est, "note")},
+         {"model_bias_warnings", json::array(bias)},
+         {"meshes", json::array(ms)}});
   }
 
   /// "center u_z 1.26644e-06 (finest), extrapolated 1.2653e-06 +- 2e-05, est. error 8.9e-04"
@@ -295,8 +301,7 @@ struct Loop {
     std::string s;
     for (const ProbeEstimate &e : est) {
       const int k = shown_component(e.finest);
-      s += (s.empty() ? "" : "; ") + e.name + " " + shown_name(*c, e.finest.size(), k) +
-           " ";
+      s += (s.empty() ? "" : "; ") + e.name + " " + shown_name(*c, e.finest.size(), k) + " ";
       if (e.excluded) {
         s += fmt("%.6g", e.finest[k]) + " (near zero: not estimated)";
       } else if (!e.available) {
@@ -304,10 +309,14 @@ struct Loop {
       } else {
         s += fmt("%.6g", e.answer()[k]) + " (" + e.kind() + ", est. error " +
              (std::isfinite(e.error()) ? fmt("%.2e", e.error()) : "n/a") + ")";
-        if (std::string(e.kind()) == "extrapolated") s += ", finest mesh " + fmt("%.6g", e.finest[k]);
-        if (e.est.oscillating) s += " (oscillating: the range of the last three meshes)";
-        else if (e.est.bounded) s += " (faster than expected: bounded by the last change)";
-        else if (!e.est.asymptotic) s += " (not asymptotic: " + e.est.why + ")";
+        if (std::string(e.kind()) == "extrapolated")
+          s += ", finest mesh " + fmt("%.6g", e.finest[k]);
+        if (e.est.oscillating)
+          s += " (oscillating: the range of the last three meshes)";
+        else if (e.est.bounded)
+          s += " (faster than expected: bounded by the last change)";
+        else if (!e.est.asymptotic)
+          s += " (not asymptotic: " + e.est.why + ")";
       }
     }
     return s;
@@ -322,24 +331,6 @@ PetscErrorCode write_summary(MPI_Comm comm, const Case &c, const RunResult &best
   info.sections.emplace_back("accuracy", loop.json());
   PetscCall(write_summary_file(comm, c.output.dir, info, best.steps, best.steps_written));
   PetscFunctionReturn(PETSC_SUCCESS);
-}
-
-/// The largest number of unknowns whose predicted memory (scaled like this mesh's estimate)
-/// fits the limit; +inf when the limit is not known.
-double largest_fitting(const RunResult &r, int ranks) {
-  const MemoryEstimate &m = r.memory;
-  if (m.limit <= 0) return std::numeric_limits<double>::infinity();
-  const double nz_per = m.matrix_nonzeros / std::max<double>(1, r.unknowns);
-  auto need = [&](double n) {
-    return predicted_memory(n, nz_per * n, ranks, m.factor) * m.machine_share;
-  };
-  double lo = 1, hi = 1e12;
-  if (need(hi) <= m.limit) return hi;
-  for (int it = 0; it < 200 && hi / lo > 1.001; ++it) {
-    const double mid = std::sqrt(lo * hi);
-    (need(mid) <= m.limit ? lo : hi) = mid;
-  }
-  return std::floor(lo);
 }
 
 /// The factor by which the next mesh's size shrinks: the target's need where the estimate is
@@ -358,7 +349,8 @@ double next_ratio(const Case &c, const std::vector<MeshRecord> &meshes,
     if (!e.available && n >= 2 && meshes[n - 1].family == meshes[n - 2].family) {
       // Two meshes of one family: the finest's error with the expected order, to choose the
       // third (the stop still needs three).
-      const std::vector<double> f1 = probe_value(c, meshes[n - 2], i), f2 = probe_value(c, meshes[n - 1], i);
+      const std::vector<double> f1 = probe_value(c, meshes[n - 2], i),
+                                f2 = probe_value(c, meshes[n - 1], i);
       std::vector<double> d(f1.size());
       for (std::size_t j = 0; j < d.size(); ++j)
         d[j] = f2[j] - f1[j];
@@ -523,7 +515,8 @@ PetscErrorCode run_accuracy(MPI_Comm comm, const Case &c, int &status) {
     PetscCall(publish_results(comm, staging, c.output.dir));
     best = res;
     have_best = true;
-    if (k == 0 && loop.max_unknowns <= 0) loop.max_unknowns = largest_fitting(res, ranks);
+    if (k == 0 && loop.max_unknowns <= 0)
+      loop.max_unknowns = largest_fitting(res.memory, res.unknowns, ranks);
     for (const auto &w : res.warnings)
       if (w.rfind("hinge_nu", 0) == 0 || w == "structured_mesh" || w == "sliver" || w == "thick")
         if (std::find(loop.bias_warnings.begin(), loop.bias_warnings.end(), w) ==

@@ -284,10 +284,12 @@ PetscErrorCode gather_estimate(const LocalMesh &mesh, const std::vector<double> 
   std::vector<double> mine;
   double area = 0;
   for (std::size_t t = 0; t < mesh.tri.size(); ++t) {
-    const auto &a = mesh.x[mesh.tri[t][0]], &b = mesh.x[mesh.tri[t][1]], &c = mesh.x[mesh.tri[t][2]];
+    const auto &a = mesh.x[mesh.tri[t][0]], &b = mesh.x[mesh.tri[t][1]],
+               &c = mesh.x[mesh.tri[t][2]];
     const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
     const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                         u[0] * v[1] - u[1] * v[0]};
     const double A = 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     area += A;
     if (!triangles) continue;

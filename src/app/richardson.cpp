@@ -67,7 +67,9 @@ Richardson richardson(const std::vector<double> &f1, const std::vector<double> &
   // f_i = f + C h_i^p: |d1| / |d2| = (r1^p - 1) r2^p / (r2^p - 1), increasing in p from
   // ln r1 / ln r2 at p = 0 (r1 = r2 = r: r^p, p = ln(|d1|/|d2|) / ln r).
   const double q = n1 / n2;
-  auto g = [&](double p) { return (std::pow(r1, p) - 1) * std::pow(r2, p) / (std::pow(r2, p) - 1); };
+  auto g = [&](double p) {
+    return (std::pow(r1, p) - 1) * std::pow(r2, p) / (std::pow(r2, p) - 1);
+  };
   if (std::abs(r1 - r2) <= 1e-12 * r2) {
     out.order = std::log(q) / std::log(r2);
   } else if (!(q > std::log(r1) / std::log(r2))) {

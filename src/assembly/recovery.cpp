@@ -45,7 +45,8 @@ public:
       const int v = slots_[s].vertex;
       if (v < mesh.num_owned) continue;
       const PetscInt g = mesh.global[v];
-      const int q = static_cast<int>(std::upper_bound(begin.begin(), begin.end(), g) - begin.begin()) - 1;
+      const int q =
+          static_cast<int>(std::upper_bound(begin.begin(), begin.end(), g) - begin.begin()) - 1;
       keys[q].push_back(g);
       keys[q].push_back(slots_[s].region);
       send_slots_[q].push_back(static_cast<int>(s));
@@ -70,7 +71,9 @@ public:
   }
 
   int region(int t) const { return mesh_->tri_surface.empty() ? 0 : mesh_->tri_surface[t]; }
-  int slot(int vertex, int region) const { return index_[static_cast<std::size_t>(vertex) * nregions_ + region]; }
+  int slot(int vertex, int region) const {
+    return index_[static_cast<std::size_t>(vertex) * nregions_ + region];
+  }
   const std::vector<Slot> &slots() const { return slots_; }
 
   /// data: `width` values per slot; on return every slot holds its total over all ranks.
@@ -189,9 +192,10 @@ PetscErrorCode recover_fields(const LocalMesh &mesh, const std::vector<const Fie
     }
   }
   for (const Field *f : cells) {
-    PetscCheck(f->center == FieldCenter::Cell && f->values.size() == mesh.tri.size() * f->components(),
-               PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "recover_fields: '%s' is not a cell field of this rank's triangles",
-               f->name.c_str());
+    PetscCheck(
+        f->center == FieldCenter::Cell && f->values.size() == mesh.tri.size() * f->components(),
+        PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ,
+        "recover_fields: '%s' is not a cell field of this rank's triangles", f->name.c_str());
   }
   for (const auto &v : fitted)
     nc += static_cast<int>(v.size());
@@ -234,8 +238,10 @@ PetscErrorCode recover_fields(const LocalMesh &mesh, const std::vector<const Fie
     Frame &f = frame[s];
     f.origin = point(mesh, slots[s].vertex);
     Vec3 n(g[0], g[1], g[2]);
-    if (n.norm() > 0) n.normalize();
-    else n = Vec3(0, 0, 1);
+    if (n.norm() > 0)
+      n.normalize();
+    else
+      n = Vec3(0, 0, 1);
     kernels::tangent_frame(n, f.t1, f.t2);
     f.s = g[5] > 0 ? std::sqrt(g[4] / g[5]) : 1.0;
     if (!(f.s > 0)) f.s = 1.0;
@@ -300,7 +306,8 @@ PetscErrorCode recover_fields(const LocalMesh &mesh, const std::vector<const Fie
         const int sw = sums.slot(mesh.tri[(t)][(k + j) % 3], r);
         if (!frame[sw].interior || !fit_ok[sw]) continue;
         const Frame &f = frame[sw];
-        const Eigen::Vector3d phi = kernels::patch_basis(frame[sb].origin, f.origin, f.t1, f.t2, f.s);
+        const Eigen::Vector3d phi =
+            kernels::patch_basis(frame[sb].origin, f.origin, f.t1, f.t2, f.s);
         double *b = &bnd[sb * wb];
         b[0] += 1.0;
         for (int c = 0; c < nc; ++c) {
@@ -315,10 +322,14 @@ PetscErrorCode recover_fields(const LocalMesh &mesh, const std::vector<const Fie
   for (std::size_t s = 0; s < ns; ++s)
     for (int c = 0; c < nc; ++c) {
       double v;
-      if (frame[s].interior && fit_ok[s]) v = coef[(s * nc + c) * 3];
-      else if (bnd[s * wb] > 0) v = bnd[s * wb + 1 + c] / bnd[s * wb];
-      else if (fit_ok[s]) v = coef[(s * nc + c) * 3];
-      else v = mean[s * nc + c];
+      if (frame[s].interior && fit_ok[s])
+        v = coef[(s * nc + c) * 3];
+      else if (bnd[s * wb] > 0)
+        v = bnd[s * wb + 1 + c] / bnd[s * wb];
+      else if (fit_ok[s])
+        v = coef[(s * nc + c) * 3];
+      else
+        v = mean[s * nc + c];
       value[s * nc + c] = v;
     }
 
@@ -365,15 +376,17 @@ double ErrorEstimate::relative() const {
   return d > 0 ? total / d : 0.0;
 }
 
-PetscErrorCode estimate_error(const LocalMesh &mesh, const Field &N, const Field &M,
-                              const CornerField &N_rec, const CornerField &M_rec,
-                              const std::function<const Eigen::Matrix<double, 6, 6> &(int)> &compliance,
-                              ErrorEstimate &out) {
+PetscErrorCode
+estimate_error(const LocalMesh &mesh, const Field &N, const Field &M, const CornerField &N_rec,
+               const CornerField &M_rec,
+               const std::function<const Eigen::Matrix<double, 6, 6> &(int)> &compliance,
+               ErrorEstimate &out) {
   PetscFunctionBeginUser;
   const std::size_t nt = mesh.tri.size();
-  PetscCheck(N.values.size() == 9 * nt && M.values.size() == 9 * nt && N_rec.values.size() == 27 * nt &&
-                 M_rec.values.size() == 27 * nt,
-             PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "estimate_error: the fields are not tensors of this rank's triangles");
+  PetscCheck(N.values.size() == 9 * nt && M.values.size() == 9 * nt &&
+                 N_rec.values.size() == 27 * nt && M_rec.values.size() == 27 * nt,
+             PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ,
+             "estimate_error: the fields are not tensors of this rank's triangles");
   out.eta.assign(nt, 0.0);
   double sums[2] = {0, 0};
   auto tensor = [](const double *p) {
@@ -391,11 +404,13 @@ PetscErrorCode estimate_error(const LocalMesh &mesh, const Field &N, const Field
     const kernels::MembraneRest r = kernels::membrane_rest(X);
     const Eigen::Matrix<double, 6, 6> &C = compliance(static_cast<int>(t));
     using V6 = Eigen::Matrix<double, 6, 1>;
-    const V6 raw = kernels::resultant_voigt(tensor(&N.values[9 * t]), tensor(&M.values[9 * t]), r.frame);
+    const V6 raw =
+        kernels::resultant_voigt(tensor(&N.values[9 * t]), tensor(&M.values[9 * t]), r.frame);
     V6 corner[3];
     for (int k = 0; k < 3; ++k)
       corner[k] = kernels::resultant_voigt(tensor(&N_rec.values[27 * t + 9 * k]),
-                                           tensor(&M_rec.values[27 * t + 9 * k]), r.frame) - raw;
+                                           tensor(&M_rec.values[27 * t + 9 * k]), r.frame) -
+                  raw;
     // Edge midpoints: exact for the square of the linear difference.
     double e2 = 0;
     for (int k = 0; k < 3; ++k)

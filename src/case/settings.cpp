@@ -293,9 +293,9 @@ PetscErrorCode Reference::read(OptionReader &o) {
        {"membrane_force", "membrane_force"}},
       field));
   const std::vector<std::pair<const char *, int>> vec = {{"x", 0}, {"y", 1}, {"z", 2}};
-  const std::vector<std::pair<const char *, int>> ten = {
-      {"xx", 0}, {"xy", 1}, {"xz", 2}, {"yx", 3}, {"yy", 4},
-      {"yz", 5}, {"zx", 6}, {"zy", 7}, {"zz", 8}};
+  const std::vector<std::pair<const char *, int>> ten = {{"xx", 0}, {"xy", 1}, {"xz", 2},
+                                                         {"yx", 3}, {"yy", 4}, {"yz", 5},
+                                                         {"zx", 6}, {"zy", 7}, {"zz", 8}};
   if (!displacement()) component = -1; // a tensor's component has no default
   PetscCall(o.choice<int>("-reference_component",
                           displacement() ? "the displacement component compared"

@@ -108,8 +108,7 @@ PetscErrorCode probe_displacement(const LocalMesh &mesh, const double *u_local, 
         const int nc = f->components();
         const double *cv = &f->values[static_cast<std::size_t>(best_t) * 3 * nc];
         for (int c = 0; c < nc; ++c)
-          out[at++] = hit.bary[0] * cv[c] + hit.bary[1] * cv[nc + c] +
-                      hit.bary[2] * cv[2 * nc + c];
+          out[at++] = hit.bary[0] * cv[c] + hit.bary[1] * cv[nc + c] + hit.bary[2] * cv[2 * nc + c];
       }
   }
   PetscCallMPI(MPI_Bcast(out.data(), static_cast<int>(out.size()), MPI_DOUBLE, root, mesh.comm));
@@ -126,8 +125,9 @@ PetscErrorCode probe_displacement(const LocalMesh &mesh, const double *u_local, 
       }
     if (corner_fields)
       for (const CornerField *f : *corner_fields) {
-        cells->emplace_back(f->name + "_nodal", std::vector<double>(out.begin() + at,
-                                                                    out.begin() + at + f->components()));
+        cells->emplace_back(
+            f->name + "_nodal",
+            std::vector<double>(out.begin() + at, out.begin() + at + f->components()));
         at += f->components();
       }
   }

@@ -195,7 +195,8 @@ SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts) {
     gmsh::open(path);
     GmshSession::check();
     if (ext == ".geo") {
-      const SizeField *sf = opts.size_field && !opts.size_field->empty() ? opts.size_field : nullptr;
+      const SizeField *sf =
+          opts.size_field && !opts.size_field->empty() ? opts.size_field : nullptr;
       check_geometry(path, sf ? sf->min() : opts.mesh_size);
       if (opts.mesh_size > 0 || sf) {
         gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);

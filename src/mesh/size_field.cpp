@@ -79,7 +79,8 @@ double SizeField::at(double x, double y, double z) const {
           const int b = bucket({i, j, k});
           for (int s = start_[b]; s < start_[b + 1]; ++s) {
             const auto &p = points_[items_[s]];
-            const double d2 = (p[0] - x) * (p[0] - x) + (p[1] - y) * (p[1] - y) + (p[2] - z) * (p[2] - z);
+            const double d2 =
+                (p[0] - x) * (p[0] - x) + (p[1] - y) * (p[1] - y) + (p[2] - z) * (p[2] - z);
             if (d2 < best) {
               best = d2;
               found = items_[s];

@@ -84,9 +84,9 @@ const Eigen::Matrix<double, 6, 6> &Model::compliance(int t) const {
     return section_compliance_[sections_.of_triangle(t)];
   }
   const kernels::SectionStiffness st = sections_.rest_frame(t);
-  compliance_scratch_ = membrane ? kernels::section_compliance(st.A, st.B, st.D)
-                                 : kernels::section_compliance(kernels::Mat3::Zero(),
-                                                               kernels::Mat3::Zero(), st.D);
+  compliance_scratch_ =
+      membrane ? kernels::section_compliance(st.A, st.B, st.D)
+               : kernels::section_compliance(kernels::Mat3::Zero(), kernels::Mat3::Zero(), st.D);
   return compliance_scratch_;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 
 namespace thinshell {
 
@@ -114,6 +115,21 @@ PetscErrorCode check_memory(const Case &c, const Assembler &assembler, KSP ksp,
                                     : "are available there (MemAvailable in /proc/meminfo; "
                                       "-memory_limit GB overrides it)");
   PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+double largest_fitting(const MemoryEstimate &m, PetscInt unknowns, int ranks) {
+  if (m.limit <= 0) return std::numeric_limits<double>::infinity();
+  const double nz_per = m.matrix_nonzeros / std::max<double>(1, unknowns);
+  auto need = [&](double n) {
+    return predicted_memory(n, nz_per * n, ranks, m.factor) * m.machine_share;
+  };
+  double lo = 1, hi = 1e12;
+  if (need(hi) <= m.limit) return hi;
+  for (int it = 0; it < 200 && hi / lo > 1.001; ++it) {
+    const double mid = std::sqrt(lo * hi);
+    (need(mid) <= m.limit ? lo : hi) = mid;
+  }
+  return std::floor(lo);
 }
 
 } // namespace thinshell

@@ -50,9 +50,8 @@ class RecoveryTest : public ::testing::TestWithParam<const char *> {};
 TEST_P(RecoveryTest, LinearFieldIsRecoveredExactlyAtEveryVertex) {
   const std::string path = std::string(THINSHELL_SOURCE_DIR) + "/" + GetParam();
   LocalMesh m;
-  ASSERT_EQ(load_local_mesh(PETSC_COMM_WORLD, path, MeshReadOptions{0.1}, PartitionMethod::Metis,
-                            m),
-            0);
+  ASSERT_EQ(
+      load_local_mesh(PETSC_COMM_WORLD, path, MeshReadOptions{0.1}, PartitionMethod::Metis, m), 0);
   Field tensor, scalar;
   sample(m, tensor, scalar);
   std::vector<CornerField> corners;
@@ -90,9 +89,8 @@ TEST_P(RecoveryTest, LinearFieldIsRecoveredExactlyAtEveryVertex) {
 TEST_P(RecoveryTest, ConstantFieldHasZeroErrorEstimate) {
   const std::string path = std::string(THINSHELL_SOURCE_DIR) + "/" + GetParam();
   LocalMesh m;
-  ASSERT_EQ(load_local_mesh(PETSC_COMM_WORLD, path, MeshReadOptions{0.1}, PartitionMethod::Metis,
-                            m),
-            0);
+  ASSERT_EQ(
+      load_local_mesh(PETSC_COMM_WORLD, path, MeshReadOptions{0.1}, PartitionMethod::Metis, m), 0);
   Field N{"membrane_force", FieldCenter::Cell, FieldType::Tensor, {}, false};
   Field M{"moment", FieldCenter::Cell, FieldType::Tensor, {}, false};
   for (std::size_t t = 0; t < m.tri.size(); ++t)
@@ -107,8 +105,9 @@ TEST_P(RecoveryTest, ConstantFieldHasZeroErrorEstimate) {
       kernels::isotropic_stiffness(1.0, 0.3, 0.1), kernels::Mat3::Zero(),
       kernels::isotropic_stiffness(1.0, 0.3, 1e-3 / 12));
   ErrorEstimate est;
-  ASSERT_EQ(estimate_error(m, N, M, corners[0], corners[1],
-                           [&](int) -> const Eigen::Matrix<double, 6, 6> & { return C; }, est),
+  ASSERT_EQ(estimate_error(
+                m, N, M, corners[0], corners[1],
+                [&](int) -> const Eigen::Matrix<double, 6, 6> & { return C; }, est),
             0);
   EXPECT_LT(est.total, 1e-12 * est.norm);
   EXPECT_GT(est.norm, 0);
@@ -130,9 +129,8 @@ INSTANTIATE_TEST_SUITE_P(Meshes, RecoveryTest,
 TEST(RecoveryGroups, EachGroupKeepsItsOwnValueOnTheLine) {
   const std::string path = std::string(THINSHELL_SOURCE_DIR) + "/meshes/stepped_strip.geo";
   LocalMesh m;
-  ASSERT_EQ(load_local_mesh(PETSC_COMM_WORLD, path, MeshReadOptions{0.1}, PartitionMethod::Metis,
-                            m),
-            0);
+  ASSERT_EQ(
+      load_local_mesh(PETSC_COMM_WORLD, path, MeshReadOptions{0.1}, PartitionMethod::Metis, m), 0);
   Field f{"s", FieldCenter::Cell, FieldType::Scalar, {}, false};
   for (std::size_t t = 0; t < m.tri.size(); ++t)
     f.values.push_back(m.tri_surface[t] == 0 ? 1.0 : 5.0);

@@ -25,8 +25,8 @@ TEST(SizeField, NearestSample) {
     std::size_t best = 0;
     double bd = 1e300;
     for (std::size_t i = 0; i < pts.size(); ++i) {
-      const double d = std::pow(pts[i][0] - x, 2) + std::pow(pts[i][1] - y, 2) +
-                       std::pow(pts[i][2] - z, 2);
+      const double d =
+          std::pow(pts[i][0] - x, 2) + std::pow(pts[i][1] - y, 2) + std::pow(pts[i][2] - z, 2);
       if (d < bd) {
         bd = d;
         best = i;

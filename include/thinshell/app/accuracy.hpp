@@ -32,7 +32,7 @@ struct Richardson {
   /// The differences shrink faster than twice the expected order: error is at least the last
   /// change |d2| / |f3| (a bound, not an extrapolation).
   bool bounded = false;
-  std::string why;                  ///< why not asymptotic ("" when it is)
+  std::string why; ///< why not asymptotic ("" when it is)
 };
 
 /// f1, f2, f3 from the coarsest to the finest mesh, r the refinement factor, expected the

@@ -40,9 +40,10 @@ struct ErrorEstimate {
   /// eta / sqrt(norm^2 + eta^2): the relative error of the resultants in the energy norm.
   double relative() const;
 };
-PetscErrorCode estimate_error(const LocalMesh &mesh, const Field &N, const Field &M,
-                              const CornerField &N_rec, const CornerField &M_rec,
-                              const std::function<const Eigen::Matrix<double, 6, 6> &(int)> &compliance,
-                              ErrorEstimate &out);
+PetscErrorCode
+estimate_error(const LocalMesh &mesh, const Field &N, const Field &M, const CornerField &N_rec,
+               const CornerField &M_rec,
+               const std::function<const Eigen::Matrix<double, 6, 6> &(int)> &compliance,
+               ErrorEstimate &out);
 
 } // namespace thinshell

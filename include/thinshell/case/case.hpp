@@ -233,7 +233,7 @@ struct SolverSettings {
 /// Accuracy on demand (-accuracy tol): the refine-and-estimate loop over whole runs
 /// (src/app/accuracy.cpp).
 struct AccuracySettings {
-  double target = 0;       ///< -accuracy: relative error wanted on every probe (0: off)
+  double target = 0; ///< -accuracy: relative error wanted on every probe (0: off)
   /// -accuracy_refine: factor by which the mesh size shrinks from mesh to mesh (adaptive: the
   /// square root of the growth of the triangle count) until the estimate chooses the next.
   double refine = 2;

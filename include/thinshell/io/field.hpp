@@ -29,10 +29,11 @@ struct Field {
   }
 };
 
-/// A field's values at each triangle's three corners (a recovered field, src/assembly/recovery.cpp):
-/// 3 x components() values per triangle of the rank, corner k at the triangle's vertex k. Where
-/// regions meet (surface groups: sections, junctions) a vertex has one value per region; each
-/// triangle's corner holds its own region's. Probes interpolate it on their triangle.
+/// A field's values at each triangle's three corners (a recovered field,
+/// src/assembly/recovery.cpp): 3 x components() values per triangle of the rank, corner k at the
+/// triangle's vertex k. Where regions meet (surface groups: sections, junctions) a vertex has one
+/// value per region; each triangle's corner holds its own region's. Probes interpolate it on their
+/// triangle.
 struct CornerField {
   std::string name;
   FieldType type = FieldType::Tensor;

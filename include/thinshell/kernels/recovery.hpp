@@ -1,6 +1,7 @@
 // Superconvergent patch recovery (Zienkiewicz & Zhu 1992) of per-triangle constant fields, and the
 // energy norm of a resultant difference (docs/theory/recovery.md). Kernel layer: no PETSc, no MPI,
-// no mesh; the patch sums are added up across ranks by the assembly layer (src/assembly/recovery.cpp).
+// no mesh; the patch sums are added up across ranks by the assembly layer
+// (src/assembly/recovery.cpp).
 //
 // A vertex's patch is the triangles of one region (a surface group) around it. Each triangle
 // gives one sample, its constant value at its centroid; the recovered field on the patch is the

@@ -29,6 +29,11 @@ struct MemoryEstimate {
 /// dozen vectors; 60 MB per rank for PETSc, MPI and the libraries).
 double predicted_memory(double unknowns, double nonzeros, int ranks, FactorKind factor);
 
+/// The largest number of unknowns whose predicted memory, scaled like the estimate m of a mesh
+/// of `unknowns` (its nonzeros per unknown, its machine share), fits m's limit; +inf when the
+/// limit is not known (the accuracy loop's default -accuracy_max_unknowns).
+double largest_fitting(const MemoryEstimate &m, PetscInt unknowns, int ranks);
+
 /// The estimate for the assembler's matrix and the factor kind, on the machine with the least
 /// room (ranks on one machine share its memory; its limit is MemAvailable of /proc/meminfo, or
 /// -memory_limit). Collective.
