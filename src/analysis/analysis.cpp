@@ -227,16 +227,7 @@ PetscErrorCode Analysis::dual_error_per_triangle(const Vec3 &point, int componen
   PetscCall(VecNorm(z, NORM_INFINITY, &zmax));
   if (reason > 0 && zmax > 0 && std::isfinite(zmax)) {
     // z as a displacement of 1e-9 of the surface's size: its resultants are the linear ones.
-    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-    for (const auto &x : mesh.x)
-      for (int d = 0; d < 3; ++d) {
-        lo[d] = std::min(lo[d], x[d]);
-        hi[d] = std::max(hi[d], x[d]);
-      }
-    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, lo, 3, MPI_DOUBLE, MPI_MIN, mesh.comm));
-    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, hi, 3, MPI_DOUBLE, MPI_MAX, mesh.comm));
-    const double size = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
-    PetscCall(VecScale(z, 1e-9 * size / zmax));
+    PetscCall(VecScale(z, 1e-9 * scene_.span / zmax));
     std::vector<double> local;
     PetscCall(assembler_->local_values(z, 0.0, local));
     const std::vector<Field> fields = model_->fields(local.data(), 0.0);

@@ -1,5 +1,7 @@
 #include "thinshell/app/accuracy.hpp"
 
+#include "loop_math.hpp"
+
 #include "thinshell/app/run.hpp"
 #include "thinshell/io/json.hpp"
 #include "thinshell/mesh/surface_mesh.hpp"
@@ -17,12 +19,8 @@ namespace thinshell {
 
 namespace {
 
-double norm(const std::vector<double> &v) {
-  double s = 0;
-  for (double x : v)
-    s += x * x;
-  return std::sqrt(s);
-}
+using loop_math::fmt;
+using loop_math::norm;
 
 /// A probe whose displacement is below this fraction of the largest probe's is not estimated:
 /// its relative error is dominated by how close to zero it is, not by the mesh.
@@ -167,12 +165,6 @@ PetscErrorCode say(MPI_Comm comm, const char *format, ...) {
   std::vsnprintf(buf, sizeof buf, format, ap);
   va_end(ap);
   return PetscPrintf(comm, "%s", buf);
-}
-
-std::string fmt(const char *f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
 }
 
 /// The mesh line's probe part: "center u_z 1.2663e-06  est. error 8.9e-04 (order 2.00)".
@@ -469,7 +461,7 @@ PetscErrorCode run_accuracy(MPI_Comm comm, const Case &c, int &status) {
         for (const auto &t : best.triangles) {
           pts.push_back(t.centroid);
           areas.push_back(t.area);
-          eta.push_back(t.eta);
+          eta.push_back(t.value);
         }
         field = adapted_size_field(pts, areas, eta, m.triangles * ratio * ratio);
       } else if (c.accuracy.adapt && k > 1) {

@@ -276,47 +276,6 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/// The area of the mesh, and with `triangles` every triangle's centroid, area and error
-/// estimate (eta, per local triangle; empty: none) on rank 0. Collective.
-PetscErrorCode gather_estimate(const LocalMesh &mesh, const std::vector<double> &eta,
-                               bool triangles, RunResult &result) {
-  PetscFunctionBeginUser;
-  std::vector<double> mine;
-  double area = 0;
-  for (std::size_t t = 0; t < mesh.tri.size(); ++t) {
-    const auto &a = mesh.x[mesh.tri[t][0]], &b = mesh.x[mesh.tri[t][1]],
-               &c = mesh.x[mesh.tri[t][2]];
-    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-    const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
-                         u[0] * v[1] - u[1] * v[0]};
-    const double A = 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    area += A;
-    if (!triangles) continue;
-    for (int d = 0; d < 3; ++d)
-      mine.push_back((a[d] + b[d] + c[d]) / 3.0);
-    mine.push_back(A);
-    mine.push_back(t < eta.size() ? eta[t] : 0.0);
-  }
-  PetscCallMPI(MPI_Allreduce(&area, &result.area, 1, MPI_DOUBLE, MPI_SUM, mesh.comm));
-  if (!triangles) PetscFunctionReturn(PETSC_SUCCESS);
-  int n = static_cast<int>(mine.size());
-  std::vector<int> counts(mesh.size), displs(mesh.size, 0);
-  PetscCallMPI(MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, mesh.comm));
-  std::vector<double> all;
-  if (mesh.rank == 0) {
-    for (int q = 1; q < mesh.size; ++q)
-      displs[q] = displs[q - 1] + counts[q - 1];
-    all.resize(static_cast<std::size_t>(displs[mesh.size - 1] + counts[mesh.size - 1]));
-  }
-  PetscCallMPI(MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(),
-                           MPI_DOUBLE, 0, mesh.comm));
-  result.triangles.clear();
-  for (std::size_t i = 0; i + 5 <= all.size(); i += 5)
-    result.triangles.push_back({{all[i], all[i + 1], all[i + 2]}, all[i + 3], all[i + 4]});
-  PetscFunctionReturn(PETSC_SUCCESS);
-}
-
 } // namespace
 
 PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &request,
@@ -502,7 +461,8 @@ PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &re
         eta[t] = std::sqrt(eta[t] * dual[t]);
     result.goal_oriented = all != 0;
   }
-  PetscCall(gather_estimate(mesh, eta, request.gather_estimate, result));
+  result.area = analysis->scene().area;
+  if (request.gather_estimate) PetscCall(gather_triangle_samples(mesh, eta, result.triangles));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -3,6 +3,8 @@
 // the finest value, and the checks that say whether to trust them.
 #include "thinshell/app/accuracy.hpp"
 
+#include "loop_math.hpp"
+
 #include "thinshell/model/bending.hpp"
 
 #include <cmath>
@@ -14,18 +16,8 @@ namespace thinshell {
 
 namespace {
 
-double norm(const std::vector<double> &v) {
-  double s = 0;
-  for (double x : v)
-    s += x * x;
-  return std::sqrt(s);
-}
-
-std::string fmt(const char *f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
+using loop_math::fmt;
+using loop_math::norm;
 
 /// Differences below this fraction of the value are round-off: the quantity has converged.
 constexpr double kRoundOff = 1e-12;

@@ -1,6 +1,9 @@
-// Probes: the displacement at a rest point, interpolated on the nearest triangle of the whole mesh.
+// Probes: the displacement at a rest point, interpolated on the nearest triangle of the whole mesh;
+// and the triangles' samples gathered to rank 0 (gather_triangle_samples).
 #include "thinshell/io/closest_point.hpp"
 #include "thinshell/io/output.hpp"
+
+#include "io_detail.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -180,6 +183,31 @@ PetscErrorCode check_probes(const LocalMesh &mesh, const std::vector<Probe> &pro
         << "); allowed: " << tol << "); give -probe_" << p.name << " a rest point on the surface";
     PetscCheck(dist <= tol, mesh.comm, PETSC_ERR_USER_INPUT, "%s", msg.str().c_str());
   }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode gather_triangle_samples(const LocalMesh &mesh, const std::vector<double> &values,
+                                       std::vector<TriangleSample> &on_root) {
+  PetscFunctionBeginUser;
+  std::vector<double> mine;
+  mine.reserve(5 * mesh.tri.size());
+  for (std::size_t t = 0; t < mesh.tri.size(); ++t) {
+    const auto &a = mesh.x[mesh.tri[t][0]], &b = mesh.x[mesh.tri[t][1]],
+               &c = mesh.x[mesh.tri[t][2]];
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                         u[0] * v[1] - u[1] * v[0]};
+    for (int d = 0; d < 3; ++d)
+      mine.push_back((a[d] + b[d] + c[d]) / 3.0);
+    mine.push_back(0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]));
+    mine.push_back(t < values.size() ? values[t] : 0.0);
+  }
+  std::vector<double> all;
+  PetscCall(io_detail::gather_to_root(mesh.comm, mine, 5, MPI_DOUBLE, all));
+  on_root.clear();
+  for (std::size_t i = 0; i + 5 <= all.size(); i += 5)
+    on_root.push_back({{all[i], all[i + 1], all[i + 2]}, all[i + 3], all[i + 4]});
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -33,12 +33,6 @@ struct RunRequest {
   int goal_component = 2;
 };
 
-/// One triangle of a solved mesh and its error estimate (RunRequest::gather_estimate).
-struct EstimatedTriangle {
-  std::array<double, 3> centroid;
-  double area = 0, eta = 0;
-};
-
 /// What one run produced, for the caller to report or to compare across meshes.
 struct RunResult {
   bool converged = false;       ///< every load step converged (and the run was not interrupted)
@@ -65,7 +59,7 @@ struct RunResult {
   double error_estimate_relative = std::numeric_limits<double>::quiet_NaN();
   bool goal_oriented = false; ///< the gathered estimate is weighed by the goal's dual
   /// gather_estimate: every triangle's, on rank 0 (empty elsewhere).
-  std::vector<EstimatedTriangle> triangles;
+  std::vector<TriangleSample> triangles; ///< value: the error estimate
 };
 
 /// The reference quantity r (its field and component) of probe p; false where p does not report

@@ -10,6 +10,7 @@
 
 #include <petscvec.h>
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -283,6 +284,17 @@ private:
 /// away is a PETSc user error naming the probe, its point, its distance and the nearest surface
 /// point. Collective.
 PetscErrorCode check_probes(const LocalMesh &mesh, const std::vector<Probe> &probes);
+
+/// One triangle of a mesh with a value of it (the accuracy loop's error estimate per triangle).
+struct TriangleSample {
+  std::array<double, 3> centroid;
+  double area = 0, value = 0;
+};
+
+/// Every local triangle's centroid, rest area and values[t] (0 where values is shorter) on rank
+/// 0, in rank order (empty elsewhere). Collective.
+PetscErrorCode gather_triangle_samples(const LocalMesh &mesh, const std::vector<double> &values,
+                                       std::vector<TriangleSample> &on_root);
 
 /// The triangle a probe at a rest point reads: the nearest over all ranks (among equal
 /// distances the smallest gmsh tag), on rank `root`, where `triangle` is its local index and
