@@ -72,14 +72,40 @@ inline herr_t collect_error(unsigned, const H5E_error2_t *e, void *data) {
   return 0;
 }
 
-/// The outermost and innermost messages of HDF5's error stack (then cleared).
+/// One line: HDF5's messages may carry newlines (a ctime() stamp in its write errors).
+inline std::string one_line(const std::string &s) {
+  std::string out;
+  for (char c : s) {
+    const bool space = c == '\n' || c == '\r' || c == '\t' || c == ' ';
+    if (space && (out.empty() || out.back() == ' ')) continue;
+    out.push_back(space ? ' ' : c);
+  }
+  while (!out.empty() && out.back() == ' ')
+    out.pop_back();
+  return out;
+}
+
+/// The operating system's reason inside an HDF5 driver message ("error message = '...'"), if any.
+inline std::string os_reason(const std::string &s) {
+  const std::string key = "error message = '";
+  const auto at = s.find(key);
+  if (at == std::string::npos) return {};
+  const auto end = s.find('\'', at + key.size());
+  return end == std::string::npos ? std::string{}
+                                  : s.substr(at + key.size(), end - at - key.size());
+}
+
+/// The operating system's reason (if HDF5 gives one), then the outermost and innermost messages
+/// of HDF5's error stack (then cleared), on one line.
 inline std::string h5_error_text() {
   std::vector<std::string> stack;
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect_error, &stack);
   H5Eclear2(H5E_DEFAULT);
   if (stack.empty()) return "HDF5 error";
-  if (stack.size() == 1) return stack.front();
-  return stack.front() + " (" + stack.back() + ")";
+  std::string text = stack.size() == 1 ? stack.front() : stack.front() + " (" + stack.back() + ")";
+  text = one_line(text);
+  const std::string reason = os_reason(text);
+  return reason.empty() ? text : reason + "; " + text;
 }
 
 /// Thrown inside the rank-0 HDF5 code; caught and turned into a message naming the file.
