@@ -1,7 +1,15 @@
 include(GoogleTest)
 
 # mpiexec as root on a 2-core machine (Open MPI)
-set(THINSHELL_MPIEXEC ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe --bind-to none)
+# For the tests only, never set for users (a cluster needs its own transport): pml ob1 starts a
+# run on one machine 0.25 s sooner than the default transport selection, and
+# odls_base_sigkill_timeout 0 stops mpiexec waiting 2 s (two 1 s kill timeouts) after a run that
+# exits non-zero (every bad-input test) for processes that have already ended. The tests that
+# signal mpiexec (SIGTERM, forwarded to the ranks, which then finish their step) use
+# THINSHELL_MPIEXEC_SIGNALS: with no kill timeout mpiexec kills the ranks at once.
+set(THINSHELL_MPIEXEC_SIGNALS ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
+    --bind-to none --mca pml ob1)
+set(THINSHELL_MPIEXEC ${THINSHELL_MPIEXEC_SIGNALS} --mca odls_base_sigkill_timeout 0)
 set(THINSHELL_TEST_MESHES ${CMAKE_CURRENT_SOURCE_DIR}/meshes)
 set(THINSHELL_SOURCE_DIR ${PROJECT_SOURCE_DIR})
 # thinshell_test(): every test but the GoogleTest-discovered ones (tests/cmake/ThinshellTest.cmake).

@@ -27,10 +27,11 @@ endforeach()
 # saved steps), 100 steps on a finer mesh so that the run lasts a few seconds (with the secant
 # predictor a step takes about 4 Newton iterations).
 string(REPLACE ";" " " mpiexec_str "${THINSHELL_MPIEXEC}")
+string(REPLACE ";" " " mpiexec_signals "${THINSHELL_MPIEXEC_SIGNALS}")
 foreach(np 1 2)
   thinshell_test(interrupt_restart_np${np} NP ${np}
     COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_restart.py
-            --thinshell $<TARGET_FILE:thinshell_exe> --mpiexec "${mpiexec_str}"
+            --thinshell $<TARGET_FILE:thinshell_exe> --mpiexec "${mpiexec_signals}"
             --np ${np} --check ${PROJECT_SOURCE_DIR}/tools/check_output.py
             --workdir ${REL_RUN}/interrupt_np${np} ${ROLLUP} -load_steps 100 -mesh_size 0.15
     LABELS reliability TIMEOUT 600 FIXTURE interrupt_np${np})
@@ -39,7 +40,7 @@ endforeach()
 # ranks' output (stopped) into a restart on 2 ranks, compared with an uninterrupted run.
 thinshell_test(interrupt_restart_morley_np2 NP 2
   COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_restart.py
-          --thinshell $<TARGET_FILE:thinshell_exe> --mpiexec "${mpiexec_str}"
+          --thinshell $<TARGET_FILE:thinshell_exe> --mpiexec "${mpiexec_signals}"
           --np 2 --check ${PROJECT_SOURCE_DIR}/tools/check_output.py
           --workdir ${REL_RUN}/interrupt_morley_np2 ${ROLLUP}
           -load_steps 60 -mesh_size 0.2 -model_bending morley

@@ -121,10 +121,10 @@ stab_run(strip_postbuckling NP 2 ARGS ${STAB_CASES}/strip_postbuckling.yaml
 # the ranks' contributions arrive: 1e-16 at the first step), which 38 steps along the path past
 # two limit points amplify to 1e-10 (measured: 1.2e-10 in the bottom stress at step 2); a
 # restart that lost or changed the path's tangent differs at the solution's first digits.
-string(REPLACE ";" " " mpiexec_str "${THINSHELL_MPIEXEC}")
+string(REPLACE ";" " " mpiexec_signals "${THINSHELL_MPIEXEC_SIGNALS}")
 thinshell_test(roof_arclength_restart NP 2
   COMMAND ${THINSHELL_PYTHON} ${PROJECT_SOURCE_DIR}/tests/reliability/interrupt_restart.py
-          --thinshell $<TARGET_FILE:thinshell_exe> --mpiexec "${mpiexec_str}" --np 2
+          --thinshell $<TARGET_FILE:thinshell_exe> --mpiexec "${mpiexec_signals}" --np 2
           --check ${PROJECT_SOURCE_DIR}/tools/check_output.py
           --workdir ${STAB_RUN}/roof_restart --rtol 1e-8 ${EX}/hinged_roof.yaml -mesh_size 16
   LABELS stability reliability TIMEOUT 900)
