@@ -260,7 +260,10 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
   PetscCall(read_case(comm, case_file, argc, argv, bending_model_choices(), c));
   PetscBool help = PETSC_FALSE;
   PetscCall(PetscOptionsHasHelp(nullptr, &help));
-  if (help) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscBool version = PETSC_FALSE;
+  PetscCall(PetscOptionsHasName(nullptr, nullptr, "-version", &version));
+  // PETSc printed the help or its version at initialization: nothing to run.
+  if (help || version) PetscFunctionReturn(PETSC_SUCCESS);
   PetscCall(check_unused_options(comm, false));
   PetscCheck(!c.mesh.file.empty(), comm, PETSC_ERR_USER_INPUT,
              "no mesh: give -mesh_file FILE (.msh or .geo), or mesh: {file: FILE} in the case "
@@ -519,6 +522,10 @@ int run(int argc, char **argv) {
     return 1;
   }
   if (ierr) {
+    // Everything printed before the ranks leave: under mpiexec the first non-zero exit ends the
+    // job's other processes.
+    std::fflush(stdout);
+    std::fflush(stderr);
     // Unused-option warnings at finalize would only repeat the error.
     PetscOptionsSetValue(nullptr, "-options_left", "0");
   }

@@ -42,6 +42,30 @@ std::string publish(const std::string &tmp, const std::string &final_path) {
   return "";
 }
 
+// Publish tmp as final_path and keep final_path's old file as tmp (renameat2 RENAME_EXCHANGE,
+// after flushing tmp); exchanged = false where the file system cannot exchange (then tmp is
+// renamed over final_path, as publish does). On failure tmp is removed.
+std::string exchange_files(const std::string &tmp, const std::string &final_path, bool &exchanged) {
+  exchanged = false;
+  std::string err = fsync_path(tmp);
+  if (!err.empty()) {
+    std::remove(tmp.c_str());
+    return err;
+  }
+  if (::renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, final_path.c_str(), RENAME_EXCHANGE) == 0) {
+    exchanged = true;
+    const std::string dir = fs::path(final_path).parent_path().string();
+    fsync_path(dir.empty() ? "." : dir); // best effort: the data itself is already safe
+    return "";
+  }
+  if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP && errno != ENOENT) {
+    err = "cannot exchange '" + tmp + "' and '" + final_path + "': " + std::strerror(errno);
+    std::remove(tmp.c_str());
+    return err;
+  }
+  return publish(tmp, final_path);
+}
+
 // Write a text file atomically: "<path>.tmp", then rename. "" on success.
 std::string write_text_atomic(const std::string &path, const std::string &text) {
   const std::string tmp = path + ".tmp";
@@ -112,10 +136,14 @@ std::string format_bytes(double bytes) {
 }
 
 std::string check_room(const std::string &path, std::uint64_t bytes) {
-  const std::uint64_t limit = file_size_limit();
-  if (bytes > limit)
+  return check_room(path, bytes, bytes);
+}
+
+std::string check_room(const std::string &path, std::uint64_t file_bytes, std::uint64_t new_bytes) {
+  const std::uint64_t limit = file_size_limit(), bytes = new_bytes;
+  if (file_bytes > limit)
     return "cannot write '" + path + "': " + std::strerror(EFBIG) + " (it needs about " +
-           format_bytes(static_cast<double>(bytes)) + ", the file size limit (ulimit -f) is " +
+           format_bytes(static_cast<double>(file_bytes)) + ", the file size limit (ulimit -f) is " +
            format_bytes(static_cast<double>(limit)) + ")";
   const std::uint64_t avail = free_bytes(fs::path(path).parent_path().string());
   if (bytes > avail)

@@ -6,6 +6,8 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <filesystem>
 
 namespace thinshell::io_detail {
 
@@ -173,6 +175,64 @@ void append_modes_h5(const std::string &path, const std::vector<double> &load_fa
     h5_attribute(file, "num_modes", H5T_STD_I64LE, H5T_NATIVE_INT64, &n);
   }
   file.close("cannot close the file");
+}
+
+void copy_groups_h5(const std::string &from, const std::string &to,
+                    const std::vector<std::string> &groups) {
+  H5Id src(H5Fopen(from.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
+           "cannot open '" + from + "'");
+  H5Id dst(H5Fopen(to.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "cannot open the file");
+  {
+    H5Id lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose, "cannot create link properties");
+    h5_check(H5Pset_create_intermediate_group(lcpl, 1), "cannot set link properties");
+    for (const std::string &g : groups)
+      h5_check(H5Ocopy(src, g.c_str(), dst, g.c_str(), H5P_DEFAULT, lcpl),
+               "cannot copy " + g + " from '" + from + "'");
+    for (const char *name : {"num_steps", "num_modes"}) {
+      if (H5Aexists(src, name) <= 0) continue;
+      std::int64_t value = 0;
+      {
+        H5Id attr(H5Aopen(src, name, H5P_DEFAULT), H5Aclose, std::string("cannot open ") + name);
+        h5_check(H5Aread(attr, H5T_NATIVE_INT64, &value), std::string("cannot read ") + name);
+      }
+      h5_attribute(dst, name, H5T_STD_I64LE, H5T_NATIVE_INT64, &value);
+    }
+  }
+  src.close("cannot close '" + from + "'");
+  dst.close("cannot close the file");
+}
+
+std::string h5_append_shadowed(const std::string &path, ResultWriter::Shadow &shadow,
+                               const std::vector<std::string> &groups, std::uint64_t bytes,
+                               const std::function<void(const std::string &)> &write) {
+  const std::string tmp = path + ".tmp";
+  std::string err;
+  try {
+    H5Quiet quiet;
+    if (shadow.ready) {
+      copy_groups_h5(path, tmp, shadow.pending);
+    } else {
+      std::error_code ec;
+      fs::copy_file(path, tmp, fs::copy_options::overwrite_existing, ec);
+      if (ec) err = "cannot copy '" + path + "' to '" + tmp + "': " + ec.message();
+    }
+    if (err.empty()) write(tmp);
+  } catch (const H5Failure &e) {
+    err = "HDF5 cannot write '" + tmp + "': " + e.what();
+  } catch (const std::exception &e) {
+    err = "cannot write '" + tmp + "': " + e.what();
+  }
+  bool exchanged = false;
+  if (err.empty()) err = exchange_files(tmp, path, exchanged);
+  if (!err.empty()) {
+    std::remove(tmp.c_str());
+    shadow = ResultWriter::Shadow();
+    return err;
+  }
+  shadow.ready = exchanged;
+  shadow.pending = exchanged ? groups : std::vector<std::string>();
+  shadow.pending_bytes = exchanged ? bytes : 0;
+  return "";
 }
 
 } // namespace thinshell::io_detail

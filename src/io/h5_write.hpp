@@ -74,4 +74,18 @@ std::string h5_atomic(const std::string &path, Prepare prepare, Write write) {
   return publish(tmp, path);
 }
 
+/// Copy the groups (full paths, e.g. "/steps/7") and the root attributes num_steps and num_modes
+/// from the file at `from` into the file at `to`.
+void copy_groups_h5(const std::string &from, const std::string &to,
+                    const std::vector<std::string> &groups);
+
+/// Append to the file at path through its shadow "<path>.tmp": bring the shadow up to date (copy
+/// shadow.pending from path, or the whole file when the shadow is not ready), run write on it,
+/// flush it and exchange it with path (exchange_files), so that path is whole at every instant
+/// and the old file becomes the next shadow. groups: what write adds, bytes: its size. "" on
+/// success, else a message naming the file; on failure the shadow is removed and path untouched.
+std::string h5_append_shadowed(const std::string &path, ResultWriter::Shadow &shadow,
+                               const std::vector<std::string> &groups, std::uint64_t bytes,
+                               const std::function<void(const std::string &)> &write);
+
 } // namespace thinshell::io_detail

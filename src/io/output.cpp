@@ -10,7 +10,9 @@
 #include "text_formats.hpp"
 #include "thinshell/io/json.hpp"
 
+#include <fcntl.h>
 #include <hdf5.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -115,6 +117,12 @@ PetscErrorCode ResultWriter::open(const LocalMesh &mesh, const std::string &dir)
   std::string err;
   if (mesh.rank == 0) err = prepare_folder(dir);
   PetscCall(raise_from_root(comm, err, PETSC_ERR_USER_INPUT));
+  if (mesh.rank == 0) {
+    // The folder itself, so that the shadow is removed at the end even from a folder that was
+    // moved during the run.
+    if (dir_fd_ >= 0) ::close(dir_fd_);
+    dir_fd_ = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  }
 
   // Owned vertices and local triangles, in file numbering, to rank 0.
   const int no = mesh.num_owned;
@@ -211,16 +219,21 @@ std::uint64_t ResultWriter::h5_file_bytes() const {
   return ec ? 0 : static_cast<std::uint64_t>(n);
 }
 
-std::string ResultWriter::append_h5(const std::function<void(const std::string &)> &write) const {
-  const std::string path = join(dir_, kH5Name);
-  return h5_atomic(
-      path,
-      [&](const std::string &tmp) {
-        std::error_code ec;
-        fs::copy_file(path, tmp, fs::copy_options::overwrite_existing, ec);
-        return ec ? "cannot copy '" + path + "' to '" + tmp + "': " + ec.message() : std::string();
-      },
-      write);
+std::string ResultWriter::append_h5(const std::vector<std::string> &groups, std::uint64_t bytes,
+                                    const std::function<void(const std::string &)> &write) const {
+  return h5_append_shadowed(join(dir_, kH5Name), shadow_, groups, bytes, write);
+}
+
+std::string ResultWriter::check_append_room(std::uint64_t bytes) const {
+  const std::uint64_t file = h5_file_bytes();
+  return check_room(join(dir_, kH5Name), file + bytes,
+                    (shadow_.ready ? shadow_.pending_bytes : file) + bytes);
+}
+
+ResultWriter::~ResultWriter() {
+  if (dir_fd_ < 0) return;
+  ::unlinkat(dir_fd_, (std::string(kH5Name) + ".tmp").c_str(), 0);
+  ::close(dir_fd_);
 }
 
 PetscErrorCode ResultWriter::write_xdmf() const {
@@ -350,8 +363,9 @@ PetscErrorCode ResultWriter::write_step(const StepRecord &step, Vec u,
   std::string err;
   const int k = steps_written_;
   std::size_t gathered = 0;
+  std::uint64_t step_bytes = 0;
   if (mesh_->rank == 0) {
-    // The copy with the step added must fit before HDF5 writes any of it: HDF5 cannot recover
+    // The shadow with the step added must fit before HDF5 writes any of it: HDF5 cannot recover
     // from a full disk inside a file (its close fails and MPI_Finalize then crashes in it).
     double bytes = 8.0 * static_cast<double>(ordered.size() + rotation.size());
     for (const NamedVector &v : extra)
@@ -360,15 +374,15 @@ PetscErrorCode ResultWriter::write_step(const StepRecord &step, Vec u,
       bytes +=
           8.0 * f.components() * static_cast<double>(f.center == FieldCenter::Cell ? nt_ : nv_);
     if (mesh_->has_edges()) bytes += 8.0 * 3.0 * static_cast<double>(nt_);
-    err = check_room(join(dir_, kH5Name),
-                     h5_file_bytes() + static_cast<std::uint64_t>(bytes) +
-                         kH5BytesPerDataset * (local.size() + 2 * extra.size() + 4));
+    step_bytes = static_cast<std::uint64_t>(bytes) +
+                 kH5BytesPerDataset * (local.size() + 2 * extra.size() + 4);
+    err = check_append_room(step_bytes);
     if (!err.empty())
       err = "cannot save step " + std::to_string(k + 1) + ": " + err +
             "; the steps saved before are intact";
   }
   if (mesh_->rank == 0 && err.empty())
-    err = append_h5([&](const std::string &tmp) {
+    err = append_h5({"/steps/" + std::to_string(k)}, step_bytes, [&](const std::string &tmp) {
       append_step_h5(
           tmp, k, step, ordered, rotation, extra,
           [&](const std::function<void(const Field &)> &write) {
@@ -415,10 +429,14 @@ PetscErrorCode ResultWriter::write_modes(const std::vector<double> &load_factors
     double bytes = 0;
     for (std::size_t k = 0; k < modes.size(); ++k)
       bytes += 8.0 * static_cast<double>(ordered[k].size() + rotation[k].size());
-    err = check_room(join(dir_, kH5Name), h5_file_bytes() + static_cast<std::uint64_t>(bytes) +
-                                              kH5BytesPerDataset * (2 * modes.size() + 2));
+    const std::uint64_t mode_bytes =
+        static_cast<std::uint64_t>(bytes) + kH5BytesPerDataset * (2 * modes.size() + 2);
+    err = check_append_room(mode_bytes);
+    std::vector<std::string> groups;
+    for (std::size_t k = 0; k < modes.size(); ++k)
+      groups.push_back("/modes/" + std::to_string(k));
     if (err.empty())
-      err = append_h5([&](const std::string &tmp) {
+      err = append_h5(groups, mode_bytes, [&](const std::string &tmp) {
         append_modes_h5(tmp, load_factors, ordered, rotation, deflate_);
       });
   }
@@ -572,6 +590,7 @@ PetscErrorCode remove_results(MPI_Comm comm, const std::string &dir) {
   if (rank == 0) {
     for (const char *name : {kH5Name, kXdmfName, kSummaryName})
       std::remove(join(dir, name).c_str());
+    std::remove((join(dir, kH5Name) + ".tmp").c_str());
     std::error_code ec;
     fs::remove(dir, ec); // only if empty: never anything else that lives there
   }

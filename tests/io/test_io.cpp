@@ -215,8 +215,8 @@ TEST(Probe, LinearFieldIsInterpolatedExactly) {
 
 TEST(Writer, TwoStepsAndSummary) {
   on_root([] { fs::remove_all(g_out); });
-  ResultWriter w;
-  ASSERT_EQ(w.open(g_mesh, g_out), PETSC_SUCCESS);
+  auto w = std::make_unique<ResultWriter>();
+  ASSERT_EQ(w->open(g_mesh, g_out), PETSC_SUCCESS);
   EXPECT_TRUE(fs::exists(fs::path(g_out) / "solution.h5"));
   EXPECT_TRUE(fs::exists(fs::path(g_out) / "solution.xdmf"));
 
@@ -255,11 +255,11 @@ TEST(Writer, TwoStepsAndSummary) {
     if (conv[k]) {
       Vec v;
       ASSERT_EQ(make_vec(u, &v), PETSC_SUCCESS);
-      ASSERT_EQ(w.write_step(r, v), PETSC_SUCCESS);
+      ASSERT_EQ(w->write_step(r, v), PETSC_SUCCESS);
       ASSERT_EQ(VecDestroy(&v), PETSC_SUCCESS);
     }
   }
-  EXPECT_EQ(w.steps_written(), 3);
+  EXPECT_EQ(w->steps_written(), 3);
 
   SummaryInfo info;
   info.case_name = "io \"test\"\n\t\\ case";
@@ -272,8 +272,14 @@ TEST(Writer, TwoStepsAndSummary) {
   info.message = "";
   info.timing = {0.125, 1.0 / 3.0, 2e-7, std::numeric_limits<double>::infinity()};
   info.extra = {{"reference_w", 1.2345678901234567e-3}, {"missing", NAN}};
-  ASSERT_EQ(w.write_summary(info, steps), PETSC_SUCCESS);
+  ASSERT_EQ(w->write_summary(info, steps), PETSC_SUCCESS);
 
+  // While the writer lives, the shadow of solution.h5 is its only temporary file; then none.
+  for (const auto &e : fs::directory_iterator(g_out))
+    if (e.path().filename() != "solution.h5.tmp")
+      EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  w.reset();
+  MPI_Barrier(PETSC_COMM_WORLD);
   for (const auto &e : fs::directory_iterator(g_out))
     EXPECT_NE(e.path().extension(), ".tmp") << e.path();
   if (rank() == 0) {

@@ -110,8 +110,10 @@ public:
   /// ux, uy, uz of owned vertex 0, 1, ...; block size 3), followed with edge unknowns by the
   /// rotations of the owned edges (num_owned_edges values); step.fields (may be null) are the
   /// step's fields, the same names on every rank, each with its values for this rank's
-  /// triangles (Cell) or owned vertices (Node). Rewrites solution.h5 (a copy with the step
-  /// added, renamed over the old one) and solution.xdmf.
+  /// triangles (Cell) or owned vertices (Node). The step is written into the shadow of
+  /// solution.h5 (solution.h5.tmp: the file as it was before the last append, brought up to
+  /// date), which then replaces it atomically; solution.h5 is whole at every instant and an
+  /// append costs the step's size, not the file's. solution.xdmf is rewritten.
   /// `vectors` are further state vectors of the step (the same layout as u), written as
   /// /steps/<k>/<name> (nv x 3) and, with edge unknowns, /steps/<k>/<name>_edge.
   PetscErrorCode write_step(const StepRecord &step, Vec u,
@@ -137,6 +139,20 @@ public:
   PetscErrorCode write_modes(const std::vector<double> &load_factors,
                              const std::vector<Vec> &modes);
 
+  /// Removes the shadow of solution.h5 (rank 0).
+  ~ResultWriter();
+  ResultWriter() = default;
+  ResultWriter(const ResultWriter &) = delete;
+  ResultWriter &operator=(const ResultWriter &) = delete;
+
+  /// Rank 0: the state of solution.h5's shadow. ready: it exists and lacks only the groups of
+  /// the last append (pending, pending_bytes of data) of the published file.
+  struct Shadow {
+    bool ready = false;
+    std::vector<std::string> pending;
+    std::uint64_t pending_bytes = 0;
+  };
+
 private:
   PetscErrorCode write_xdmf() const;
   /// Every field holds one value set per owned item of every rank (collective: a wrong one
@@ -148,7 +164,11 @@ private:
   PetscErrorCode gather_ordered(Vec u, std::vector<double> &ordered,
                                 std::vector<double> &rotation) const;
   /// Rank 0: copy solution.h5, let `write` add to the copy, and publish it; "" or a message.
-  std::string append_h5(const std::function<void(const std::string &)> &write) const;
+  std::string append_h5(const std::vector<std::string> &groups, std::uint64_t bytes,
+                        const std::function<void(const std::string &)> &write) const;
+  /// "" when an append of `bytes` fits: solution.h5 with it under the file size limit, and what
+  /// the shadow gains (the pending groups and the new ones, or a whole copy) in the free space.
+  std::string check_append_room(std::uint64_t bytes) const;
 
   /// Rank 0: the size of solution.h5 now (0 when it cannot be read).
   std::uint64_t h5_file_bytes() const;
@@ -158,6 +178,8 @@ private:
   const LocalMesh *mesh_ = nullptr;
   std::string dir_;
   mutable std::string failure_;
+  mutable Shadow shadow_;
+  int dir_fd_ = -1; ///< rank 0: the output folder (the shadow's removal follows it if moved)
   int deflate_ = 0; ///< (written by const writers too)
   int steps_written_ = 0;
   std::vector<double> load_factors_;
