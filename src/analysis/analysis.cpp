@@ -266,6 +266,16 @@ PetscErrorCode Analysis::factor_tangent(Vec u, double lambda) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode Analysis::update_tangent(Vec u, double lambda) {
+  KSP k = ksp();
+  Mat J = assembler_->matrix();
+  PetscFunctionBeginUser;
+  PetscCall(assembler_->jacobian(u, lambda, J));
+  Mat P = assembler_->subdomain_matrix() ? assembler_->subdomain_matrix() : J;
+  PetscCall(KSPSetOperators(k, J, P));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode Analysis::stability(Vec u, double lambda, bool refactor, StepRecord &rec) {
   const LinearSolver &ls = newton_.linear_solver();
   PetscFunctionBeginUser;

@@ -10,12 +10,15 @@
 // (Crisfield's spherical constraint) by Newton on the bordered system: per iteration one
 // factorization of K and two solves with it, a = -K^-1 F and b = K^-1 q, then
 //   dl = -(c + 2 (u - u_n).a / u0^2) / (2 (u - u_n).b / u0^2 + 2 (l - l_n)),   du = a + dl b,
-// the exact linearization of the two equations. Predictor: the tangent (b, 1) at (u_n, l_n),
-// scaled to arc length ds, with the sign that keeps it pointing the way the last increment went
-// (the sign of its scaled projection on the last increment, not of det K: that also changes at
-// bifurcation points, where the path does not turn). The arc length adapts to the iterations
-// of the last step (those until |F| <= sqrt(rtol) |F_ref|), ds *= target / its within a factor 2
-// and the bounds
+// the exact linearization of the two equations. K is factored once a step, at the converged
+// state (for its inertia and the next predictor's tangent); the corrector's solves iterate on
+// each iterate's K with that factor (GMRES, as load control's Newton does) while they converge in
+// a few iterations (-solver_reuse_max_its), and factor afresh where they do not. Predictor: the
+// tangent (b, 1) at (u_n, l_n), scaled to arc length ds, with the sign that keeps it pointing the
+// way the last increment went (the sign of its scaled projection on the last increment, not of det
+// K: that also changes at bifurcation points, where the path does not turn). The arc length adapts
+// to the iterations of the last step (those until |F| <= sqrt(rtol) |F_ref|), ds *= target / its
+// within a factor 2 and the bounds
 // [-arclength_min, -arclength_max]; a failed step is retried with half the arc length.
 // A step is converged only when its residual has passed the test in that step (Newton's
 // tests, against max(|dl|, |l_n|) |q|: the force of the load increment, or of the whole load). The
@@ -169,15 +172,25 @@ PetscErrorCode ArcLengthAnalysis::correct(double &lambda, double ln, double ds, 
       c.reason = "ABANDONED";
       break;
     }
-    // One factorization of K, two solves.
-    PetscCall(factor_tangent(u_, lambda));
+    // K at this iterate (its factorization reused while the solves converge fast), two solves;
+    // a solve that failed with a reused factorization is repeated with a fresh one.
+    PetscCall(update_tangent(u_, lambda));
     PetscCall(assembler_->load_vector(u_, lambda, q_));
     PetscCall(VecScale(r_, -1.0));
+    const LinearSolver &ls = newton_.linear_solver();
+    auto solve = [&](Vec rhs, Vec x, KSPConvergedReason *kr) -> PetscErrorCode {
+      PetscFunctionBeginUser;
+      PetscCall(KSPSolve(ksp(), rhs, x));
+      PetscCall(KSPGetConvergedReason(ksp(), kr));
+      if (*kr <= 0 && ls.last_reused()) {
+        PetscCall(KSPSolve(ksp(), rhs, x)); // the failed solve asked for a fresh setup
+        PetscCall(KSPGetConvergedReason(ksp(), kr));
+      }
+      PetscFunctionReturn(PETSC_SUCCESS);
+    };
     KSPConvergedReason k1, k2;
-    PetscCall(KSPSolve(ksp(), r_, a_));
-    PetscCall(KSPGetConvergedReason(ksp(), &k1));
-    PetscCall(KSPSolve(ksp(), q_, b_));
-    PetscCall(KSPGetConvergedReason(ksp(), &k2));
+    PetscCall(solve(r_, a_, &k1));
+    PetscCall(solve(q_, b_, &k2));
     if (k1 <= 0 || k2 <= 0) {
       c.reason = "DIVERGED_LINEAR_SOLVE";
       break;
@@ -279,16 +292,17 @@ PetscErrorCode ArcLengthAnalysis::run(ResultWriter *writer, SolveOutcome &out,
     has_prev = true;
     if (std::isfinite(saved.back().arc_length_next)) ds = saved.back().arc_length_next;
     PetscCall(VecCopy(un_, u_));
+    // The factorization at the last saved state, which the interrupted run's next corrector
+    // reused.
+    PetscCall(factor_tangent(un_, ln));
     if (restart->has_vector(last, "path_tangent")) {
-      // The tangent the interrupted run had (from its last Newton iterate's factorization), so
-      // that the restarted run takes the same steps.
+      // The tangent the interrupted run had, so that the restarted run takes the same steps.
       PetscCall(restart->read_vector(last, "path_tangent", "path_tangent_edge", b_));
       PetscCall(assembler_->load_vector(un_, ln, q_));
       PetscReal n;
       PetscCall(VecNorm(q_, NORM_2, &n));
       qnorm_ = n;
     } else {
-      PetscCall(factor_tangent(un_, ln));
       PetscCall(tangent(un_, ln));
       if (!tangent_failure_.empty()) {
         PetscCall(fail_on_tangent(writer, out, t_start));
@@ -362,6 +376,9 @@ PetscErrorCode ArcLengthAnalysis::run(ResultWriter *writer, SolveOutcome &out,
       ++cutbacks;
       ds *= 0.5;
       PetscCall(PetscPrintf(comm, "  cutback %d: arc length halved to %g\n", cutbacks, ds));
+      // The retry's corrector starts from the factorization at the step's start, not from one
+      // of the failed iterates.
+      PetscCall(factor_tangent(un_, ln));
     }
     if (cr.abandoned) {
       PetscCall(PetscPrintf(comm,
@@ -378,7 +395,6 @@ PetscErrorCode ArcLengthAnalysis::run(ResultWriter *writer, SolveOutcome &out,
     nr.residual_norm = cr.residual_norm;
     nr.reason_text = cr.reason;
     double ds_used = ds;
-    bool factored = cr.iterations > 0; // ksp holds the tangent at the last iterate
     const double bound = lambda > st.max_factor   ? st.max_factor
                          : lambda < st.min_factor ? st.min_factor
                                                   : std::nan("");
@@ -391,7 +407,6 @@ PetscErrorCode ArcLengthAnalysis::run(ResultWriter *writer, SolveOutcome &out,
         NewtonResult landing;
         PetscCall(land(ln, lambda, bound, landing));
         if (landing.converged) {
-          factored = landing.iterations > 0;
           nr = landing;
           nr.iterations += cr.iterations;
           PetscCall(VecWAXPY(du_, -1.0, un_, u_));
@@ -414,9 +429,9 @@ PetscErrorCode ArcLengthAnalysis::run(ResultWriter *writer, SolveOutcome &out,
     model_->accept(local.data());
     StepRecord rec;
     PetscCall(record_step(u_, lambda, nr, rec));
-    // The inertia and tangent from the factorization of the last Newton iterate (within the
-    // tolerance of the converged state); a step that needed no iteration factors its own.
-    if (!factored) PetscCall(factor_tangent(u_, lambda));
+    // The inertia and the tangent from the factorization at the converged state (the next
+    // step's corrector reuses it).
+    PetscCall(factor_tangent(u_, lambda));
     PetscCall(stability(u_, lambda, false, rec));
     PetscCall(VecWAXPY(dprev_, -1.0, un_, u_));
     dl_prev = lambda - ln;

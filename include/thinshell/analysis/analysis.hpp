@@ -108,6 +108,10 @@ protected:
   PetscErrorCode take_over(const RestartReader &restart, ResultWriter *writer, SolveOutcome &out);
   /// Assemble the tangent at (u, lambda) and factor it (ksp's operators). Collective.
   PetscErrorCode factor_tangent(Vec u, double lambda);
+  /// Assemble the tangent at (u, lambda) as ksp's operator, keeping its factorization (or
+  /// preconditioner) where the linear solver's reuse rule says so (LinearSolver::post_solve):
+  /// the next solve then iterates on the new tangent with the old factor. Collective.
+  PetscErrorCode update_tangent(Vec u, double lambda);
   /// The event (if any) between the last two saved steps.
   void find_events(SolveOutcome &out) const;
   virtual const char *name() const = 0;

@@ -130,6 +130,9 @@ public:
     ++factorizations_;
   }
 
+  /// The last solve used a reused factorization (or preconditioner setup).
+  bool last_reused() const { return reused_; }
+
   /// True when the factorization gives the inertia (MUMPS Cholesky).
   bool inertia_available() const { return inertia_; }
   /// True when, without inertia (the iterative and bddc paths), the stability along the path
