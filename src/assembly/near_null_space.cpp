@@ -66,4 +66,37 @@ PetscErrorCode Assembler::attach_near_null_space() {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode Assembler::field_splits(IS *u, IS *r) const {
+  const LocalMesh &m = model_->mesh();
+  PetscInt start;
+  Vec probe;
+  PetscFunctionBeginUser;
+  PetscCall(create_vector(&probe));
+  PetscCall(VecGetOwnershipRange(probe, &start, nullptr));
+  PetscCall(VecDestroy(&probe));
+  const PetscInt nu = 3 * nodes_.no, nr = nodes_.neo;
+  PetscCall(ISCreateStride(m.comm, nu, start, 1, u));
+  PetscCall(ISCreateStride(m.comm, nr, start + nu, 1, r));
+  PetscCall(ISSetBlockSize(*u, 3));
+  // The rigid-body modes restricted to the displacements (their edge entries are 0).
+  std::vector<Vec> full, modes(6);
+  PetscCall(rigid_body_modes(full));
+  for (int k = 0; k < 6; ++k) {
+    Vec sub;
+    PetscCall(VecGetSubVector(full[k], *u, &sub));
+    PetscCall(VecDuplicate(sub, &modes[k]));
+    PetscCall(VecCopy(sub, modes[k]));
+    PetscCall(VecRestoreSubVector(full[k], *u, &sub));
+    PetscCall(VecDestroy(&full[k]));
+  }
+  MatNullSpace nsp;
+  PetscCall(MatNullSpaceCreate(m.comm, PETSC_FALSE, 6, modes.data(), &nsp));
+  PetscCall(PetscObjectCompose(reinterpret_cast<PetscObject>(*u), "nearnullspace",
+                               reinterpret_cast<PetscObject>(nsp)));
+  PetscCall(MatNullSpaceDestroy(&nsp));
+  for (Vec &v : modes)
+    PetscCall(VecDestroy(&v));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 } // namespace thinshell

@@ -168,6 +168,29 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
         PetscCall(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED));
         if (gmres) PetscCall(KSPSetPCSide(ksp, PC_RIGHT));
       }
+    } else if (own_amg && assembler.model().edge_dofs()) {
+      // Edge unknowns (morley, midedge): a field split, algebraic multigrid (GAMG, the
+      // rigid-body modes as its near null space) on the displacements and symmetric SOR on the
+      // edge rotations, applied symmetric-multiplicatively (a symmetric preconditioner for CG
+      // and MINRES). BoomerAMG on all unknowns coarsens the rotations as if they were
+      // displacements: on Scordelis-Lo (t/R 1e-2) 385-975 CG iterations from 1.2e4 to 1.3e5
+      // unknowns, against 102-135 to 2e5 with the split; on the pinched hemisphere 1312 against
+      // 306 at 7e4, 5-6x faster (docs/SCALING.md, The default model's preconditioner).
+      PetscCall(PCSetType(pc, PCFIELDSPLIT));
+      PetscCall(default_option(user_, "-pc_fieldsplit_type", "symmetric_multiplicative"));
+      PetscCall(default_option(user_, "-fieldsplit_u_pc_type", "gamg"));
+      // Chebyshev smoothing up to 1.2 times GAMG's estimate of the largest eigenvalue (PETSc:
+      // 1.1): with the loaded cantilever's tangent the default bound left the smoother
+      // divergent and the preconditioner indefinite (CG: DIVERGED_INDEFINITE_PC, Newton failed
+      // at its second step); 1-3 % more iterations on the shells.
+      PetscCall(
+          default_option(user_, "-fieldsplit_u_mg_levels_ksp_chebyshev_esteig", "0,0.1,0,1.2"));
+      PetscCall(default_option(user_, "-fieldsplit_r_pc_type", "sor"));
+      PetscCall(default_option(user_, "-fieldsplit_r_pc_sor_local_symmetric", "true"));
+      if (!c.model.linear && !user_ksp && !minres) {
+        PetscCall(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED));
+        if (gmres) PetscCall(KSPSetPCSide(ksp, PC_RIGHT));
+      }
     } else {
       PetscCall(PCSetType(pc, PCHYPRE));
       PetscCall(PCHYPRESetType(pc, "boomeramg"));
@@ -336,6 +359,18 @@ PetscErrorCode LinearSolver::finish(KSP ksp, Assembler &assembler) {
   PetscBool bddc;
   PetscCall(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCBDDC, &bddc));
   if (amg || bddc) PetscCall(assembler.attach_near_null_space());
+  PetscBool split;
+  PetscCall(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCFIELDSPLIT, &split));
+  if (split && assembler.model().edge_dofs()) {
+    // -pc_type fieldsplit: the displacements ("u", near null space the rigid-body modes) and
+    // the edge rotations ("r"), for -fieldsplit_u_* and -fieldsplit_r_* options.
+    IS u, r;
+    PetscCall(assembler.field_splits(&u, &r));
+    PetscCall(PCFieldSplitSetIS(pc, "u", u));
+    PetscCall(PCFieldSplitSetIS(pc, "r", r));
+    PetscCall(ISDestroy(&u));
+    PetscCall(ISDestroy(&r));
+  }
   if (bddc) {
     PetscCheck(assembler.subdomain_matrix(), PetscObjectComm(reinterpret_cast<PetscObject>(ksp)),
                PETSC_ERR_USER_INPUT, "-pc_type bddc needs the subdomain matrix (-solver bddc)");

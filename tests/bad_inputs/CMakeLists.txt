@@ -73,12 +73,12 @@ thinshell_bad(memory_limit EXIT_CODE 2 ARGS ${GOOD} -memory_limit 0.001
 # same), exit 1; the output folder holds the run's summary (no converged step).
 thinshell_bad(linear_solve_fails EXIT_CODE 1 OUTPUT_AFTER NO_TMP
   ARGS ${GOOD} -model_linear true -solver iterative -ksp_max_it 3
-  MATCH "${ERROR}the linear solver \\(iterative: cg \\+ hypre\\) did not converge \\(DIVERGED_ITS after 3 iteration.s.\\) at load factor 1. the model is linear, so a smaller load would not help.*-solver direct")
+  MATCH "${ERROR}the linear solver \\(iterative: cg \\+ fieldsplit\\) did not converge \\(DIVERGED_ITS after 3 iteration.s.\\) at load factor 1. the model is linear, so a smaller load would not help.*-solver direct")
 # Arc-length whose tangent solve fails (3 Krylov iterations allowed): one clear error naming the
 # solve, the reason and the solver, exit 1 (it was a PETSc traceback).
 thinshell_bad(arclength_tangent_fails EXIT_CODE 1 OUTPUT_AFTER NO_TMP
   ARGS ${GOOD} -load_control arclength -solver iterative -ksp_max_it 3
-  MATCH "${ERROR}arc-length: the solve for the path's tangent at load factor 0 did not converge \\(DIVERGED_ITS after 3 iteration.s., iterative: minres \\+ hypre[^)]*\\). 0 converged step.s. are saved[^\n]*-solver direct")
+  MATCH "${ERROR}arc-length: the solve for the path's tangent at load factor 0 did not converge \\(DIVERGED_ITS after 3 iteration.s., iterative: minres \\+ fieldsplit[^)]*\\). 0 converged step.s. are saved[^\n]*-solver direct")
 # A linear shell too thin for double precision (the solution's recomputed residual stays above
 # the stopping test, whatever the refinement): one error that says so and what would accept it,
 # exit 1, at once (it was 8 cutbacks of the load, which cannot help a linear model, and advice

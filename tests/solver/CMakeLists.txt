@@ -469,8 +469,10 @@ solver_expect(solver_plate_kelley_roundoff_iterative_np2
 # Kelley's safeguard: the cantilever's step 3 reaches its floor near the target and ends there
 # (with the safeguard on that solve too it went on to 31 Newton iterations and the negligible
 # update).
+# (On the field split, the iterative path with edge unknowns since 2026-12-24, that step ends at
+# its floor by the step-length test: 11 Newton iterations.)
 solver_expect(solver_cantilever_roundoff_iterative_np2
-  MATCH "step 3/8[^\n]*converged \\(CONVERGED_ROUNDOFF\\) in 1[0-9] Newton"
+  MATCH "step 3/8[^\n]*converged \\(CONVERGED_(ROUNDOFF|SNORM_RELATIVE)\\) in 1[0-9] Newton"
   ARGS ${EX}/cantilever_shear.yaml -solver iterative)
 # auto on a transversely loaded flat plate with vertex unknowns (hinge) above 2e5 unknowns: the
 # iterative path, with W-cycles, and the choice printed with its reason (2.2e5 unknowns).
@@ -484,7 +486,7 @@ solver_expect(solver_auto_plate_in_plane_direct_np2
   ARGS ${EX}/plate_clamped.yaml -model_bending hinge -load_traction 1e-4,0,0)
 # (and CG without a divergence test: its true residual rises by up to the square root of the
 # condition number first, past PETSc's 1e5 on the 4e6 plate)
-foreach(c "plate_clamped|hinge|W" "plate_clamped|morley|V" "scordelis_lo|hinge|V")
+foreach(c "plate_clamped|hinge|W" "scordelis_lo|hinge|V")
   string(REPLACE "|" ";" c "${c}")
   list(GET c 0 base)
   list(GET c 1 model)
@@ -493,6 +495,13 @@ foreach(c "plate_clamped|hinge|W" "plate_clamped|morley|V" "scordelis_lo|hinge|V
     MATCH "divergence=1e\\+50.*Cycle type ${cycle}"
     ARGS ${EX}/${base}.yaml -model_bending ${model} -solver iterative -ksp_view)
 endforeach()
+# With edge unknowns (morley) the field split: GAMG with the rigid-body modes on the
+# displacements (Chebyshev smoothing to 1.2 times its eigenvalue estimate), symmetric SOR on the
+# edge rotations; and the loaded cantilever (its stressed tangent made GAMG's default Chebyshev
+# bound an indefinite preconditioner) converges on that path.
+solver_expect(solver_iterative_split_plate_clamped_morley_np2
+  MATCH "divergence=1e\\+50.*FieldSplit with SYMMETRIC_MULTIPLICATIVE composition: total splits = 2.*type: gamg.*transform: .0. 0.1. 0. 1.2.*has attached near null space.*Split number 1.*type: sor"
+  ARGS ${EX}/plate_clamped.yaml -solver iterative -ksp_view)
 # The user's -snes_lag_preconditioner replaces thinshell's reuse (PETSc options override the
 # policy): lag 1 is a setup per solve.
 thinshell_test(solver_plate_user_lag_np2 NP 2

@@ -85,6 +85,10 @@ public:
   /// Attach them to the matrix as its near null space (MatSetNearNullSpace), for algebraic
   /// multigrid (and to the subdomain matrix, when there is one). Collective.
   PetscErrorCode attach_near_null_space();
+  /// With edge unknowns, the two fields of the global layout for PCFIELDSPLIT: the vertex
+  /// displacements ("u", with the rigid-body modes composed on it as its near null space) and
+  /// the edge rotations ("r"). The caller destroys them. Collective.
+  PetscErrorCode field_splits(IS *u, IS *r) const;
 
   /// Domain decomposition (src/assembly/subdomains.cpp): the Jacobian also as a MATIS whose
   /// local matrix on each rank is the Hessian of the rank's own elements (its subdomain's
