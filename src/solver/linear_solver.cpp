@@ -169,7 +169,7 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
         if (gmres) PetscCall(KSPSetPCSide(ksp, PC_RIGHT));
       }
     } else if (own_amg && assembler.model().edge_dofs()) {
-      // Edge unknowns (morley, midedge): a field split, algebraic multigrid (GAMG, the
+      // Edge unknowns (morley): a field split, algebraic multigrid (GAMG, the
       // rigid-body modes as its near null space) on the displacements and symmetric SOR on the
       // edge rotations, applied symmetric-multiplicatively (a symmetric preconditioner for CG
       // and MINRES). BoomerAMG on all unknowns coarsens the rotations as if they were
