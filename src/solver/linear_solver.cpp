@@ -174,8 +174,8 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
       // edge rotations, applied symmetric-multiplicatively (a symmetric preconditioner for CG
       // and MINRES). BoomerAMG on all unknowns coarsens the rotations as if they were
       // displacements: on Scordelis-Lo (t/R 1e-2) 385-975 CG iterations from 1.2e4 to 1.3e5
-      // unknowns, against 102-135 to 2e5 with the split; on the pinched hemisphere 1312 against
-      // 306 at 7e4, 5-6x faster (docs/SCALING.md, The default model's preconditioner).
+      // unknowns, against 43-96 to 2e5 with the split; on the pinched hemisphere 1312 against
+      // 136 at 7e4, 8x faster (docs/SCALING.md, The default model's preconditioner).
       PetscCall(PCSetType(pc, PCFIELDSPLIT));
       PetscCall(default_option(user_, "-pc_fieldsplit_type", "symmetric_multiplicative"));
       PetscCall(default_option(user_, "-fieldsplit_u_pc_type", "gamg"));
@@ -185,6 +185,11 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
       // at its second step); 1-3 % more iterations on the shells.
       PetscCall(
           default_option(user_, "-fieldsplit_u_mg_levels_ksp_chebyshev_esteig", "0,0.1,0,1.2"));
+      // Couplings below 0.05 of the strongest dropped from the aggregation graph: on thin shells
+      // the membrane couplings dominate and the aggregates then follow them (Scordelis-Lo at 5e4
+      // unknowns, t/R 1e-3: 323 iterations instead of 724; t/R 1e-4: 2220, where without it CG
+      // stopped at 5000; the hemisphere at 2.7e5: 103 instead of 308, 0.55x the time).
+      PetscCall(default_option(user_, "-fieldsplit_u_pc_gamg_threshold", "0.05"));
       PetscCall(default_option(user_, "-fieldsplit_r_pc_type", "sor"));
       PetscCall(default_option(user_, "-fieldsplit_r_pc_sor_local_symmetric", "true"));
       if (!c.model.linear && !user_ksp && !minres) {
