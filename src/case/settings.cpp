@@ -328,7 +328,7 @@ PetscErrorCode SolverSettings::read(OptionReader &o) {
   const std::string bound = fmt(kPlateDirectMaxUnknowns);
   const std::string path_help =
       "linear solver: auto (direct while its predicted factor fits the memory and, on a flat "
-      "plate with the hinge model under transverse loads, up to " +
+      "plate under transverse loads, up to " +
       bound +
       " unknowns; else iterative), direct (MUMPS Cholesky or LU), iterative (Krylov with "
       "algebraic multigrid), bddc (Krylov with domain decomposition, one subdomain per rank: "
@@ -353,12 +353,11 @@ PetscErrorCode SolverSettings::read(OptionReader &o) {
       fmt(kPcReuseSlowdown) +
       " as fast per iteration, set it up afresh when not (-snes_lag_preconditioner replaces it)";
   PetscCall(o.boolean("-solver_pc_reuse", reuse_help.c_str(), pc_reuse));
-  // Not given: auto's own bound (kPlateDirectMaxUnknowns on a transversely loaded plate with the
-  // hinge model, none elsewhere), which -help shows as -1.
+  // Not given: auto's own bound (kPlateDirectMaxUnknowns on a transversely loaded flat plate,
+  // none elsewhere), which -help shows as -1.
   const std::string max_help =
       "auto: the largest problem solved directly (0: no bound but the memory; not given: " + bound +
-      " on a flat plate with vertex unknowns (hinge) under transverse loads and load control, no "
-      "bound elsewhere)";
+      " on a flat plate under transverse loads and load control, no bound elsewhere)";
   PetscBool given = PETSC_FALSE;
   PetscCall(o.real("-solver_direct_max_unknowns", max_help.c_str(), direct_max_unknowns,
                    RealCheck::any(), &given));

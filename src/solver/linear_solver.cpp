@@ -74,7 +74,7 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
   // slowly with the mesh. Under transverse loads and load control it cannot lose stability without
   // the energy showing it (advice: snap-through), so it needs no inertia.
   const bool vertex_plate = scene.plate && !assembler.model().edge_dofs();
-  const bool transverse_plate = vertex_plate && scene.transverse &&
+  const bool transverse_plate = scene.plate && scene.transverse &&
                                 c.analysis == AnalysisKind::Static &&
                                 c.steps.control == LoadControl::Load;
   // The path.
@@ -92,12 +92,12 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
     MemoryEstimate est;
     PetscCall(
         estimate_memory(c, assembler, symmetric ? FactorKind::Cholesky : FactorKind::LU, &est));
-    // The direct path costs 1-11 times less than the iterative one on shells and with edge
-    // unknowns, whatever the thickness, and gives the inertia (the stability report): auto
-    // bounds it by memory only, unless -solver_direct_max_unknowns says otherwise; on a
-    // transversely loaded hinge plate the iterative path (W-cycles) is faster from about 1e5
-    // unknowns (docs/SCALING.md: 0.9x at 3e5, 0.6-0.7x at 1e6, on 2 ranks), so the bound is 2e5
-    // there unless given.
+    // The direct path is faster on shells, whatever the thickness, and gives the inertia (the
+    // stability report): auto bounds it by memory only, unless -solver_direct_max_unknowns says
+    // otherwise; on a transversely loaded flat plate the iterative path is faster from about
+    // 2e5 unknowns (docs/SCALING.md, 2 ranks: the hinge model with W-cycles 0.9x at 3e5,
+    // 0.6-0.7x at 1e6; morley with the field split 0.61x at 2.8e5, 0.46x at 1.1e6), so the
+    // bound is 2e5 there unless given.
     const bool user_bound = c.solver.direct_max_unknowns >= 0;
     const double bound = user_bound         ? c.solver.direct_max_unknowns
                          : transverse_plate ? SolverSettings::kPlateDirectMaxUnknowns
@@ -116,8 +116,8 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
           << fmt_g(bound);
     else if (bounded)
       why << ", " << (within ? "within" : "above") << " the " << fmt_g(bound)
-          << " of a flat plate with vertex unknowns under transverse loads (the iterative path "
-             "faster beyond; -solver_direct_max_unknowns)";
+          << " of a flat plate under transverse loads (the iterative path faster beyond; "
+             "-solver_direct_max_unknowns)";
     why << ": " << (direct_ ? "direct" : "iterative");
     reason_ = why.str();
   }

@@ -474,11 +474,15 @@ solver_expect(solver_plate_kelley_roundoff_iterative_np2
 solver_expect(solver_cantilever_roundoff_iterative_np2
   MATCH "step 3/8[^\n]*converged \\(CONVERGED_(ROUNDOFF|SNORM_RELATIVE)\\) in 1[0-9] Newton"
   ARGS ${EX}/cantilever_shear.yaml -solver iterative)
-# auto on a transversely loaded flat plate with vertex unknowns (hinge) above 2e5 unknowns: the
-# iterative path, with W-cycles, and the choice printed with its reason (2.2e5 unknowns).
+# auto on a transversely loaded flat plate above 2e5 unknowns: the iterative path, for the hinge
+# model with W-cycles (2.2e5 unknowns), for morley with the field split (2.3e5), and the choice
+# printed with its reason.
 solver_expect(solver_auto_plate_iterative_np2
-  MATCH "linear solver: iterative: cg \\+ hypre[^\n]*above the 2e\\+05 of a flat plate with vertex unknowns under transverse loads[^\n]*: iterative\\).*Cycle type W.*converged \\(CONVERGED"
+  MATCH "linear solver: iterative: cg \\+ hypre[^\n]*above the 2e\\+05 of a flat plate under transverse loads[^\n]*: iterative\\).*Cycle type W.*converged \\(CONVERGED"
   ARGS ${EX}/plate_clamped.yaml -mesh_size 0.0039 -model_bending hinge -ksp_view)
+solver_expect(solver_auto_plate_morley_iterative_np2
+  MATCH "linear solver: iterative: cg \\+ fieldsplit[^\n]*above the 2e\\+05 of a flat plate under transverse loads[^\n]*: iterative\\).*converged \\(CONVERGED"
+  ARGS ${EX}/plate_clamped.yaml -mesh_size 0.0055)
 # ... and not where the plate is loaded in its plane (direct, whatever its size) or with edge
 # unknowns (morley: V-cycles), nor on a shell (V-cycles).
 solver_expect(solver_auto_plate_in_plane_direct_np2

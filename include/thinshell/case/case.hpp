@@ -212,9 +212,9 @@ enum class SolverPath { Auto, Direct, Iterative, Bddc };
 /// The linear-solver policy (src/solver/linear_solver.cpp); PETSc's -ksp_* / -pc_* options
 /// override whatever it chooses.
 struct SolverSettings {
-  /// Auto's bound on the direct path for a transversely loaded plate with vertex unknowns only,
-  /// under load control (-solver_direct_max_unknowns not given): the iterative path with
-  /// W-cycles is the faster beyond (docs/SCALING.md).
+  /// Auto's bound on the direct path for a transversely loaded flat plate under load control
+  /// (-solver_direct_max_unknowns not given): the iterative path (W-cycles for the hinge model,
+  /// the field split for morley) is the faster beyond (docs/SCALING.md).
   static constexpr double kPlateDirectMaxUnknowns = 2e5;
   /// The iterative paths keep a preconditioner's setup while a solve's convergence rate (decades
   /// per iteration) stays above the rate right after the setup divided by this.
