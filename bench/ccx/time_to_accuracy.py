@@ -79,6 +79,12 @@ except ImportError:
     sys.exit("time_to_accuracy.py: error: PyYAML is missing (apt-get install python3-yaml)")
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+# The unit squares' mesh sizes: ccx (both elements), thinshell. (gmsh makes the same mesh at
+# 1/3 as at 1/4: ceil(1 / h) intervals with rounding.)
+PLATE_H_CCX = [1 / 2, 1 / 4, 1 / 6, 1 / 8, 1 / 12, 1 / 16, 1 / 24, 1 / 32, 1 / 48, 1 / 64, 1 / 96,
+               1 / 128]
+PLATE_H_TS = [1 / 8, 1 / 11, 1 / 16, 1 / 23, 1 / 32, 1 / 45, 1 / 64, 1 / 90, 1 / 128, 1 / 181,
+              1 / 256]
 COMP = {"x": 0, "y": 1, "z": 2}
 
 # --------------------------------------------------------------------------------------------
@@ -117,23 +123,16 @@ CASES = {
         "ccx_bc": [("boundary", (1, 2, 3)), ("left", (4,)), ("right", (4,)),
                    ("bottom", (5,)), ("top", (5,))],
         "normal": lambda x: (0.0, 0.0, 1.0),
-        # h: ccx (both elements), thinshell
-        # (gmsh makes the same mesh at 1/3 as at 1/4: ceil(1 / h) intervals with rounding)
-        "h_ccx": [1 / 2, 1 / 4, 1 / 6, 1 / 8, 1 / 12, 1 / 16, 1 / 24, 1 / 32, 1 / 48, 1 / 64,
-                  1 / 96, 1 / 128],
-        "h_ts": [1 / 8, 1 / 11, 1 / 16, 1 / 23, 1 / 32, 1 / 45, 1 / 64, 1 / 90, 1 / 128,
-                 1 / 181, 1 / 256],
+        "h_ccx": PLATE_H_CCX,
+        "h_ts": PLATE_H_TS,
     },
     "plate_clamped": {
         "yaml": "examples/plate_clamped.yaml",
         "expect_bc": {"clamped": "boundary"},
         "ccx_bc": [("boundary", (1, 2, 3, 4, 5, 6))],
         "normal": lambda x: (0.0, 0.0, 1.0),
-        # (gmsh makes the same mesh at 1/3 as at 1/4: ceil(1 / h) intervals with rounding)
-        "h_ccx": [1 / 2, 1 / 4, 1 / 6, 1 / 8, 1 / 12, 1 / 16, 1 / 24, 1 / 32, 1 / 48, 1 / 64,
-                  1 / 96, 1 / 128],
-        "h_ts": [1 / 8, 1 / 11, 1 / 16, 1 / 23, 1 / 32, 1 / 45, 1 / 64, 1 / 90, 1 / 128,
-                 1 / 181, 1 / 256],
+        "h_ccx": PLATE_H_CCX,
+        "h_ts": PLATE_H_TS,
     },
     "scordelis_lo": {
         "yaml": "examples/scordelis_lo.yaml",

@@ -252,27 +252,22 @@ PetscErrorCode Analysis::dual_error_per_triangle(const Vec3 &point, int componen
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode Analysis::factor_tangent(Vec u, double lambda) {
-  KSP k = ksp();
+PetscErrorCode Analysis::update_tangent(Vec u, double lambda) {
   Mat J = assembler_->matrix();
   PetscFunctionBeginUser;
   PetscCall(assembler_->jacobian(u, lambda, J));
   // The bddc path preconditions with the subdomain matrix (assembled with J).
   Mat P = assembler_->subdomain_matrix() ? assembler_->subdomain_matrix() : J;
-  PetscCall(KSPSetOperators(k, J, P));
-  PetscCall(KSPSetReusePreconditioner(k, PETSC_FALSE));
-  PetscCall(KSPSetUp(k));
-  newton_.linear_solver().factored();
+  PetscCall(KSPSetOperators(ksp(), J, P));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode Analysis::update_tangent(Vec u, double lambda) {
-  KSP k = ksp();
-  Mat J = assembler_->matrix();
+PetscErrorCode Analysis::factor_tangent(Vec u, double lambda) {
   PetscFunctionBeginUser;
-  PetscCall(assembler_->jacobian(u, lambda, J));
-  Mat P = assembler_->subdomain_matrix() ? assembler_->subdomain_matrix() : J;
-  PetscCall(KSPSetOperators(k, J, P));
+  PetscCall(update_tangent(u, lambda));
+  PetscCall(KSPSetReusePreconditioner(ksp(), PETSC_FALSE));
+  PetscCall(KSPSetUp(ksp()));
+  newton_.linear_solver().factored();
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -206,22 +206,18 @@ std::string h5_append_shadowed(const std::string &path, ResultWriter::Shadow &sh
                                const std::vector<std::string> &groups, std::uint64_t bytes,
                                const std::function<void(const std::string &)> &write) {
   const std::string tmp = path + ".tmp";
-  std::string err;
-  try {
-    H5Quiet quiet;
-    if (shadow.ready) {
-      copy_groups_h5(path, tmp, shadow.pending);
-    } else {
-      std::error_code ec;
-      fs::copy_file(path, tmp, fs::copy_options::overwrite_existing, ec);
-      if (ec) err = "cannot copy '" + path + "' to '" + tmp + "': " + ec.message();
-    }
-    if (err.empty()) write(tmp);
-  } catch (const H5Failure &e) {
-    err = "HDF5 cannot write '" + tmp + "': " + e.what();
-  } catch (const std::exception &e) {
-    err = "cannot write '" + tmp + "': " + e.what();
-  }
+  std::string err = h5_write_file(
+      tmp,
+      [&](const std::string &) {
+        if (shadow.ready) {
+          copy_groups_h5(path, tmp, shadow.pending);
+          return std::string();
+        }
+        std::error_code ec;
+        fs::copy_file(path, tmp, fs::copy_options::overwrite_existing, ec);
+        return ec ? "cannot copy '" + path + "' to '" + tmp + "': " + ec.message() : std::string();
+      },
+      write);
   bool exchanged = false;
   if (err.empty()) err = exchange_files(tmp, path, exchanged);
   if (!err.empty()) {

@@ -52,11 +52,10 @@ void append_modes_h5(const std::string &path, const std::vector<double> &load_fa
                      const std::vector<std::vector<double>> &modes,
                      const std::vector<std::vector<double>> &rotations, int deflate = 0);
 
-/// Run an HDF5 writer on "<path>.tmp" and publish it; "" on success, else a message naming the
-/// file. `prepare` may fill the temporary file first (e.g. copy the current one).
+/// Run `prepare` (returns "" or a message), then `write` on the file tmp, with HDF5's own error
+/// printing off; "" on success, else a message naming tmp (a thrown H5Failure or exception).
 template <class Prepare, class Write>
-std::string h5_atomic(const std::string &path, Prepare prepare, Write write) {
-  const std::string tmp = path + ".tmp";
+std::string h5_write_file(const std::string &tmp, Prepare prepare, Write write) {
   std::string err;
   try {
     H5Quiet quiet;
@@ -67,6 +66,15 @@ std::string h5_atomic(const std::string &path, Prepare prepare, Write write) {
   } catch (const std::exception &e) {
     err = "cannot write '" + tmp + "': " + e.what();
   }
+  return err;
+}
+
+/// Run an HDF5 writer on "<path>.tmp" and publish it; "" on success, else a message naming the
+/// file. `prepare` may fill the temporary file first (e.g. copy the current one).
+template <class Prepare, class Write>
+std::string h5_atomic(const std::string &path, Prepare prepare, Write write) {
+  const std::string tmp = path + ".tmp";
+  const std::string err = h5_write_file(tmp, prepare, write);
   if (!err.empty()) {
     std::remove(tmp.c_str());
     return err;

@@ -164,10 +164,6 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
       // the preconditioned norm converged while the residual had not (a failed Newton step).
       // MINRES (PETSc 3.18) has the preconditioned norm only; arc-length's corrector tests the
       // residual itself.
-      if (!user_ksp && !minres) {
-        PetscCall(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED));
-        if (gmres) PetscCall(KSPSetPCSide(ksp, PC_RIGHT));
-      }
     } else if (own_amg && assembler.model().edge_dofs()) {
       // Edge unknowns (morley): a field split, algebraic multigrid (GAMG, the
       // rigid-body modes as its near null space) on the displacements and symmetric SOR on the
@@ -192,10 +188,6 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
       PetscCall(default_option(user_, "-fieldsplit_u_pc_gamg_threshold", "0.05"));
       PetscCall(default_option(user_, "-fieldsplit_r_pc_type", "sor"));
       PetscCall(default_option(user_, "-fieldsplit_r_pc_sor_local_symmetric", "true"));
-      if (!c.model.linear && !user_ksp && !minres) {
-        PetscCall(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED));
-        if (gmres) PetscCall(KSPSetPCSide(ksp, PC_RIGHT));
-      }
     } else {
       PetscCall(PCSetType(pc, PCHYPRE));
       PetscCall(PCHYPRESetType(pc, "boomeramg"));
@@ -212,16 +204,17 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
       // 1.4-4 times the V-cycle's time (docs/SCALING.md, BoomerAMG's smoother).
       if (own_amg && vertex_plate)
         PetscCall(default_option(user_, "-pc_hypre_boomeramg_cycle_type", "W"));
-      // Newton's solves end at Eisenstat-Walker's tolerance, relative to Newton's residual: the
-      // true residual, not CG's preconditioned one. On the clamped plate (hinge, 1e5 unknowns)
-      // a preconditioned reduction to 1e-8 took 41 iterations for the same Newton step as 26
-      // to a true 1e-2 (the membrane part of the residual weighs little in the preconditioned
-      // norm); with EW's default tolerances on the preconditioned norm the first step left a
-      // residual 255 times |F0| and Newton took 12 iterations.
-      if (!c.model.linear && !user_ksp && !minres) {
-        PetscCall(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED));
-        if (gmres) PetscCall(KSPSetPCSide(ksp, PC_RIGHT));
-      }
+    }
+    // The true residual: bddc's for the reason above, multigrid's (either) on the nonlinear
+    // model because Newton's solves end at Eisenstat-Walker's tolerance, relative to
+    // Newton's residual: the true residual, not CG's preconditioned one. On the clamped plate
+    // (hinge, 1e5 unknowns) a preconditioned reduction to 1e-8 took 41 iterations for the same
+    // Newton step as 26 to a true 1e-2 (the membrane part of the residual weighs little in the
+    // preconditioned norm); with EW's default tolerances on the preconditioned norm the first
+    // step left a residual 255 times |F0| and Newton took 12 iterations.
+    if (!user_ksp && !minres && (bddc_path || !c.model.linear)) {
+      PetscCall(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED));
+      if (gmres) PetscCall(KSPSetPCSide(ksp, PC_RIGHT));
     }
   }
   if (bddc_) { // -solver bddc or -pc_type bddc: the subdomain problems factored by MUMPS
