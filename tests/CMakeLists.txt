@@ -72,6 +72,9 @@ if(MPI_TEST_SOURCES)
   foreach(np 1 2)
     thinshell_test(mpi_np${np} NP ${np} PROGRAM $<TARGET_FILE:test_mpi> LABELS mpi TIMEOUT 600)
   endforeach()
+  # Parallel mesh input on 3 ranks too: slices, parts and homes that do not line up.
+  thinshell_test(mpi_parallel_input_np3 NP 3 PROGRAM $<TARGET_FILE:test_mpi>
+                 ARGS --gtest_filter=*ParallelInput* LABELS mpi TIMEOUT 300)
 endif()
 
 # End-to-end tests of the executable (scripts under tests/e2e).

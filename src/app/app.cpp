@@ -269,6 +269,20 @@ PetscErrorCode run_case(MPI_Comm comm, const std::string &case_file, int argc, c
              "no mesh: give -mesh_file FILE (.msh or .geo), or mesh: {file: FILE} in the case "
              "file%s%s",
              case_file.empty() ? "" : " ", case_file.c_str());
+  if (!c.mesh.convert.empty()) {
+    // Only the conversion: read and check the mesh, write it for parallel input, stop.
+    MeshReadOptions ropts;
+    ropts.mesh_size = c.mesh.size;
+    MeshFileSummary sum;
+    PetscCall(convert_mesh(comm, c.mesh.file, ropts, c.mesh.convert, &sum));
+    PetscCall(PetscPrintf(comm,
+                          "thinshell: wrote the mesh file %s (%lld vertices, %lld triangles, "
+                          "%lld edges) from %s; every rank reads its share of it with -mesh_file "
+                          "%s\n",
+                          c.mesh.convert.c_str(), sum.vertices, sum.triangles, sum.edges,
+                          c.mesh.file.c_str(), c.mesh.convert.c_str()));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   if (c.accuracy.active()) {
     PetscCall(run_accuracy(comm, c, status));
     PetscFunctionReturn(PETSC_SUCCESS);

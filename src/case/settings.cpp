@@ -17,7 +17,8 @@ bool Loads::any() const {
 PetscErrorCode MeshSettings::read(OptionReader &o) {
   PetscFunctionBeginUser;
   PetscCall(o.string("-mesh_file",
-                     "gmsh mesh: .msh (formats 2, 4) or .geo (meshed here); relative to the case "
+                     "gmsh mesh: .msh (formats 2, 4) or .geo (meshed here), or a thinshell mesh "
+                     "file (.h5, from -mesh_convert: read in parallel); relative to the case "
                      "file's folder",
                      "", file));
   PetscCall(o.real("-mesh_size", "target element size for a .geo (0: the sizes the .geo sets)",
@@ -25,8 +26,14 @@ PetscErrorCode MeshSettings::read(OptionReader &o) {
                    RealCheck::non_negative("the element size must be positive (or 0 for the "
                                            ".geo's own sizes)")));
   PetscCall(o.flag("-mesh_view", "print mesh statistics and exit", view));
+  PetscCall(o.string("-mesh_convert",
+                     "write the checked mesh as a thinshell mesh file (.h5) that every rank "
+                     "reads a share of (give it as -mesh_file), and exit",
+                     "", convert));
   PetscCall(o.choice<PartitionMethod>(
-      "-partition", "triangle partition",
+      "-partition",
+      "triangle partition: metis (METIS on rank 0; PT-Scotch in parallel for a thinshell mesh "
+      "file) or simple (contiguous blocks)",
       {{"metis", PartitionMethod::Metis}, {"simple", PartitionMethod::Simple}}, partition));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

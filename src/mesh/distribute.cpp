@@ -1,5 +1,6 @@
-// Rank 0 reads, checks and partitions the mesh, then sends every rank only its part.
-#include "mesh_package.hpp"
+// Rank 0 reads, checks and partitions the mesh, then sends every rank only its part (the serial
+// path; a thinshell mesh file is read in parallel: parallel_input.cpp). -mesh_convert writes one.
+#include "mesh_file.hpp"
 
 #include <algorithm>
 #include <array>
@@ -16,34 +17,6 @@ namespace {
 using namespace mesh_package;
 
 constexpr int kTagSize = 7001, kTagData = 7002;
-
-// -log_view events of the mesh pipeline: MeshRead and MeshCheck on rank 0, MeshPartition on
-// rank 0, MeshDistribute (numbering, packing, sending, unpacking) on every rank.
-struct MeshEvents {
-  PetscLogEvent read, check, partition, distribute;
-};
-
-bool mesh_events_registered = false;
-
-PetscErrorCode mesh_events(const MeshEvents **events) {
-  static MeshEvents ev;
-  PetscFunctionBeginUser;
-  if (!mesh_events_registered) {
-    PetscClassId id;
-    PetscCall(PetscClassIdRegister("thinshell mesh", &id));
-    PetscCall(PetscLogEventRegister("MeshRead", id, &ev.read));
-    PetscCall(PetscLogEventRegister("MeshCheck", id, &ev.check));
-    PetscCall(PetscLogEventRegister("MeshPartition", id, &ev.partition));
-    PetscCall(PetscLogEventRegister("MeshDistribute", id, &ev.distribute));
-    PetscCall(PetscRegisterFinalize([]() -> PetscErrorCode {
-      mesh_events_registered = false;
-      return PETSC_SUCCESS;
-    }));
-    mesh_events_registered = true;
-  }
-  *events = &ev;
-  PetscFunctionReturn(PETSC_SUCCESS);
-}
 
 // A barrier at which ranks other than 0 sleep instead of spinning. They wait here while rank 0
 // alone reads, meshes and partitions; a busy MPI wait on a shared core slows it down (gmsh
@@ -65,18 +38,6 @@ PetscErrorCode wait_for_rank_zero(MPI_Comm comm) {
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
-
-// An event that ends when the scope does, also when an exception leaves it.
-class EventScope {
-public:
-  explicit EventScope(PetscLogEvent e) : e_(e) { (void)PetscLogEventBegin(e_, 0, 0, 0, 0); }
-  ~EventScope() { (void)PetscLogEventEnd(e_, 0, 0, 0, 0); }
-  EventScope(const EventScope &) = delete;
-  EventScope &operator=(const EventScope &) = delete;
-
-private:
-  PetscLogEvent e_;
-};
 
 PetscErrorCode send_buffer(MPI_Comm comm, int dest, const std::vector<char> &buf) {
   PetscFunctionBeginUser;
@@ -104,13 +65,63 @@ PetscErrorCode recv_buffer(MPI_Comm comm, std::vector<char> &buf) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-struct GlobalInfo {
-  PetscInt counts[6]; // vertices, triangles, hinges, boundary, edges, edge_cut
-  PetscInt junctions;
-  int components, reoriented;
-};
-
 } // namespace
+
+namespace mesh_package {
+
+static bool mesh_events_registered = false;
+
+PetscErrorCode mesh_events(const MeshEvents **events) {
+  static MeshEvents ev;
+  PetscFunctionBeginUser;
+  if (!mesh_events_registered) {
+    PetscClassId id;
+    PetscCall(PetscClassIdRegister("thinshell mesh", &id));
+    PetscCall(PetscLogEventRegister("MeshRead", id, &ev.read));
+    PetscCall(PetscLogEventRegister("MeshCheck", id, &ev.check));
+    PetscCall(PetscLogEventRegister("MeshPartition", id, &ev.partition));
+    PetscCall(PetscLogEventRegister("MeshDistribute", id, &ev.distribute));
+    PetscCall(PetscRegisterFinalize([]() -> PetscErrorCode {
+      mesh_events_registered = false;
+      return PETSC_SUCCESS;
+    }));
+    mesh_events_registered = true;
+  }
+  *events = &ev;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode finish_local(MPI_Comm comm, const std::string &source, const Globals &info,
+                            bool edges, LocalMesh &local) {
+  PetscFunctionBeginUser;
+  const int size = local.size;
+  local.source = source;
+  local.global_junctions = info.junctions;
+  local.global_vertices = info.vertices;
+  local.global_triangles = info.triangles;
+  local.global_hinges = info.hinges;
+  local.global_boundary = info.boundary;
+  local.global_edges = info.edges;
+  local.edge_cut = info.edge_cut;
+  local.components = info.components;
+  local.reoriented = info.reoriented;
+  const int mine3[3] = {local.num_owned, local.num_ghost(), static_cast<int>(local.tri.size())};
+  std::vector<int> all(3 * size);
+  PetscCallMPI(MPI_Allgather(mine3, 3, MPI_INT, all.data(), 3, MPI_INT, comm));
+  for (int r = 0; r < size; ++r) {
+    local.owned_per_rank.push_back(all[3 * r]);
+    local.ghosts_per_rank.push_back(all[3 * r + 1]);
+    local.triangles_per_rank.push_back(all[3 * r + 2]);
+  }
+  if (edges) {
+    local.owned_edges_per_rank.resize(size);
+    PetscCallMPI(MPI_Allgather(&local.num_owned_edges, 1, MPI_INT,
+                               local.owned_edges_per_rank.data(), 1, MPI_INT, comm));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+} // namespace mesh_package
 
 PetscErrorCode LocalMesh::find_group(const std::string &name, const char *what,
                                      const LocalGroup **g) const {
@@ -136,7 +147,7 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
   local.size = size;
   const MeshEvents *ev;
   PetscCall(mesh_events(&ev));
-  GlobalInfo info{};
+  Globals info{};
   std::vector<char> mine;
   std::string source;
   std::vector<int> part, tri_set;
@@ -181,32 +192,16 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
                       edge_number);
     }
     // The surface groups of each triangle, as an index into the table of distinct sets.
-    {
-      std::vector<std::vector<std::string>> of(mesh.num_triangles());
-      for (const auto &kv : mesh.groups)
-        if (kv.second.dim == 2)
-          for (int t : kv.second.triangles)
-            of[t].push_back(kv.first); // groups are visited in name order: each set sorted
-      std::map<std::vector<std::string>, int> index;
-      tri_set.resize(mesh.num_triangles());
-      for (int t = 0; t < mesh.num_triangles(); ++t) {
-        auto it = index.find(of[t]);
-        if (it == index.end()) {
-          it = index.emplace(of[t], static_cast<int>(sets.size())).first;
-          sets.push_back(of[t]);
-        }
-        tri_set[t] = it->second;
-      }
-    }
+    sets = mesh_file::surface_sets(mesh, tri_set);
     PetscInt cut = 0;
     for (const auto &h : topo.hinges)
       cut += part[h.t[0]] != part[h.t[1]];
-    info.counts[0] = nv;
-    info.counts[1] = mesh.num_triangles();
-    info.counts[2] = static_cast<PetscInt>(topo.hinges.size());
-    info.counts[3] = static_cast<PetscInt>(topo.boundary.size());
-    info.counts[4] = topo.num_edges();
-    info.counts[5] = cut;
+    info.vertices = nv;
+    info.triangles = mesh.num_triangles();
+    info.hinges = static_cast<PetscInt>(topo.hinges.size());
+    info.boundary = static_cast<PetscInt>(topo.boundary.size());
+    info.edges = topo.num_edges();
+    info.edge_cut = cut;
     info.components = topo.num_components;
     info.junctions = static_cast<PetscInt>(topo.junctions.size());
     info.reoriented = mesh.reoriented;
@@ -260,39 +255,19 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
   Packer pk;
   pk.buf.swap(mine);
   unpack_rank(pk, local);
-  local.source = source;
-  local.global_junctions = info.junctions;
-  local.global_vertices = info.counts[0];
-  local.global_triangles = info.counts[1];
-  local.global_hinges = info.counts[2];
-  local.global_boundary = info.counts[3];
-  local.global_edges = info.counts[4];
-  local.edge_cut = info.counts[5];
-  local.components = info.components;
-  local.reoriented = info.reoriented;
-  const int mine3[3] = {local.num_owned, local.num_ghost(), static_cast<int>(local.tri.size())};
-  std::vector<int> all(3 * size);
-  PetscCallMPI(MPI_Allgather(mine3, 3, MPI_INT, all.data(), 3, MPI_INT, comm));
-  for (int r = 0; r < size; ++r) {
-    local.owned_per_rank.push_back(all[3 * r]);
-    local.ghosts_per_rank.push_back(all[3 * r + 1]);
-    local.triangles_per_rank.push_back(all[3 * r + 2]);
-  }
-  if (edges) {
-    local.owned_edges_per_rank.resize(size);
-    PetscCallMPI(MPI_Allgather(&local.num_owned_edges, 1, MPI_INT,
-                               local.owned_edges_per_rank.data(), 1, MPI_INT, comm));
-  }
+  PetscCall(finish_local(comm, source, info, edges, local));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode load_local_mesh(MPI_Comm comm, const std::string &path, const MeshReadOptions &opts,
-                               PartitionMethod method, LocalMesh &local, bool flaps, bool edges) {
+namespace {
+
+// Read and check a mesh on rank 0 (mesh and topo stay empty elsewhere); its error, if any, is
+// raised on every rank. Collective.
+PetscErrorCode read_on_rank_zero(MPI_Comm comm, const std::string &path,
+                                 const MeshReadOptions &opts, SurfaceMesh &mesh, Topology &topo) {
   PetscFunctionBeginUser;
   PetscMPIInt rank;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  SurfaceMesh mesh;
-  Topology topo;
   std::string error;
   const MeshEvents *ev;
   PetscCall(mesh_events(&ev));
@@ -314,7 +289,58 @@ PetscErrorCode load_local_mesh(MPI_Comm comm, const std::string &path, const Mes
   error.resize(n);
   PetscCallMPI(MPI_Bcast(error.data(), static_cast<int>(n), MPI_CHAR, 0, comm));
   PetscCheck(error.empty(), comm, PETSC_ERR_USER_INPUT, "%s", error.c_str());
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+} // namespace
+
+PetscErrorCode load_local_mesh(MPI_Comm comm, const std::string &path, const MeshReadOptions &opts,
+                               PartitionMethod method, LocalMesh &local, bool flaps, bool edges) {
+  PetscFunctionBeginUser;
+  if (mesh_file::is_mesh_file(path)) {
+    PetscCall(load_mesh_file(comm, path, method, local, flaps, edges));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  SurfaceMesh mesh;
+  Topology topo;
+  PetscCall(read_on_rank_zero(comm, path, opts, mesh, topo));
   PetscCall(distribute_mesh(comm, mesh, topo, method, local, flaps, edges));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode convert_mesh(MPI_Comm comm, const std::string &path, const MeshReadOptions &opts,
+                            const std::string &out, MeshFileSummary *summary) {
+  PetscFunctionBeginUser;
+  PetscCheck(!mesh_file::is_mesh_file(path), comm, PETSC_ERR_USER_INPUT,
+             "-mesh_convert: the mesh '%s' is already a thinshell mesh file; convert the .msh or "
+             ".geo it came from",
+             path.c_str());
+  PetscCheck(mesh_file::is_mesh_file(out), comm, PETSC_ERR_USER_INPUT,
+             "-mesh_convert '%s': a thinshell mesh file's name ends in .h5 (that is how "
+             "-mesh_file recognises it)",
+             out.c_str());
+  PetscMPIInt rank;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  SurfaceMesh mesh;
+  Topology topo;
+  PetscCall(read_on_rank_zero(comm, path, opts, mesh, topo));
+  std::string error;
+  MeshFileSummary sum;
+  if (rank == 0) {
+    try {
+      mesh_file::write(out, mesh, topo);
+      sum = {mesh.num_vertices(), mesh.num_triangles(), topo.num_edges()};
+    } catch (const std::exception &e) {
+      error = e.what();
+    }
+  }
+  std::uint64_t n = error.size();
+  PetscCallMPI(MPI_Bcast(&n, 1, MPI_UINT64_T, 0, comm));
+  error.resize(n);
+  PetscCallMPI(MPI_Bcast(error.data(), static_cast<int>(n), MPI_CHAR, 0, comm));
+  PetscCheck(error.empty(), comm, PETSC_ERR_FILE_WRITE, "%s", error.c_str());
+  PetscCallMPI(MPI_Bcast(&sum, sizeof sum, MPI_BYTE, 0, comm));
+  if (summary) *summary = sum;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstring>
 #include <initializer_list>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -27,10 +28,13 @@ public:
     raw(v.data(), n * sizeof(T));
   }
   void put(const std::string &s) { put(std::vector<char>(s.begin(), s.end())); }
+  /// Throws std::out_of_range where the buffer ends too soon (a damaged file's tables).
   template <class T> void get(std::vector<T> &v) {
     std::uint64_t n;
+    if (buf.size() < pos + sizeof n) throw std::out_of_range("package ends too soon");
     std::memcpy(&n, &buf[pos], sizeof n);
     pos += sizeof n;
+    if (n > (buf.size() - pos) / sizeof(T)) throw std::out_of_range("package ends too soon");
     v.resize(n);
     if (n) std::memcpy(static_cast<void *>(v.data()), &buf[pos], n * sizeof(T));
     pos += n * sizeof(T);
@@ -59,16 +63,16 @@ private:
 class MortonOrder {
 public:
   explicit MortonOrder(const std::vector<std::array<double, 3>> &x) {
-    for (int d = 0; d < 3; ++d) {
-      lo_[d] = 1e300;
-      double hi = -1e300;
-      for (const auto &p : x) {
-        lo_[d] = std::min(lo_[d], p[d]);
-        hi = std::max(hi, p[d]);
+    std::array<double, 3> lo{{1e300, 1e300, 1e300}}, hi{{-1e300, -1e300, -1e300}};
+    for (const auto &p : x)
+      for (int d = 0; d < 3; ++d) {
+        lo[d] = std::min(lo[d], p[d]);
+        hi[d] = std::max(hi[d], p[d]);
       }
-      scale_[d] = hi > lo_[d] ? 2097151.0 / (hi - lo_[d]) : 0.0;
-    }
+    set_box(lo, hi);
   }
+  /// The curve of a given bounding box (the whole mesh's, where a rank holds only a part).
+  MortonOrder(const std::array<double, 3> &lo, const std::array<double, 3> &hi) { set_box(lo, hi); }
   std::uint64_t key(const std::array<double, 3> &p) const {
     std::uint64_t k = 0;
     for (int d = 0; d < 3; ++d) {
@@ -93,6 +97,12 @@ public:
   }
 
 private:
+  void set_box(const std::array<double, 3> &lo, const std::array<double, 3> &hi) {
+    for (int d = 0; d < 3; ++d) {
+      lo_[d] = lo[d];
+      scale_[d] = hi[d] > lo[d] ? 2097151.0 / (hi[d] - lo[d]) : 0.0;
+    }
+  }
   double lo_[3], scale_[3];
 };
 
@@ -112,5 +122,35 @@ void pack_rank(const SurfaceMesh &mesh, const Topology &topo, const std::vector<
                const std::vector<int> &tri_set, int r, bool flaps, Packer &pk);
 
 void unpack_rank(Packer &pk, LocalMesh &local);
+
+/// Counts of the whole mesh every rank gets.
+struct Globals {
+  PetscInt vertices, triangles, hinges, boundary, edges, edge_cut, junctions;
+  int components, reoriented;
+};
+
+/// The last of distributing a mesh, on every rank after its part is unpacked: the global counts
+/// and the per-rank counts. Collective.
+PetscErrorCode finish_local(MPI_Comm comm, const std::string &source, const Globals &info,
+                            bool edges, LocalMesh &local);
+
+/// -log_view events of the mesh pipeline: MeshRead and MeshCheck where the mesh is read,
+/// MeshPartition, MeshDistribute (numbering, packing, sending, unpacking) on every rank.
+struct MeshEvents {
+  PetscLogEvent read, check, partition, distribute;
+};
+PetscErrorCode mesh_events(const MeshEvents **events);
+
+/// An event that ends when the scope does, also when an exception leaves it.
+class EventScope {
+public:
+  explicit EventScope(PetscLogEvent e) : e_(e) { (void)PetscLogEventBegin(e_, 0, 0, 0, 0); }
+  ~EventScope() { (void)PetscLogEventEnd(e_, 0, 0, 0, 0); }
+  EventScope(const EventScope &) = delete;
+  EventScope &operator=(const EventScope &) = delete;
+
+private:
+  PetscLogEvent e_;
+};
 
 } // namespace thinshell::mesh_package

@@ -63,3 +63,22 @@ thinshell_test(ranks_plate_memory LABELS mpi reliability TIMEOUT 60 REQUIRES ran
 # The checkers fail on events and memory samples with one error each.
 thinshell_test(ranks_checker_detects_errors COMMAND ${CHECK_RANKS} --self-test
                LABELS mpi reliability TIMEOUT 60)
+
+# Parallel mesh input (docs/guide/parallel_input.md): the case's mesh converted once
+# (-mesh_convert), then read in parallel on 3 ranks and partitioned by PT-Scotch; the results
+# agree with the serial path on 1 rank to 1e-8 (direct solves: round-off only). The I-beam
+# (junctions, sections, edge unknowns) and Scordelis-Lo (a curved shell, the default model).
+foreach(case i_beam scordelis_lo)
+  set(dir ${RANKS_RUN}/pin_${case})
+  thinshell_test(ranks_pin_${case}_convert NP 1 ARGS ${EX}/${case}.yaml -mesh_convert ${dir}.h5
+                 LABELS mpi reliability TIMEOUT 120 FIXTURE ranks_pin_${case}_convert
+                 MATCH "wrote the mesh file [^ ]*pin_${case}.h5 .[0-9]+ vertices" REJECT "${RANKS_NOISE}")
+  thinshell_test(ranks_pin_${case}_np1 NP 1 ARGS ${EX}/${case}.yaml OUTPUT ${dir}_np1 ${RANKS}
+                 FIXTURE ranks_pin_${case}_np1)
+  thinshell_test(ranks_pin_${case}_np3 NP 3 ARGS ${EX}/${case}.yaml -mesh_file ${dir}.h5
+                 OUTPUT ${dir}_np3 ${RANKS} REQUIRES ranks_pin_${case}_convert
+                 FIXTURE ranks_pin_${case}_np3)
+  thinshell_test(ranks_pin_${case}_agree LABELS mpi reliability TIMEOUT 120
+                 REQUIRES ranks_pin_${case}_np1 ranks_pin_${case}_np3
+                 COMMAND ${CHECK_OUT} ${dir}_np1 --compare ${dir}_np3 --rtol 1e-8)
+endforeach()

@@ -30,9 +30,10 @@ enum class HingeEnergyKind { Shells, Willmore, Cloth };
 enum class MembraneModel { StVK, Linear, None };
 
 struct MeshSettings {
-  std::string file;  ///< -mesh_file, resolved against the case file's folder
-  double size = 0.0; ///< -mesh_size (0: as the .geo says)
-  bool view = false; ///< -mesh_view
+  std::string file;    ///< -mesh_file, resolved against the case file's folder
+  double size = 0.0;   ///< -mesh_size (0: as the .geo says)
+  bool view = false;   ///< -mesh_view
+  std::string convert; ///< -mesh_convert: write the mesh file for parallel input and exit
   PartitionMethod partition = PartitionMethod::Metis; ///< -partition
   PetscErrorCode read(OptionReader &o);
 };

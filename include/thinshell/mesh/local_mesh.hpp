@@ -11,6 +11,8 @@
 
 namespace thinshell {
 
+/// Metis: METIS on rank 0 for a serial mesh, PT-Scotch in parallel for a thinshell mesh file;
+/// Simple: contiguous blocks of triangles.
 enum class PartitionMethod { Metis, Simple };
 
 /// A physical group as one rank sees it.
@@ -97,7 +99,8 @@ struct LocalMesh {
 std::vector<int> partition_triangles(const SurfaceMesh &mesh, const Topology &topo, int nparts,
                                      PartitionMethod method);
 
-/// Read (on rank 0), check, partition and distribute a mesh. Collective. A mesh error on rank 0
+/// Read (on rank 0), check, partition and distribute a mesh; a thinshell mesh file (.h5) is read
+/// in parallel instead (load_mesh_file). Collective. A mesh error on rank 0
 /// becomes a PETSc user error on every rank, with the same message.
 /// With flaps, every triangle's three flap vertices are distributed too (ghosts where needed),
 /// for bending models whose stencil is a triangle and its neighbours. With edges (implies flaps),
@@ -106,6 +109,23 @@ std::vector<int> partition_triangles(const SurfaceMesh &mesh, const Topology &to
 PetscErrorCode load_local_mesh(MPI_Comm comm, const std::string &path, const MeshReadOptions &opts,
                                PartitionMethod method, LocalMesh &local, bool flaps = false,
                                bool edges = false);
+
+/// Read a thinshell mesh file (-mesh_convert's .h5) in parallel: every rank reads a share, the
+/// triangles are partitioned in parallel (PT-Scotch; simple: contiguous blocks), and every rank
+/// gathers its part. With the same partition, the same LocalMesh as load_local_mesh on the mesh it
+/// was converted from. load_local_mesh calls it for a .h5 path. Collective.
+PetscErrorCode load_mesh_file(MPI_Comm comm, const std::string &path, PartitionMethod method,
+                              LocalMesh &local, bool flaps = false, bool edges = false);
+
+/// What -mesh_convert wrote.
+struct MeshFileSummary {
+  long long vertices = 0, triangles = 0, edges = 0;
+};
+
+/// Read and check the mesh at path on rank 0 and write it as a thinshell mesh file `out` (.h5)
+/// for parallel input. Collective.
+PetscErrorCode convert_mesh(MPI_Comm comm, const std::string &path, const MeshReadOptions &opts,
+                            const std::string &out, MeshFileSummary *summary = nullptr);
 
 /// Distribute a mesh held by rank 0 (mesh and topo are ignored on other ranks). Collective.
 PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Topology &topo,
