@@ -21,6 +21,10 @@ Studies (names for --study):
                   iterative, 1e4 .. 3e5 unknowns
   roof_thickness  Scordelis-Lo at t/R = 1e-2 .. 1e-5 (1.3e5 unknowns), bddc and direct paths
   hemisphere_thickness  the pinched hemisphere at t/R = 1e-2 .. 1e-5 (4e4 unknowns), the same
+  ranks           many ranks (oversubscribed on a small machine: iterations and memory only):
+                  the morley clamped plate and Scordelis-Lo from the parallel input
+                  (-mesh_convert), the iterative path, 2 to 16 ranks at 5e4 unknowns a rank
+                  and at 2e5 in all; the largest rank's memory against the mean
 Sizes above --max-unknowns are skipped; LU and Cholesky are skipped where their predicted
 memory exceeds the machine's (the run would stop with a clear message anyway).
 """
@@ -56,11 +60,11 @@ def plate_h(unknowns, model):
     return math.sqrt(1.16 * per_vertex / unknowns)
 
 
-def run(args, name, case, extra, outdir):
+def run(args, name, case, extra, outdir, np_=None):
     """Run thinshell, return the parsed summary (or None on failure) and the wall time."""
     out = os.path.join(outdir, "runs", name)
-    cmd = shlex.split(args.mpiexec) + ["-n", str(args.np), args.thinshell, case] + extra + [
-        "-output", out]
+    cmd = shlex.split(args.mpiexec) + ["-n", str(np_ or args.np), args.thinshell, case] + \
+        extra + ["-output", out]
     t0 = time.time()
     r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     wall = time.time() - t0
@@ -203,6 +207,43 @@ def study_shell_thickness(args, outdir, study, label, yaml, radius, h_hinge, h_m
     return rows
 
 
+def study_ranks(args, outdir):
+    """Many ranks from the parallel input: each mesh converted once (-mesh_convert), then read by
+    every rank and partitioned by PT-Scotch; the iterative path at a fixed number of unknowns per
+    rank (weak) and at a fixed total (strong), 2 to 16 ranks."""
+    rows = []
+    cases = [("clamped plate, morley", "plate_clamped.yaml", lambda n: plate_h(n, "morley")),
+             ("Scordelis-Lo, morley", "scordelis_lo.yaml",
+              lambda n: 0.11 * 1.41 * math.sqrt(1e5 / n))]
+    per_rank, total = 5e4, 2e5
+    for label, yaml, size in cases:
+        case = os.path.join(ROOT, "examples", yaml)
+        for mode in ("weak", "strong"):
+            for np_ in (2, 4, 8, 16):
+                n = per_rank * np_ if mode == "weak" else total
+                if n > args.max_unknowns:
+                    continue
+                h = size(n)
+                mesh = os.path.join(outdir, "meshes", f"{yaml[:-5]}_{h:.6g}.h5")
+                if not os.path.exists(mesh):
+                    os.makedirs(os.path.dirname(mesh), exist_ok=True)
+                    subprocess.run([args.thinshell, case, "-mesh_size", f"{h:.6g}",
+                                    "-mesh_convert", mesh], stdout=subprocess.DEVNULL, check=True)
+                name = f"ranks_{yaml[:-5]}_{mode}_np{np_}"
+                print(f"{name} ...", flush=True)
+                s, wall = run(args, name, case, ["-mesh_file", mesh] + SOLVERS["iterative"],
+                              outdir, np_)
+                if s:
+                    r = record("ranks", label, "iterative", s, wall, mode=mode)
+                    r["rss_mean_gb"] = r["rss_all_gb"] / max(1, r["ranks"])
+                    r["max_over_mean"] = r["rss_rank_gb"] / max(1e-12, r["rss_mean_gb"])
+                    rows.append(r)
+                    print(f"  {r['unknowns']} unknowns on {np_}: {r['krylov_per_solve']:.1f} "
+                          f"its/solve, {r['rss_rank_gb']:.2f} GB largest rank, "
+                          f"{r['max_over_mean']:.2f} of the mean", flush=True)
+    return rows
+
+
 def fit_exponent(xs, ys):
     pts = [(math.log(x), math.log(y)) for x, y in zip(xs, ys) if x > 0 and y > 0]
     if len(pts) < 2:
@@ -304,6 +345,8 @@ def main():
             rows = study_plate_thickness(a, a.out)
         elif study == "shells":
             rows = study_shells(a, a.out)
+        elif study == "ranks":
+            rows = study_ranks(a, a.out)
         elif study == "roof_thickness":
             rows = study_shell_thickness(a, a.out, study, "Scordelis-Lo", "scordelis_lo.yaml",
                                          25.0, 0.11, 0.155)
@@ -315,8 +358,11 @@ def main():
         write_csv(rows, os.path.join(a.out, f"{study}.csv"))
         with open(os.path.join(a.out, f"{study}.md"), "w", encoding="utf-8") as f:
             extra = [("t/a", "t_over_a", "{:g}")] if study == "plate_thickness" else \
+                [("scaling", "mode", "{}")] if study == "ranks" else \
                 [("t/R", "t_over_R", "{:g}")] if study.endswith("_thickness") else []
-            f.write(table(rows, COLS[:2] + extra + COLS[2:]))
+            more = [("GB mean rank", "rss_mean_gb", "{:.2f}"),
+                    ("largest / mean", "max_over_mean", "{:.2f}")] if study == "ranks" else []
+            f.write(table(rows, COLS[:2] + extra + COLS[2:] + more))
         if study in ("plate_hinge", "plate_morley", "shells") and rows:
             plot(rows, os.path.join(a.out, f"{study}.png"), study)
         print(f"{study}: {len(rows)} runs in {time.time() - t0:.0f} s -> {a.out}", flush=True)

@@ -338,7 +338,7 @@ PetscErrorCode convert_mesh(MPI_Comm comm, const std::string &path, const MeshRe
   PetscCallMPI(MPI_Bcast(&n, 1, MPI_UINT64_T, 0, comm));
   error.resize(n);
   PetscCallMPI(MPI_Bcast(error.data(), static_cast<int>(n), MPI_CHAR, 0, comm));
-  PetscCheck(error.empty(), comm, PETSC_ERR_FILE_WRITE, "%s", error.c_str());
+  PetscCheck(error.empty(), comm, PETSC_ERR_USER_INPUT, "%s", error.c_str());
   PetscCallMPI(MPI_Bcast(&sum, sizeof sum, MPI_BYTE, 0, comm));
   if (summary) *summary = sum;
   PetscFunctionReturn(PETSC_SUCCESS);

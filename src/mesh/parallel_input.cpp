@@ -64,6 +64,7 @@ PetscErrorCode exchange(MPI_Comm comm, const std::vector<std::vector<T>> &send,
     if (sc[q]) std::memcpy(&sbuf[sd[q]], send[q].data(), sc[q]);
   PetscCallMPI(MPI_Alltoallv(sbuf.data(), sc.data(), sd.data(), MPI_BYTE, rbuf.data(), rc.data(),
                              rd.data(), MPI_BYTE, comm));
+  std::vector<char>().swap(sbuf);
   recv.assign(size, {});
   for (int q = 0; q < size; ++q) {
     recv[q].resize(rc[q] / sizeof(T));
@@ -204,6 +205,11 @@ void read_slices(const std::string &path, int rank, int size, Slices &s) {
   for (const auto &g : s.head.groups)
     for (const auto &e : g.edges)
       check({e[0], e[1]}, info.vertices, "group edges");
+}
+
+// Give the memory of vectors back (the steps' inputs, once used: the peak is the last steps').
+template <class... V> void release(V &...v) {
+  ((V().swap(v)), ...);
 }
 
 struct TriRec {
@@ -374,139 +380,144 @@ PetscErrorCode load_mesh_file(MPI_Comm comm, const std::string &path, PartitionM
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, lo.data(), 3, MPI_DOUBLE, MPI_MIN, comm));
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, hi.data(), 3, MPI_DOUBLE, MPI_MAX, comm));
   const MortonOrder morton(lo, hi);
+  release(s.tri, s.tri_set, s.adj, s.vgroup, s.tri_tag, s.node_tag, s.adj_ptr, s.vgroup_ptr, s.x,
+          part, nb_part, nb_dest, first_tri, owner, sv_home);
 
   // 8. The sub-mesh, in global order of vertices and triangles (so that its topology's edges and
   // hinges come in the whole mesh's order).
-  SurfaceMesh sub;
-  sub.source = path;
-  std::vector<int> sub_part, sub_set, vertex_owner(nsv);
-  for (int i = 0; i < nsv; ++i) {
-    sub.x.push_back({vrec[i].x[0], vrec[i].x[1], vrec[i].x[2]});
-    sub.node_tag.push_back(vrec[i].tag);
-    vertex_owner[i] = vrec[i].owner;
-  }
-  for (const TriRec &t : sub_tris) {
-    sub.tri.push_back({sub_index(t.v[0]), sub_index(t.v[1]), sub_index(t.v[2])});
-    sub.tri_tag.push_back(t.tag);
-    sub_part.push_back(t.part);
-    sub_set.push_back(t.set);
-  }
-  {
-    std::vector<MeshGroup *> by_index;
-    for (const auto &g : s.head.groups) {
-      MeshGroup &m = sub.groups[g.name];
-      m.name = g.name;
-      m.dim = g.dim;
-      for (const auto &e : g.edges) {
-        const int a = sub_index(e[0]), b = sub_index(e[1]);
-        if (a >= 0 && b >= 0) m.edges.push_back({a, b});
-      }
-      by_index.push_back(&m);
-    }
-    for (int i = 0; i < nsv; ++i)
-      for (int g : sub_groups[i])
-        by_index[g]->vertices.push_back(i);
-    for (int t = 0; t < static_cast<int>(sub_tris.size()); ++t)
-      for (const auto &name : s.head.sets[sub_set[t]])
-        sub.groups[name].triangles.push_back(t);
-  }
-  Topology topo;
-  try {
-    topo = build_topology(sub);
-  } catch (const MeshError &e) {
-    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "%s", e.what());
-  }
-  build_hinges(sub, topo);
-
-  // 9. Vertex numbers: contiguous per owner, along the Morton curve (ties in global order).
-  std::vector<int> owned;
-  for (int i = 0; i < nsv; ++i)
-    if (vertex_owner[i] == rank) owned.push_back(i);
-  std::vector<PetscInt> rank_begin(size + 1, 0), global_number(nsv, -1);
-  PetscCall(rank_begins(comm, static_cast<PetscInt>(owned.size()), rank_begin));
-  {
-    const auto order =
-        morton.order(static_cast<int>(owned.size()), [&](int j) { return sub.x[owned[j]]; });
-    for (std::size_t j = 0; j < order.size(); ++j)
-      global_number[owned[order[j]]] = rank_begin[rank] + static_cast<PetscInt>(j);
-    std::vector<int> keys, dest;
-    std::vector<PetscInt> got;
-    for (int i = 0; i < nsv; ++i)
-      if (vertex_owner[i] != rank) {
-        keys.push_back(sub_v[i]);
-        dest.push_back(vertex_owner[i]);
-      }
-    PetscCall(ask(
-        comm, keys, dest, [&](int v) { return global_number[sub_index(v)]; }, got));
-    for (std::size_t k = 0; k < keys.size(); ++k)
-      global_number[sub_index(keys[k])] = got[k];
-  }
-
-  // 10. Edge unknowns: an edge belongs to the part of its first triangle; numbered like vertices.
-  std::vector<int> edge_owner;
-  std::vector<PetscInt> edge_number, edge_begin(size + 1, 0);
-  if (edges) {
-    const int ne = topo.num_edges();
-    edge_owner.resize(ne);
-    for (int e = 0; e < ne; ++e)
-      edge_owner[e] = sub_part[topo.edge_tris[e][0]];
-    edge_number.assign(ne, -1);
-    std::vector<char> mine(ne, 0);
-    for (int t = 0; t < static_cast<int>(sub_tris.size()); ++t)
-      if (sub_part[t] == rank)
-        for (int e : topo.tri_edges[t])
-          mine[e] = 1;
-    std::vector<int> own_e, ghost_e;
-    for (int e = 0; e < ne; ++e)
-      if (mine[e]) (edge_owner[e] == rank ? own_e : ghost_e).push_back(e);
-    PetscCall(rank_begins(comm, static_cast<PetscInt>(own_e.size()), edge_begin));
-    const auto order = morton.order(static_cast<int>(own_e.size()), [&](int j) {
-      return mean({sub.x[topo.edges[own_e[j]][0]], sub.x[topo.edges[own_e[j]][1]]});
-    });
-    for (std::size_t j = 0; j < order.size(); ++j)
-      edge_number[own_e[order[j]]] = edge_begin[rank] + static_cast<PetscInt>(j);
-    std::vector<std::array<int, 2>> keys;
-    std::vector<int> dest;
-    std::vector<PetscInt> got;
-    for (int e : ghost_e) {
-      keys.push_back({sub_v[topo.edges[e][0]], sub_v[topo.edges[e][1]]});
-      dest.push_back(edge_owner[e]);
-    }
-    PetscCall(ask(
-        comm, keys, dest,
-        [&](const std::array<int, 2> &k) {
-          const int e = topo.find_edge(sub_index(k[0]), sub_index(k[1]));
-          return e >= 0 ? edge_number[e] : PetscInt(-1);
-        },
-        got));
-    for (std::size_t k = 0; k < ghost_e.size(); ++k) {
-      PetscCheck(got[k] >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB,
-                 "mesh input: the owner of an edge does not hold it");
-      edge_number[ghost_e[k]] = got[k];
-    }
-  }
-
-  // 11. The package, as the serial path builds it, and its global names.
-  const auto tri_order = morton.order(static_cast<int>(sub.tri.size()), [&](int t) {
-    const auto &v = sub.tri[t];
-    return mean({sub.x[v[0]], sub.x[v[1]], sub.x[v[2]]});
-  });
-  const auto hinge_order = morton.order(static_cast<int>(topo.hinges.size()), [&](int h) {
-    return mean({sub.x[topo.hinges[h].v[0]], sub.x[topo.hinges[h].v[1]]});
-  });
   Packer pk;
-  pack_rank(sub, topo, sub_part, vertex_owner, global_number, rank_begin, edge_owner, edge_number,
-            edge_begin, tri_order, hinge_order, sub_set, rank, flaps, pk);
-  pk.pos = 0;
+  PetscInt cut = 0;
+  {
+    SurfaceMesh sub;
+    sub.source = path;
+    std::vector<int> sub_part, sub_set, vertex_owner(nsv);
+    for (int i = 0; i < nsv; ++i) {
+      sub.x.push_back({vrec[i].x[0], vrec[i].x[1], vrec[i].x[2]});
+      sub.node_tag.push_back(vrec[i].tag);
+      vertex_owner[i] = vrec[i].owner;
+    }
+    for (const TriRec &t : sub_tris) {
+      sub.tri.push_back({sub_index(t.v[0]), sub_index(t.v[1]), sub_index(t.v[2])});
+      sub.tri_tag.push_back(t.tag);
+      sub_part.push_back(t.part);
+      sub_set.push_back(t.set);
+    }
+    {
+      std::vector<MeshGroup *> by_index;
+      for (const auto &g : s.head.groups) {
+        MeshGroup &m = sub.groups[g.name];
+        m.name = g.name;
+        m.dim = g.dim;
+        for (const auto &e : g.edges) {
+          const int a = sub_index(e[0]), b = sub_index(e[1]);
+          if (a >= 0 && b >= 0) m.edges.push_back({a, b});
+        }
+        by_index.push_back(&m);
+      }
+      for (int i = 0; i < nsv; ++i)
+        for (int g : sub_groups[i])
+          by_index[g]->vertices.push_back(i);
+      for (int t = 0; t < static_cast<int>(sub_tris.size()); ++t)
+        for (const auto &name : s.head.sets[sub_set[t]])
+          sub.groups[name].triangles.push_back(t);
+    }
+    release(sub_tris, vrec, sub_groups);
+    Topology topo;
+    try {
+      topo = build_topology(sub);
+    } catch (const MeshError &e) {
+      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "%s", e.what());
+    }
+    build_hinges(sub, topo);
+
+    // 9. Vertex numbers: contiguous per owner, along the Morton curve (ties in global order).
+    std::vector<int> owned;
+    for (int i = 0; i < nsv; ++i)
+      if (vertex_owner[i] == rank) owned.push_back(i);
+    std::vector<PetscInt> rank_begin(size + 1, 0), global_number(nsv, -1);
+    PetscCall(rank_begins(comm, static_cast<PetscInt>(owned.size()), rank_begin));
+    {
+      const auto order =
+          morton.order(static_cast<int>(owned.size()), [&](int j) { return sub.x[owned[j]]; });
+      for (std::size_t j = 0; j < order.size(); ++j)
+        global_number[owned[order[j]]] = rank_begin[rank] + static_cast<PetscInt>(j);
+      std::vector<int> keys, dest;
+      std::vector<PetscInt> got;
+      for (int i = 0; i < nsv; ++i)
+        if (vertex_owner[i] != rank) {
+          keys.push_back(sub_v[i]);
+          dest.push_back(vertex_owner[i]);
+        }
+      PetscCall(ask(
+          comm, keys, dest, [&](int v) { return global_number[sub_index(v)]; }, got));
+      for (std::size_t k = 0; k < keys.size(); ++k)
+        global_number[sub_index(keys[k])] = got[k];
+    }
+
+    // 10. Edge unknowns: an edge belongs to the part of its first triangle; numbered like vertices.
+    std::vector<int> edge_owner;
+    std::vector<PetscInt> edge_number, edge_begin(size + 1, 0);
+    if (edges) {
+      const int ne = topo.num_edges();
+      edge_owner.resize(ne);
+      for (int e = 0; e < ne; ++e)
+        edge_owner[e] = sub_part[topo.edge_tris[e][0]];
+      edge_number.assign(ne, -1);
+      std::vector<char> mine(ne, 0);
+      for (int t = 0; t < sub.num_triangles(); ++t)
+        if (sub_part[t] == rank)
+          for (int e : topo.tri_edges[t])
+            mine[e] = 1;
+      std::vector<int> own_e, ghost_e;
+      for (int e = 0; e < ne; ++e)
+        if (mine[e]) (edge_owner[e] == rank ? own_e : ghost_e).push_back(e);
+      PetscCall(rank_begins(comm, static_cast<PetscInt>(own_e.size()), edge_begin));
+      const auto order = morton.order(static_cast<int>(own_e.size()), [&](int j) {
+        return mean({sub.x[topo.edges[own_e[j]][0]], sub.x[topo.edges[own_e[j]][1]]});
+      });
+      for (std::size_t j = 0; j < order.size(); ++j)
+        edge_number[own_e[order[j]]] = edge_begin[rank] + static_cast<PetscInt>(j);
+      std::vector<std::array<int, 2>> keys;
+      std::vector<int> dest;
+      std::vector<PetscInt> got;
+      for (int e : ghost_e) {
+        keys.push_back({sub_v[topo.edges[e][0]], sub_v[topo.edges[e][1]]});
+        dest.push_back(edge_owner[e]);
+      }
+      PetscCall(ask(
+          comm, keys, dest,
+          [&](const std::array<int, 2> &k) {
+            const int e = topo.find_edge(sub_index(k[0]), sub_index(k[1]));
+            return e >= 0 ? edge_number[e] : PetscInt(-1);
+          },
+          got));
+      for (std::size_t k = 0; k < ghost_e.size(); ++k) {
+        PetscCheck(got[k] >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB,
+                   "mesh input: the owner of an edge does not hold it");
+        edge_number[ghost_e[k]] = got[k];
+      }
+    }
+
+    // 11. The package, as the serial path builds it, and its global names.
+    const auto tri_order = morton.order(static_cast<int>(sub.tri.size()), [&](int t) {
+      const auto &v = sub.tri[t];
+      return mean({sub.x[v[0]], sub.x[v[1]], sub.x[v[2]]});
+    });
+    const auto hinge_order = morton.order(static_cast<int>(topo.hinges.size()), [&](int h) {
+      return mean({sub.x[topo.hinges[h].v[0]], sub.x[topo.hinges[h].v[1]]});
+    });
+    pack_rank(sub, topo, sub_part, vertex_owner, global_number, rank_begin, edge_owner, edge_number,
+              edge_begin, tri_order, hinge_order, sub_set, rank, flaps, pk);
+    for (const Hinge &h : topo.hinges)
+      cut += sub_part[h.t[0]] == rank && sub_part[h.t[1]] != rank;
+  } // the sub-mesh and its topology freed before the package is unpacked
   unpack_rank(pk, local);
+  release(pk.buf);
   for (auto &f : local.file_index)
     f = sub_v[f];
   for (const auto &g : s.head.groups)
     local.groups[g.name].global_vertices = static_cast<PetscInt>(g.vertices);
   local.surface_sets = s.head.sets;
-  PetscInt cut = 0;
-  for (const Hinge &h : topo.hinges)
-    cut += sub_part[h.t[0]] == rank && sub_part[h.t[1]] != rank;
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &cut, 1, MPIU_INT, MPI_SUM, comm));
   Globals g{static_cast<PetscInt>(nv),
             static_cast<PetscInt>(nt),

@@ -62,6 +62,30 @@ thinshell_test(e2e_bad_mesh_np2 ${E2E} NP 2 EXIT_CODE 2
 thinshell_test(e2e_missing_mesh ${E2E} NP 1 EXIT_CODE 2 ARGS -mesh_file no_such_mesh.msh -mesh_view
   MATCH "mesh file 'no_such_mesh.msh' does not exist" REJECT "${NOISE}")
 
+# Parallel input: a converted mesh (-mesh_convert) viewed on 2 ranks has the .geo's counts and
+# groups; what cannot be converted or read is one error naming the file.
+set(E2E_PIN ${CMAKE_CURRENT_BINARY_DIR}/pin_view.h5)
+thinshell_test(e2e_mesh_convert ${E2E} NP 2 ARGS ${E2E_CASES}/view.yaml -mesh_convert ${E2E_PIN}
+  MATCH "wrote the mesh file [^ ]*pin_view.h5 .[0-9]+ vertices, [0-9]+ triangles"
+  REJECT "${NOISE}" FIXTURE e2e_mesh_convert)
+thinshell_test(e2e_mesh_convert_view_np2 ${E2E} NP 2 ARGS ${E2E_CASES}/view.yaml
+  -mesh_file ${E2E_PIN} -mesh_view REQUIRES e2e_mesh_convert
+  MATCH "Mesh [^\n]*pin_view.h5.*boundary edges 40.*Euler characteristic 1, components 1.*left +curve +11 vertices.*partition over 2 rank"
+  REJECT "${NOISE}")
+thinshell_test(e2e_mesh_convert_not_h5 ${E2E} NP 1 EXIT_CODE 2
+  ARGS ${E2E_CASES}/view.yaml -mesh_convert out.msh
+  MATCH "-mesh_convert 'out.msh': a thinshell mesh file's name ends in .h5"
+  COUNT_REGEX "thinshell: error:" COUNT 1 REJECT "${NOISE}")
+thinshell_test(e2e_mesh_convert_unwritable ${E2E} NP 2 EXIT_CODE 2
+  ARGS ${E2E_CASES}/view.yaml -mesh_convert /no_such_folder/m.h5
+  MATCH "cannot write the mesh file '/no_such_folder/m.h5'"
+  COUNT_REGEX "thinshell: error:" COUNT 1 REJECT "${NOISE}")
+thinshell_test(e2e_mesh_file_not_thinshell_np2 ${E2E} NP 2 EXIT_CODE 2
+  ARGS ${E2E_CASES}/view.yaml -mesh_file ${PROJECT_SOURCE_DIR}/tests/meshes/not_a_mesh.msh.h5
+  -mesh_view
+  MATCH "mesh file '[^\n]*not_a_mesh.msh.h5': it does not exist or is not an HDF5 file"
+  COUNT_REGEX "thinshell: error:" COUNT 1 REJECT "${NOISE}")
+
 # -help lists the thinshell options with their defaults.
 thinshell_test(e2e_help ${E2E} NP 1 ARGS -help
   MATCH "Usage: mpiexec -n N thinshell CASE.yaml.*-mesh_file.*-mesh_size <now 0.*-mesh_view.*-partition <now metis.*-material_E <now 1"

@@ -10,10 +10,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <hdf5.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -26,21 +28,22 @@ MPI_Comm world() {
   return PETSC_COMM_WORLD;
 }
 
-// A converted copy of a mesh in a temporary file (rank 0 writes it; every rank knows its name),
-// removed at the end.
+// A file name in the temporary folder, the same on every rank and unique to this run (rank 0's
+// process id): the test binary runs on 1, 2 and 3 ranks at once under ctest -j.
+std::string shared_temp(const std::string &name) {
+  int pid = static_cast<int>(getpid());
+  MPI_Bcast(&pid, 1, MPI_INT, 0, world());
+  return (std::filesystem::temp_directory_path() /
+          ("thinshell_pin_" + std::to_string(pid) + "_" + name))
+      .string();
+}
+
+// A converted copy of a mesh in a temporary file (rank 0 writes it), removed at the end.
 class Converted {
 public:
   Converted(const std::string &mesh, double size) {
-    char name[] = "/tmp/thinshell_pin_XXXXXX";
-    int rank;
-    MPI_Comm_rank(world(), &rank);
-    if (rank == 0) {
-      const int fd = mkstemp(name);
-      if (fd >= 0) close(fd);
-    }
-    MPI_Bcast(name, sizeof name, MPI_CHAR, 0, world());
-    dir_ = name;
-    path_ = dir_ + ".h5";
+    static int count = 0;
+    path_ = shared_temp(std::to_string(count++) + ".h5");
     MeshReadOptions opts;
     opts.mesh_size = size;
     ierr_ = convert_mesh(world(), mesh, opts, path_, &summary_);
@@ -49,17 +52,14 @@ public:
     int rank;
     MPI_Barrier(world());
     MPI_Comm_rank(world(), &rank);
-    if (rank == 0) {
-      std::remove(path_.c_str());
-      std::remove(dir_.c_str());
-    }
+    if (rank == 0) std::remove(path_.c_str());
   }
   const std::string &path() const { return path_; }
   PetscErrorCode ierr() const { return ierr_; }
   const MeshFileSummary &summary() const { return summary_; }
 
 private:
-  std::string dir_, path_;
+  std::string path_;
   PetscErrorCode ierr_ = 0;
   MeshFileSummary summary_;
 };
@@ -192,13 +192,29 @@ INSTANTIATE_TEST_SUITE_P(Meshes, ParallelInputTest,
 TEST(ParallelInputErrors, ForeignDamagedAndMissingFilesAreUserErrors) {
   int rank;
   MPI_Comm_rank(world(), &rank);
-  const std::string text = "/tmp/thinshell_pin_text.h5";
-  if (rank == 0) std::ofstream(text) << "not hdf5\n";
+  const std::string text = shared_temp("text.h5"), foreign = shared_temp("foreign.h5"),
+                    cut = shared_temp("cut.h5");
+  if (rank == 0) {
+    std::ofstream(text) << "not hdf5\n";
+    // An HDF5 file of another kind, and one of the right format without its datasets.
+    for (const auto &[path, format] :
+         {std::pair<std::string, std::string>{foreign, "other"}, {cut, "thinshell mesh 1"}}) {
+      const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+      const hsize_t n = format.size();
+      const hid_t space = H5Screate_simple(1, &n, nullptr);
+      const hid_t set =
+          H5Dcreate2(f, "format", H5T_NATIVE_CHAR, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+      H5Dwrite(set, H5T_NATIVE_CHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, format.data());
+      H5Dclose(set);
+      H5Sclose(space);
+      H5Fclose(f);
+    }
+  }
   MPI_Barrier(world());
-  const std::string missing = "/tmp/thinshell_pin_missing_file.h5";
+  const std::string missing = shared_temp("missing_file.h5");
   PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
   std::vector<std::pair<PetscErrorCode, std::string>> got;
-  for (const std::string &p : {text, missing}) {
+  for (const std::string &p : {text, missing, foreign, cut}) {
     LocalMesh l;
     const PetscErrorCode e = load_local_mesh(world(), p, {}, PartitionMethod::Metis, l);
     const char *t = nullptr;
@@ -208,12 +224,21 @@ TEST(ParallelInputErrors, ForeignDamagedAndMissingFilesAreUserErrors) {
   }
   PetscPopErrorHandler();
   MPI_Barrier(world());
-  if (rank == 0) std::remove(text.c_str());
+  if (rank == 0)
+    for (const std::string &p : {text, foreign, cut})
+      std::remove(p.c_str());
+  ASSERT_EQ(got.size(), 4u);
+  const std::string paths[4] = {text, missing, foreign, cut};
   for (std::size_t i = 0; i < got.size(); ++i) {
     EXPECT_EQ(got[i].first, PETSC_ERR_USER_INPUT);
-    EXPECT_THAT(got[i].second, HasSubstr(i == 0 ? text : missing));
-    EXPECT_THAT(got[i].second, HasSubstr("-mesh_convert"));
+    EXPECT_THAT(got[i].second, HasSubstr(paths[i]));
   }
+  EXPECT_THAT(got[0].second, HasSubstr("is not an HDF5 file"));
+  EXPECT_THAT(got[1].second, HasSubstr("-mesh_convert"));
+  EXPECT_THAT(got[2].second, HasSubstr("is not a thinshell mesh file of format"));
+  EXPECT_THAT(got[2].second, HasSubstr("found 'other'"));
+  EXPECT_THAT(got[3].second, HasSubstr("dataset 'source'"));
+  EXPECT_THAT(got[3].second, HasSubstr("is missing"));
 }
 
 } // namespace
