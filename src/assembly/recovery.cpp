@@ -177,7 +177,6 @@ PetscErrorCode recover_fields(const LocalMesh &mesh, const std::vector<const Fie
   nodal.clear();
   // The components fitted: a tensor's six of its upper triangle (the resultants are symmetric),
   // the others' all; full[f][i] is the fitted component of the field's value i.
-  int nc = 0;
   std::vector<std::vector<int>> fitted(cells.size()), full(cells.size());
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const Field *f = cells[i];
@@ -197,8 +196,6 @@ PetscErrorCode recover_fields(const LocalMesh &mesh, const std::vector<const Fie
         PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ,
         "recover_fields: '%s' is not a cell field of this rank's triangles", f->name.c_str());
   }
-  for (const auto &v : fitted)
-    nc += static_cast<int>(v.size());
   VertexSums sums;
   PetscCall(sums.setup(mesh));
   const auto &slots = sums.slots();
@@ -248,124 +245,132 @@ PetscErrorCode recover_fields(const LocalMesh &mesh, const std::vector<const Fie
     f.angle = g[3];
     f.interior = std::abs(g[3] - 2 * M_PI) <= kOpenPatch * 2 * M_PI;
   }
+  std::vector<double>().swap(geo);
 
-  // Pass 2: the least-squares sums of every patch, G (6 values of the symmetric 3 x 3) and R.
-  const int wfit = 6 + 3 * nc;
-  std::vector<double> fit(ns * wfit, 0.0);
-  std::vector<double> sample(nc);
-  for (std::size_t t = 0; t < nt; ++t) {
-    int at = 0;
-    for (std::size_t i = 0; i < cells.size(); ++i)
+  // One field at a time (its patches' sums are its own: the memory is one field's, not all
+  // of them, 1.8 KB a vertex for the four resultants together).
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const Field *f = cells[i];
+    const int nc = static_cast<int>(fitted[i].size());
+    // Pass 2: the least-squares sums of every patch, G (6 values of the symmetric 3 x 3) and R.
+    const int wfit = 6 + 3 * nc;
+    std::vector<double> fit(ns * wfit, 0.0);
+    std::vector<double> sample(nc);
+    for (std::size_t t = 0; t < nt; ++t) {
+      int at = 0;
       for (int c : fitted[i])
-        sample[at++] = cells[i]->values[t * cells[i]->components() + c];
-    for (int k = 0; k < 3; ++k) {
-      const int s = sums.slot(mesh.tri[t][k], sums.region(static_cast<int>(t)));
-      const Frame &f = frame[s];
-      const Eigen::Vector3d phi = kernels::patch_basis(centroid[t], f.origin, f.t1, f.t2, f.s);
-      double *g = &fit[s * wfit];
-      g[0] += phi[0] * phi[0];
-      g[1] += phi[0] * phi[1];
-      g[2] += phi[0] * phi[2];
-      g[3] += phi[1] * phi[1];
-      g[4] += phi[1] * phi[2];
-      g[5] += phi[2] * phi[2];
-      for (int c = 0; c < nc; ++c)
-        for (int i = 0; i < 3; ++i)
-          g[6 + 3 * c + i] += phi[i] * sample[c];
-    }
-  }
-  PetscCall(sums.reduce(fit, wfit));
-  // Each slot's fit: coefficients (3 per component), or none.
-  std::vector<double> coef(ns * 3 * nc, 0.0);
-  std::vector<char> fit_ok(ns, 0);
-  std::vector<double> mean(ns * nc, 0.0);
-  for (std::size_t s = 0; s < ns; ++s) {
-    const double *g = &fit[s * wfit];
-    Eigen::Matrix3d G;
-    G << g[0], g[1], g[2], g[1], g[3], g[4], g[2], g[4], g[5];
-    for (int c = 0; c < nc; ++c)
-      mean[s * nc + c] = g[0] > 0 ? g[6 + 3 * c] / g[0] : 0.0;
-    if (!kernels::patch_fit_ok(G)) continue;
-    fit_ok[s] = 1;
-    // The coefficients (a, b1, b2) of each component: G^-1 times its column of R.
-    const Eigen::Matrix3d Gi = G.inverse();
-    for (int c = 0; c < nc; ++c)
-      Eigen::Map<Eigen::Vector3d>{&coef[(s * nc + c) * 3]} =
-          Gi * Eigen::Map<const Eigen::Vector3d>(g + 6 + 3 * c);
-  }
-
-  // Pass 3: boundary slots, the interior fits of their patch's vertices evaluated at them.
-  const int wb = 1 + nc;
-  std::vector<double> bnd(ns * wb, 0.0);
-  for (std::size_t t = 0; t < nt; ++t) {
-    const int r = sums.region(static_cast<int>(t));
-    for (int k = 0; k < 3; ++k) {
-      const int sb = sums.slot(mesh.tri[t][k], r);
-      if (frame[sb].interior) continue;
-      for (int j = 1; j < 3; ++j) {
-        const int sw = sums.slot(mesh.tri[(t)][(k + j) % 3], r);
-        if (!frame[sw].interior || !fit_ok[sw]) continue;
-        const Frame &f = frame[sw];
+        sample[at++] = f->values[t * f->components() + c];
+      for (int k = 0; k < 3; ++k) {
+        const int s = sums.slot(mesh.tri[t][k], sums.region(static_cast<int>(t)));
+        const Frame &fr = frame[s];
         const Eigen::Vector3d phi =
-            kernels::patch_basis(frame[sb].origin, f.origin, f.t1, f.t2, f.s);
-        double *b = &bnd[sb * wb];
-        b[0] += 1.0;
-        for (int c = 0; c < nc; ++c) {
-          const double *x = &coef[(sw * nc + c) * 3];
-          b[1 + c] += phi[0] * x[0] + phi[1] * x[1] + phi[2] * x[2];
+            kernels::patch_basis(centroid[t], fr.origin, fr.t1, fr.t2, fr.s);
+        double *g = &fit[s * wfit];
+        g[0] += phi[0] * phi[0];
+        g[1] += phi[0] * phi[1];
+        g[2] += phi[0] * phi[2];
+        g[3] += phi[1] * phi[1];
+        g[4] += phi[1] * phi[2];
+        g[5] += phi[2] * phi[2];
+        for (int c = 0; c < nc; ++c)
+          for (int i = 0; i < 3; ++i)
+            g[6 + 3 * c + i] += phi[i] * sample[c];
+      }
+    }
+    PetscCall(sums.reduce(fit, wfit));
+    // Each slot's fit: coefficients (3 per component), or none.
+    std::vector<double> coef(ns * 3 * nc, 0.0);
+    std::vector<char> fit_ok(ns, 0);
+    std::vector<double> mean(ns * nc, 0.0);
+    for (std::size_t s = 0; s < ns; ++s) {
+      const double *g = &fit[s * wfit];
+      Eigen::Matrix3d G;
+      G << g[0], g[1], g[2], g[1], g[3], g[4], g[2], g[4], g[5];
+      for (int c = 0; c < nc; ++c)
+        mean[s * nc + c] = g[0] > 0 ? g[6 + 3 * c] / g[0] : 0.0;
+      if (!kernels::patch_fit_ok(G)) continue;
+      fit_ok[s] = 1;
+      // The coefficients (a, b1, b2) of each component: G^-1 times its column of R.
+      const Eigen::Matrix3d Gi = G.inverse();
+      for (int c = 0; c < nc; ++c)
+        Eigen::Map<Eigen::Vector3d>{&coef[(s * nc + c) * 3]} =
+            Gi * Eigen::Map<const Eigen::Vector3d>(g + 6 + 3 * c);
+    }
+    std::vector<double>().swap(fit);
+
+    // Pass 3: boundary slots, the interior fits of their patch's vertices evaluated at them.
+    const int wb = 1 + nc;
+    std::vector<double> bnd(ns * wb, 0.0);
+    for (std::size_t t = 0; t < nt; ++t) {
+      const int r = sums.region(static_cast<int>(t));
+      for (int k = 0; k < 3; ++k) {
+        const int sb = sums.slot(mesh.tri[t][k], r);
+        if (frame[sb].interior) continue;
+        for (int j = 1; j < 3; ++j) {
+          const int sw = sums.slot(mesh.tri[(t)][(k + j) % 3], r);
+          if (!frame[sw].interior || !fit_ok[sw]) continue;
+          const Frame &fw = frame[sw];
+          const Eigen::Vector3d phi =
+              kernels::patch_basis(frame[sb].origin, fw.origin, fw.t1, fw.t2, fw.s);
+          double *b = &bnd[sb * wb];
+          b[0] += 1.0;
+          for (int c = 0; c < nc; ++c) {
+            const double *x = &coef[(sw * nc + c) * 3];
+            b[1 + c] += phi[0] * x[0] + phi[1] * x[1] + phi[2] * x[2];
+          }
         }
       }
     }
-  }
-  PetscCall(sums.reduce(bnd, wb));
-  std::vector<double> value(ns * nc);
-  for (std::size_t s = 0; s < ns; ++s)
-    for (int c = 0; c < nc; ++c) {
-      double v;
-      if (frame[s].interior && fit_ok[s])
-        v = coef[(s * nc + c) * 3];
-      else if (bnd[s * wb] > 0)
-        v = bnd[s * wb + 1 + c] / bnd[s * wb];
-      else if (fit_ok[s])
-        v = coef[(s * nc + c) * 3];
-      else
-        v = mean[s * nc + c];
-      value[s * nc + c] = v;
-    }
+    PetscCall(sums.reduce(bnd, wb));
+    std::vector<double> value(ns * nc);
+    for (std::size_t s = 0; s < ns; ++s)
+      for (int c = 0; c < nc; ++c) {
+        double v;
+        if (frame[s].interior && fit_ok[s])
+          v = coef[(s * nc + c) * 3];
+        else if (bnd[s * wb] > 0)
+          v = bnd[s * wb + 1 + c] / bnd[s * wb];
+        else if (fit_ok[s])
+          v = coef[(s * nc + c) * 3];
+        else
+          v = mean[s * nc + c];
+        value[s * nc + c] = v;
+      }
+    std::vector<double>().swap(coef);
+    std::vector<double>().swap(bnd);
+    std::vector<double>().swap(mean);
 
-  // The corner fields (of the first `with_corners`), and the nodal ones on the owned vertices.
-  int off = 0;
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    const Field *f = cells[i];
-    const int m = f->components();
-    const std::vector<int> &fi = full[i];
-    if (static_cast<int>(i) < with_corners) {
-      CornerField cf{f->name, f->type, std::vector<double>(nt * 3 * m)};
-      for (std::size_t t = 0; t < nt; ++t)
-        for (int k = 0; k < 3; ++k) {
-          const int s = sums.slot(mesh.tri[t][k], sums.region(static_cast<int>(t)));
-          for (int c = 0; c < m; ++c)
-            cf.values[(t * 3 + k) * m + c] = value[s * nc + off + fi[c]];
-        }
-      corners.push_back(std::move(cf));
-    }
-    Field nf{f->name + "_nodal", FieldCenter::Node, f->type,
-             std::vector<double>(static_cast<std::size_t>(mesh.num_owned) * m, 0.0), false};
-    std::vector<double> weight(mesh.num_owned, 0.0);
-    for (std::size_t s = 0; s < ns; ++s) {
-      const int v = slots[s].vertex;
-      if (v >= mesh.num_owned) continue;
-      const double w = std::max(frame[s].angle, 1e-300);
-      weight[v] += w;
-      for (int c = 0; c < m; ++c)
-        nf.values[static_cast<std::size_t>(v) * m + c] += w * value[s * nc + off + fi[c]];
-    }
-    for (int v = 0; v < mesh.num_owned; ++v)
-      if (weight[v] > 0)
+    // The corner field (of the first `with_corners`), and the nodal one on the owned vertices.
+    {
+      const int m = f->components();
+      const std::vector<int> &fi = full[i];
+      if (static_cast<int>(i) < with_corners) {
+        CornerField cf{f->name, f->type, std::vector<double>(nt * 3 * m)};
+        for (std::size_t t = 0; t < nt; ++t)
+          for (int k = 0; k < 3; ++k) {
+            const int s = sums.slot(mesh.tri[t][k], sums.region(static_cast<int>(t)));
+            for (int c = 0; c < m; ++c)
+              cf.values[(t * 3 + k) * m + c] = value[s * nc + fi[c]];
+          }
+        corners.push_back(std::move(cf));
+      }
+      Field nf{f->name + "_nodal", FieldCenter::Node, f->type,
+               std::vector<double>(static_cast<std::size_t>(mesh.num_owned) * m, 0.0), false};
+      std::vector<double> weight(mesh.num_owned, 0.0);
+      for (std::size_t s = 0; s < ns; ++s) {
+        const int v = slots[s].vertex;
+        if (v >= mesh.num_owned) continue;
+        const double w = std::max(frame[s].angle, 1e-300);
+        weight[v] += w;
         for (int c = 0; c < m; ++c)
-          nf.values[static_cast<std::size_t>(v) * m + c] /= weight[v];
-    nodal.push_back(std::move(nf));
-    off += static_cast<int>(fitted[i].size());
+          nf.values[static_cast<std::size_t>(v) * m + c] += w * value[s * nc + fi[c]];
+      }
+      for (int v = 0; v < mesh.num_owned; ++v)
+        if (weight[v] > 0)
+          for (int c = 0; c < m; ++c)
+            nf.values[static_cast<std::size_t>(v) * m + c] /= weight[v];
+      nodal.push_back(std::move(nf));
+    }
   }
   PetscCall(PetscLogEventEnd(event, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
