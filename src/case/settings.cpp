@@ -32,9 +32,12 @@ PetscErrorCode MeshSettings::read(OptionReader &o) {
                      "", convert));
   PetscCall(o.choice<PartitionMethod>(
       "-partition",
-      "triangle partition: metis (METIS on rank 0; PT-Scotch in parallel for a thinshell mesh "
-      "file) or simple (contiguous blocks)",
-      {{"metis", PartitionMethod::Metis}, {"simple", PartitionMethod::Simple}}, partition));
+      "triangle partition: metis (METIS on rank 0), ptscotch (PT-Scotch in parallel, for a "
+      "thinshell mesh file: not reproducible run to run) or simple (contiguous blocks)",
+      {{"metis", PartitionMethod::Metis},
+       {"ptscotch", PartitionMethod::Ptscotch},
+       {"simple", PartitionMethod::Simple}},
+      partition));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -301,6 +301,11 @@ PetscErrorCode load_local_mesh(MPI_Comm comm, const std::string &path, const Mes
     PetscCall(load_mesh_file(comm, path, method, local, flaps, edges));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
+  PetscCheck(method != PartitionMethod::Ptscotch, comm, PETSC_ERR_USER_INPUT,
+             "-partition ptscotch partitions a thinshell mesh file in parallel (a .h5 from "
+             "-mesh_convert), but the mesh '%s' is read by rank 0: use metis or simple, or "
+             "convert it",
+             path.c_str());
   SurfaceMesh mesh;
   Topology topo;
   PetscCall(read_on_rank_zero(comm, path, opts, mesh, topo));

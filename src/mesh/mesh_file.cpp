@@ -127,7 +127,7 @@ void write(const std::string &path, const SurfaceMesh &mesh, const Topology &top
     put(file, "tri_set", tri_set);
     std::vector<std::int64_t> ptr;
     std::vector<int> adj;
-    dual_graph(mesh, topo, ptr, adj, true);
+    dual_graph(mesh, topo, ptr, adj, false);
     put(file, "adj_ptr", ptr);
     put(file, "adj", adj);
     // Groups of each vertex, groups numbered in name order.

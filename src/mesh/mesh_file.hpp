@@ -12,8 +12,8 @@
 //   tri         int32   3 per triangle (vertex indices, consistently oriented)
 //   tri_tag     uint64  per triangle
 //   tri_set     int32   per triangle: its surface groups, an index into the tables' sets
-//   adj_ptr     int64   triangles + 1: the triangle dual graph (partition_triangles' graph)
-//   adj         int32   the neighbours
+//   adj_ptr     int64   triangles + 1: the triangle dual graph (partition_triangles' graph, in
+//   adj         int32   its order: METIS then gives the serial path's parts), the neighbours
 //   vgroup_ptr  int64   vertices + 1: the groups (indices in name order) of each vertex
 //   vgroup      int32
 //   tables      char    (mesh_package::Packer) the surface sets, then per group its name,
@@ -65,6 +65,10 @@ std::vector<std::vector<std::string>> surface_sets(const SurfaceMesh &mesh,
 /// asked: two junction edges may join the same pair).
 void dual_graph(const SurfaceMesh &mesh, const Topology &topo, std::vector<std::int64_t> &ptr,
                 std::vector<int> &adj, bool sorted);
+
+/// METIS k-way parts of a graph (CSR), the serial path's settings (seed 1). Throws on failure.
+std::vector<int> metis_parts(const std::vector<std::int64_t> &ptr, const std::vector<int> &adj,
+                             int nparts);
 
 /// Write a checked mesh (check_mesh) to `path`. Throws MeshError naming the file.
 void write(const std::string &path, const SurfaceMesh &mesh, const Topology &topo);

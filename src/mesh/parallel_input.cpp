@@ -1,7 +1,8 @@
 // Parallel input of a thinshell mesh file (mesh_file.hpp; docs/guide/parallel_input.md).
 //
 // Every rank reads one slice of the triangles and one of the vertices; the triangles are
-// partitioned in parallel (PT-Scotch through PETSc's MatPartitioning); every rank then gathers
+// partitioned by METIS on the dual graph gathered on rank 0 (the serial path's parts), or in
+// parallel by PT-Scotch through PETSc's MatPartitioning; every rank then gathers
 // its triangles and the ring of neighbours its stencils reach, with their vertices. From that
 // sub-mesh it builds the same package as the serial path (mesh_package::pack_rank), numbered as
 // the serial path numbers the whole mesh (vertex and edge owners, Morton orders with the whole
@@ -141,10 +142,16 @@ PetscErrorCode partition_parallel(MPI_Comm comm, std::int64_t nt,
   PetscInt *ia, *ja;
   PetscCall(PetscMalloc1(n + 1, &ia));
   PetscCall(PetscMalloc1(std::max<std::size_t>(adj.size(), 1), &ja));
-  for (PetscInt i = 0; i <= n; ++i)
-    ia[i] = static_cast<PetscInt>(ptr[i] - ptr[0]);
-  for (std::size_t k = 0; k < adj.size(); ++k)
-    ja[k] = adj[k];
+  // Each row sorted and without repeats (two junction edges may join the same pair), as
+  // MatMPIAdj takes it.
+  ia[0] = 0;
+  for (PetscInt i = 0; i < n; ++i) {
+    PetscInt at = ia[i];
+    for (std::int64_t k = ptr[i] - ptr[0]; k < ptr[i + 1] - ptr[0]; ++k)
+      ja[at++] = adj[k];
+    std::sort(ja + ia[i], ja + at);
+    ia[i + 1] = static_cast<PetscInt>(std::unique(ja + ia[i], ja + at) - ja);
+  }
   Mat graph;
   PetscCall(MatCreateMPIAdj(comm, n, static_cast<PetscInt>(nt), ia, ja, nullptr, &graph));
   MatPartitioning mp;
@@ -162,6 +169,57 @@ PetscErrorCode partition_parallel(MPI_Comm comm, std::int64_t nt,
   PetscCall(ISDestroy(&is));
   PetscCall(MatPartitioningDestroy(&mp));
   PetscCall(MatDestroy(&graph));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// METIS on rank 0 of the dual graph gathered there (24 bytes a triangle: far less than the mesh),
+// its parts scattered back: the serial path's partition, the same run after run.
+PetscErrorCode partition_gathered(MPI_Comm comm, const std::vector<std::int64_t> &ptr,
+                                  const std::vector<int> &adj, std::vector<int> &part) {
+  PetscFunctionBeginUser;
+  PetscMPIInt rank, size;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  const int n = static_cast<int>(ptr.size()) - 1;
+  std::vector<int> deg(n);
+  for (int i = 0; i < n; ++i)
+    deg[i] = static_cast<int>(ptr[i + 1] - ptr[i]);
+  const int mine[2] = {n, static_cast<int>(adj.size())};
+  std::vector<int> counts(2 * size), rows(size), rdis(size + 1, 0), ents(size), edis(size + 1, 0);
+  PetscCallMPI(MPI_Gather(mine, 2, MPI_INT, counts.data(), 2, MPI_INT, 0, comm));
+  if (rank == 0)
+    for (int r = 0; r < size; ++r) {
+      rows[r] = counts[2 * r];
+      ents[r] = counts[2 * r + 1];
+      rdis[r + 1] = rdis[r] + rows[r];
+      PetscCheck(static_cast<std::int64_t>(edis[r]) + ents[r] <= std::numeric_limits<int>::max(),
+                 PETSC_COMM_SELF, PETSC_ERR_SUP,
+                 "-partition metis: the dual graph has more than 2^31 entries; use -partition "
+                 "ptscotch (parallel)");
+      edis[r + 1] = edis[r] + ents[r];
+    }
+  std::vector<int> all_deg(rank == 0 ? rdis[size] : 0), all_adj(rank == 0 ? edis[size] : 0);
+  PetscCallMPI(MPI_Gatherv(deg.data(), n, MPI_INT, all_deg.data(), rows.data(), rdis.data(),
+                           MPI_INT, 0, comm));
+  PetscCallMPI(MPI_Gatherv(adj.data(), mine[1], MPI_INT, all_adj.data(), ents.data(), edis.data(),
+                           MPI_INT, 0, comm));
+  std::vector<int> all_part;
+  std::string error;
+  if (rank == 0) {
+    std::vector<std::int64_t> xadj(all_deg.size() + 1, 0);
+    for (std::size_t i = 0; i < all_deg.size(); ++i)
+      xadj[i + 1] = xadj[i] + all_deg[i];
+    std::vector<int>().swap(all_deg);
+    try {
+      all_part = mesh_file::metis_parts(xadj, all_adj, size);
+    } catch (const std::exception &e) {
+      error = e.what();
+    }
+  }
+  PetscCall(raise_any(comm, error));
+  part.resize(n);
+  PetscCallMPI(MPI_Scatterv(all_part.data(), rows.data(), rdis.data(), MPI_INT, part.data(), n,
+                            MPI_INT, 0, comm));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -265,8 +323,10 @@ PetscErrorCode load_mesh_file(MPI_Comm comm, const std::string &path, PartitionM
     if (size > 1 && (method == PartitionMethod::Simple || nt < size)) {
       for (int i = 0; i < nloc; ++i)
         part[i] = static_cast<int>(((s.t0 + i) * size) / nt);
-    } else if (size > 1) {
+    } else if (size > 1 && method == PartitionMethod::Ptscotch) {
       PetscCall(partition_parallel(comm, nt, s.adj_ptr, s.adj, part));
+    } else if (size > 1) {
+      PetscCall(partition_gathered(comm, s.adj_ptr, s.adj, part));
     }
   }
   EventScope scope(ev->distribute);

@@ -46,7 +46,7 @@ foreach(np 1 2)
     COUNT_REGEX "thinshell: error:" COUNT 1 REJECT "${NOISE}")
 endforeach()
 thinshell_test(e2e_bad_choice ${E2E} NP 1 EXIT_CODE 2 ARGS ${E2E_CASES}/view.yaml -partition metsi
-  MATCH "option -partition: unknown value 'metsi'. known: metis, simple" REJECT "${NOISE}")
+  MATCH "option -partition: unknown value 'metsi'. known: metis, ptscotch, simple" REJECT "${NOISE}")
 thinshell_test(e2e_bad_number ${E2E} NP 1 EXIT_CODE 2 ARGS ${E2E_CASES}/view.yaml -mesh_size 0.1x
   MATCH "option -mesh_size: '0.1x' is not a number" REJECT "${NOISE}")
 thinshell_test(e2e_missing_case ${E2E} NP 1 EXIT_CODE 2 ARGS no_such_case.yaml

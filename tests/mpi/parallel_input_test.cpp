@@ -1,8 +1,8 @@
 // Parallel input (load_mesh_file on a -mesh_convert .h5) against the serial path
-// (load_local_mesh on the mesh it came from): with the same partition (simple blocks) every
-// rank's LocalMesh is the same, field by field, with flaps and edge unknowns; with PT-Scotch the
-// partition is balanced and the global counts are the serial ones; a damaged or foreign file is
-// a user error on every rank.
+// (load_local_mesh on the mesh it came from): with the same partition (simple blocks, or METIS
+// on the gathered graph) every rank's LocalMesh is the same, field by field, with flaps and edge
+// unknowns; with PT-Scotch the partition is balanced and the global counts are the serial ones;
+// a damaged or foreign file, or ptscotch on a serial mesh, is a user error on every rank.
 //
 // Every test first does all its collective calls and only then asserts.
 #include "thinshell/mesh/local_mesh.hpp"
@@ -100,15 +100,17 @@ TEST_P(ParallelInputTest, SameLocalMeshAsTheSerialPathWithTheSamePartition) {
   ASSERT_EQ(file.ierr(), 0);
   MeshReadOptions opts;
   opts.mesh_size = GetParam().size;
-  for (int with : {0, 1, 2}) { // nothing, flaps, flaps and edge unknowns
+  // Nothing, flaps, flaps and edge unknowns; simple blocks, then METIS (on the gathered graph,
+  // which is the serial path's: the same parts).
+  for (int with : {0, 1, 2, 3}) {
+    const PartitionMethod method = with == 3 ? PartitionMethod::Metis : PartitionMethod::Simple;
+    const bool flaps = with >= 1, edges = with >= 2;
     LocalMesh a, b;
-    const PetscErrorCode ea =
-        load_local_mesh(world(), mesh, opts, PartitionMethod::Simple, a, with >= 1, with == 2);
-    const PetscErrorCode eb =
-        load_local_mesh(world(), file.path(), {}, PartitionMethod::Simple, b, with >= 1, with == 2);
+    const PetscErrorCode ea = load_local_mesh(world(), mesh, opts, method, a, flaps, edges);
+    const PetscErrorCode eb = load_local_mesh(world(), file.path(), {}, method, b, flaps, edges);
     ASSERT_EQ(ea, 0);
     ASSERT_EQ(eb, 0);
-    SCOPED_TRACE("with " + std::to_string(with));
+    SCOPED_TRACE("case " + std::to_string(with));
     EXPECT_EQ(b.source, file.path());
     EXPECT_EQ(a.global_vertices, b.global_vertices);
     EXPECT_EQ(a.global_triangles, b.global_triangles);
@@ -159,7 +161,7 @@ TEST_P(ParallelInputTest, PtScotchPartitionIsBalancedWithTheSerialCounts) {
   opts.mesh_size = GetParam().size;
   LocalMesh a, b;
   ASSERT_EQ(load_local_mesh(world(), mesh, opts, PartitionMethod::Metis, a, true, true), 0);
-  ASSERT_EQ(load_local_mesh(world(), file.path(), {}, PartitionMethod::Metis, b, true, true), 0);
+  ASSERT_EQ(load_local_mesh(world(), file.path(), {}, PartitionMethod::Ptscotch, b, true, true), 0);
   EXPECT_EQ(file.summary().vertices, a.global_vertices);
   EXPECT_EQ(file.summary().triangles, a.global_triangles);
   EXPECT_EQ(a.global_vertices, b.global_vertices);
@@ -239,6 +241,21 @@ TEST(ParallelInputErrors, ForeignDamagedAndMissingFilesAreUserErrors) {
   EXPECT_THAT(got[2].second, HasSubstr("found 'other'"));
   EXPECT_THAT(got[3].second, HasSubstr("dataset 'source'"));
   EXPECT_THAT(got[3].second, HasSubstr("is missing"));
+}
+
+TEST(ParallelInputErrors, PtScotchOnASerialMeshIsAUserError) {
+  const std::string mesh = std::string(THINSHELL_SOURCE_DIR) + "/meshes/square.geo";
+  LocalMesh l;
+  PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
+  const PetscErrorCode e = load_local_mesh(world(), mesh, {}, PartitionMethod::Ptscotch, l);
+  PetscPopErrorHandler();
+  const char *t = nullptr;
+  char *specific = nullptr;
+  PetscErrorMessage(e, &t, &specific);
+  EXPECT_EQ(e, PETSC_ERR_USER_INPUT);
+  ASSERT_NE(specific, nullptr);
+  EXPECT_THAT(std::string(specific), HasSubstr("-partition ptscotch"));
+  EXPECT_THAT(std::string(specific), HasSubstr(mesh));
 }
 
 } // namespace

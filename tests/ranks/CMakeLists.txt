@@ -65,9 +65,12 @@ thinshell_test(ranks_checker_detects_errors COMMAND ${CHECK_RANKS} --self-test
                LABELS mpi reliability TIMEOUT 60)
 
 # Parallel mesh input (docs/guide/parallel_input.md): the case's mesh converted once
-# (-mesh_convert), then read in parallel on 3 ranks and partitioned by PT-Scotch; the results
-# agree with the serial path on 1 rank to 1e-8 (direct solves: round-off only). The I-beam
-# (junctions, sections, edge unknowns) and Scordelis-Lo (a curved shell, the default model).
+# (-mesh_convert), then read in parallel on 3 ranks, the I-beam (junctions, sections, edge
+# unknowns) partitioned by METIS (the gathered graph), Scordelis-Lo (a curved shell, the default
+# model) by PT-Scotch in parallel; the results agree with the serial path on 1 rank to 1e-8
+# (direct solves: round-off only).
+set(PIN_PARTITION_i_beam metis)
+set(PIN_PARTITION_scordelis_lo ptscotch)
 foreach(case i_beam scordelis_lo)
   set(dir ${RANKS_RUN}/pin_${case})
   thinshell_test(ranks_pin_${case}_convert NP 1 ARGS ${EX}/${case}.yaml -mesh_convert ${dir}.h5
@@ -76,7 +79,7 @@ foreach(case i_beam scordelis_lo)
   thinshell_test(ranks_pin_${case}_np1 NP 1 ARGS ${EX}/${case}.yaml OUTPUT ${dir}_np1 ${RANKS}
                  FIXTURE ranks_pin_${case}_np1)
   thinshell_test(ranks_pin_${case}_np3 NP 3 ARGS ${EX}/${case}.yaml -mesh_file ${dir}.h5
-                 OUTPUT ${dir}_np3 ${RANKS} REQUIRES ranks_pin_${case}_convert
+                 -partition ${PIN_PARTITION_${case}} OUTPUT ${dir}_np3 ${RANKS} REQUIRES ranks_pin_${case}_convert
                  FIXTURE ranks_pin_${case}_np3)
   thinshell_test(ranks_pin_${case}_agree LABELS mpi reliability TIMEOUT 120
                  REQUIRES ranks_pin_${case}_np1 ranks_pin_${case}_np3

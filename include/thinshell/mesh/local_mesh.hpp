@@ -11,9 +11,10 @@
 
 namespace thinshell {
 
-/// Metis: METIS on rank 0 for a serial mesh, PT-Scotch in parallel for a thinshell mesh file;
-/// Simple: contiguous blocks of triangles.
-enum class PartitionMethod { Metis, Simple };
+/// Metis: METIS k-way on the triangle dual graph, on rank 0 (for a thinshell mesh file the graph
+/// alone is gathered there); Ptscotch: PT-Scotch in parallel (thinshell mesh files only; not
+/// reproducible run to run with Debian's Scotch); Simple: contiguous blocks of triangles.
+enum class PartitionMethod { Metis, Simple, Ptscotch };
 
 /// A physical group as one rank sees it.
 struct LocalGroup {
@@ -111,8 +112,8 @@ PetscErrorCode load_local_mesh(MPI_Comm comm, const std::string &path, const Mes
                                bool edges = false);
 
 /// Read a thinshell mesh file (-mesh_convert's .h5) in parallel: every rank reads a share, the
-/// triangles are partitioned in parallel (PT-Scotch; simple: contiguous blocks), and every rank
-/// gathers its part. With the same partition, the same LocalMesh as load_local_mesh on the mesh it
+/// triangles are partitioned (METIS on the dual graph gathered on rank 0, PT-Scotch in parallel,
+/// or contiguous blocks), and every rank gathers its part. With the same partition, the same LocalMesh as load_local_mesh on the mesh it
 /// was converted from. load_local_mesh calls it for a .h5 path. Collective.
 PetscErrorCode load_mesh_file(MPI_Comm comm, const std::string &path, PartitionMethod method,
                               LocalMesh &local, bool flaps = false, bool edges = false);
