@@ -91,6 +91,15 @@ PetscErrorCode mesh_events(const MeshEvents **events) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode start_local(MPI_Comm comm, LocalMesh &local) {
+  PetscFunctionBeginUser;
+  local = LocalMesh();
+  local.comm = comm;
+  PetscCallMPI(MPI_Comm_rank(comm, &local.rank));
+  PetscCallMPI(MPI_Comm_size(comm, &local.size));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode finish_local(MPI_Comm comm, const std::string &source, const Globals &info,
                             bool edges, LocalMesh &local) {
   PetscFunctionBeginUser;
@@ -138,13 +147,8 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
                                PartitionMethod method, LocalMesh &local, bool flaps, bool edges) {
   PetscFunctionBeginUser;
   if (edges) flaps = true;
-  PetscMPIInt rank, size;
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  PetscCallMPI(MPI_Comm_size(comm, &size));
-  local = LocalMesh();
-  local.comm = comm;
-  local.rank = rank;
-  local.size = size;
+  PetscCall(start_local(comm, local));
+  const int rank = local.rank, size = local.size;
   const MeshEvents *ev;
   PetscCall(mesh_events(&ev));
   Globals info{};

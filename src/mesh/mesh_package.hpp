@@ -129,6 +129,9 @@ struct Globals {
   int components, reoriented;
 };
 
+/// The first of distributing a mesh: local emptied, its communicator, rank and size set.
+PetscErrorCode start_local(MPI_Comm comm, LocalMesh &local);
+
 /// The last of distributing a mesh, on every rank after its part is unpacked: the global counts
 /// and the per-rank counts. Collective.
 PetscErrorCode finish_local(MPI_Comm comm, const std::string &source, const Globals &info,

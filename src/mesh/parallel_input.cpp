@@ -7,7 +7,8 @@
 // sub-mesh it builds the same package as the serial path (mesh_package::pack_rank), numbered as
 // the serial path numbers the whole mesh (vertex and edge owners, Morton orders with the whole
 // mesh's bounding box, ties in global order): with the same partition the two paths give the
-// same LocalMesh. No rank holds more than its share and a ring.
+// same LocalMesh. No rank holds more than its share and a ring (with metis, rank 0 also the dual
+// graph: 24 bytes a triangle).
 #include "mesh_file.hpp"
 
 #include <petscmat.h>
@@ -289,13 +290,8 @@ PetscErrorCode load_mesh_file(MPI_Comm comm, const std::string &path, PartitionM
                               LocalMesh &local, bool flaps, bool edges) {
   PetscFunctionBeginUser;
   if (edges) flaps = true;
-  PetscMPIInt rank, size;
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  PetscCallMPI(MPI_Comm_size(comm, &size));
-  local = LocalMesh();
-  local.comm = comm;
-  local.rank = rank;
-  local.size = size;
+  PetscCall(start_local(comm, local));
+  const int rank = local.rank, size = local.size;
   const MeshEvents *ev;
   PetscCall(mesh_events(&ev));
 
