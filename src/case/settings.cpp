@@ -418,7 +418,9 @@ PetscErrorCode AccuracySettings::read(OptionReader &o) {
 
 // The PETSc options of the solver policy, in one place: the paths' choice (-ksp_type, -pc_type),
 // the Newton line search and lag, MUMPS's inertia and workspace controls (plain, and under the
-// buckling eigensolver's "st_" prefix), and the BoomerAMG and BDDC defaults thinshell sets.
+// buckling eigensolver's "st_" prefix), and the BoomerAMG, BDDC and field-split defaults
+// thinshell sets (the solver layer refuses a default for an option not listed here: the user's
+// value would be overwritten unseen).
 const std::vector<const char *> &PetscChoices::names() {
   static const std::vector<const char *> n = {"-ksp_type",
                                               "-pc_type",
@@ -430,7 +432,13 @@ const std::vector<const char *> &PetscChoices::names() {
                                               "-pc_hypre_boomeramg_relax_type_all",
                                               "-pc_hypre_boomeramg_cycle_type",
                                               "-pc_bddc_dirichlet_pc_factor_mat_solver_type",
-                                              "-pc_bddc_neumann_pc_factor_mat_solver_type"};
+                                              "-pc_bddc_neumann_pc_factor_mat_solver_type",
+                                              "-pc_fieldsplit_type",
+                                              "-fieldsplit_u_pc_type",
+                                              "-fieldsplit_u_mg_levels_ksp_chebyshev_esteig",
+                                              "-fieldsplit_u_pc_gamg_threshold",
+                                              "-fieldsplit_r_pc_type",
+                                              "-fieldsplit_r_pc_sor_local_symmetric"};
   return n;
 }
 

@@ -30,6 +30,12 @@ namespace {
 // that is not finite stops Newton before its first linear solve).
 PetscErrorCode default_option(const PetscChoices &user, const char *name, const char *value) {
   PetscFunctionBeginUser;
+  // Only for options the case layer records: of any other the user's value would be lost.
+  const auto &recorded = PetscChoices::names();
+  PetscCheck(std::any_of(recorded.begin(), recorded.end(),
+                         [&](const char *n) { return std::strcmp(n, name) == 0; }),
+             PETSC_COMM_SELF, PETSC_ERR_PLIB,
+             "a default for %s, which PetscChoices::names() does not record", name);
   if (!user.given(name)) {
     PetscBool set;
     PetscCall(PetscOptionsSetValue(nullptr, name, value));

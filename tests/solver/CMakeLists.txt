@@ -506,6 +506,12 @@ endforeach()
 solver_expect(solver_iterative_split_plate_clamped_morley_np2
   MATCH "divergence=1e\\+50.*FieldSplit with SYMMETRIC_MULTIPLICATIVE composition: total splits = 2.*type: gamg.*transform: .0. 0.1. 0. 1.2.*has attached near null space.*Split number 1.*type: sor"
   ARGS ${EX}/plate_clamped.yaml -solver iterative -ksp_view)
+# The split's own options are the user's to change (PETSc options override the policy): each of
+# thinshell's defaults there is replaced, none overwritten.
+solver_expect(solver_iterative_split_user_options_np2
+  MATCH "FieldSplit with ADDITIVE composition.*type: gamg.*transform: .0. 0.1. 0. 1.1.*Split number 1.*type: jacobi"
+  ARGS ${EX}/plate_clamped.yaml -solver iterative -ksp_view -pc_fieldsplit_type additive
+       -fieldsplit_u_mg_levels_ksp_chebyshev_esteig 0,0.1,0,1.1 -fieldsplit_r_pc_type jacobi)
 # The user's -snes_lag_preconditioner replaces thinshell's reuse (PETSc options override the
 # policy): lag 1 is a setup per solve.
 thinshell_test(solver_plate_user_lag_np2 NP 2
