@@ -18,7 +18,8 @@ Studies (names for --study):
   plate_morley    the same with the morley model (1e4 .. 1e6)
   plate_thickness t/a from 1e-2 to 1e-5 at 1e5 unknowns, iterative path, hinge and morley
   shells          Scordelis-Lo (quarter) and the pinched hemisphere, hinge and morley, direct and
-                  iterative, 1e4 .. 3e5 unknowns
+                  iterative, 1e4 .. 3e5 unknowns (1e6 with --max-unknowns above it)
+  shells_morley   the same shells with the default model only, 1e4 .. 1e6 unknowns
   roof_thickness  Scordelis-Lo at t/R = 1e-2 .. 1e-5 (1.3e5 unknowns), bddc and direct paths
   hemisphere_thickness  the pinched hemisphere at t/R = 1e-2 .. 1e-5 (4e4 unknowns), the same
   ranks           many ranks (oversubscribed on a small machine: iterations and memory only):
@@ -164,16 +165,16 @@ def study_plate_thickness(args, outdir):
     return rows
 
 
-def study_shells(args, outdir):
+def study_shells(args, outdir, models=("hinge", "morley"), study="shells"):
     rows = []
     shells = [
         ("scordelis_lo", os.path.join(ROOT, "examples", "scordelis_lo.yaml"),
-         {1e4: 0.35, 3e4: 0.2, 1e5: 0.11, 3e5: 0.064}),
+         {1e4: 0.35, 3e4: 0.2, 1e5: 0.11, 3e5: 0.064, 1e6: 0.0348}),
         ("pinched_hemisphere", os.path.join(ROOT, "examples", "pinched_hemisphere.yaml"),
-         {1e4: 0.2, 3e4: 0.115, 1e5: 0.063, 3e5: 0.036}),
+         {1e4: 0.2, 3e4: 0.115, 1e5: 0.063, 3e5: 0.036, 1e6: 0.0199}),
     ]
     for label, case, sizes in shells:
-        for model in ("hinge", "morley"):
+        for model in models:
             for n, h in sizes.items():
                 if n > args.max_unknowns:
                     continue
@@ -184,7 +185,11 @@ def study_shells(args, outdir):
                     s, wall = run(args, name, case, ["-mesh_size", f"{hh:.4g}", "-model_bending",
                                                      model] + SOLVERS[solver], outdir)
                     if s:
-                        rows.append(record("shells", f"{label}, {model}", solver, s, wall))
+                        rows.append(record(study, f"{label}, {model}", solver, s, wall))
+                        print(f"  {rows[-1]['unknowns']} unknowns: total "
+                              f"{rows[-1]['total_s']:.2f} s, "
+                              f"{rows[-1]['krylov_per_solve']:.1f} its/solve, "
+                              f"{rows[-1]['rss_rank_gb']:.2f} GB/rank", flush=True)
     return rows
 
 
@@ -345,6 +350,8 @@ def main():
             rows = study_plate_thickness(a, a.out)
         elif study == "shells":
             rows = study_shells(a, a.out)
+        elif study == "shells_morley":
+            rows = study_shells(a, a.out, ("morley",), study)
         elif study == "ranks":
             rows = study_ranks(a, a.out)
         elif study == "roof_thickness":
@@ -363,7 +370,7 @@ def main():
             more = [("GB mean rank", "rss_mean_gb", "{:.2f}"),
                     ("largest / mean", "max_over_mean", "{:.2f}")] if study == "ranks" else []
             f.write(table(rows, COLS[:2] + extra + COLS[2:] + more))
-        if study in ("plate_hinge", "plate_morley", "shells") and rows:
+        if study in ("plate_hinge", "plate_morley", "shells", "shells_morley") and rows:
             plot(rows, os.path.join(a.out, f"{study}.png"), study)
         print(f"{study}: {len(rows)} runs in {time.time() - t0:.0f} s -> {a.out}", flush=True)
 
