@@ -73,12 +73,14 @@ set(PIN_PARTITION_i_beam metis)
 set(PIN_PARTITION_scordelis_lo ptscotch)
 foreach(case i_beam scordelis_lo)
   set(dir ${RANKS_RUN}/pin_${case})
-  thinshell_test(ranks_pin_${case}_convert NP 1 ARGS ${EX}/${case}.yaml -mesh_convert ${dir}.h5
+  # The mesh file beside the runs folder (-mesh_convert writes a file, it makes no folder).
+  set(pin ${CMAKE_CURRENT_BINARY_DIR}/pin_${case}.h5)
+  thinshell_test(ranks_pin_${case}_convert NP 1 ARGS ${EX}/${case}.yaml -mesh_convert ${pin}
                  LABELS mpi reliability TIMEOUT 120 FIXTURE ranks_pin_${case}_convert
                  MATCH "wrote the mesh file [^ ]*pin_${case}.h5 .[0-9]+ vertices" REJECT "${RANKS_NOISE}")
   thinshell_test(ranks_pin_${case}_np1 NP 1 ARGS ${EX}/${case}.yaml OUTPUT ${dir}_np1 ${RANKS}
                  FIXTURE ranks_pin_${case}_np1)
-  thinshell_test(ranks_pin_${case}_np3 NP 3 ARGS ${EX}/${case}.yaml -mesh_file ${dir}.h5
+  thinshell_test(ranks_pin_${case}_np3 NP 3 ARGS ${EX}/${case}.yaml -mesh_file ${pin}
                  -partition ${PIN_PARTITION_${case}} OUTPUT ${dir}_np3 ${RANKS} REQUIRES ranks_pin_${case}_convert
                  FIXTURE ranks_pin_${case}_np3)
   thinshell_test(ranks_pin_${case}_agree LABELS mpi reliability TIMEOUT 120
