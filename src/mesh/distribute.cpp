@@ -260,6 +260,10 @@ PetscErrorCode distribute_mesh(MPI_Comm comm, const SurfaceMesh &mesh, const Top
   pk.buf.swap(mine);
   unpack_rank(pk, local);
   PetscCall(finish_local(comm, source, info, edges, local));
+  local.partitioner = size == 1 ? "none"
+                      : method == PartitionMethod::Simple || info.triangles < size
+                          ? "simple blocks"
+                          : "METIS on rank 0";
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -375,8 +379,9 @@ PetscErrorCode view_mesh(const LocalMesh &m, PetscViewer viewer) {
     PetscCall(PetscViewerASCIIPrintf(viewer, "    %-20s %-8s %" PetscInt_FMT " vertices\n",
                                      kv.first.c_str(), dim, kv.second.global_vertices));
   }
-  PetscCall(PetscViewerASCIIPrintf(
-      viewer, "  partition over %d rank(s), edge cut %" PetscInt_FMT "\n", m.size, m.edge_cut));
+  PetscCall(PetscViewerASCIIPrintf(viewer,
+                                   "  partition over %d rank(s) (%s), edge cut %" PetscInt_FMT "\n",
+                                   m.size, m.partitioner.c_str(), m.edge_cut));
   for (int r = 0; r < m.size; ++r)
     PetscCall(PetscViewerASCIIPrintf(
         viewer, "    rank %d: %d triangles, %d owned vertices, %d ghosts\n", r,

@@ -492,6 +492,11 @@ PetscErrorCode load_mesh_file(MPI_Comm comm, const std::string &path, PartitionM
             static_cast<int>(info.components),
             static_cast<int>(info.reoriented)};
   PetscCall(finish_local(comm, path, g, edges, local));
+  local.partitioner = size == 1                                        ? "none"
+                      : method == PartitionMethod::Simple || nt < size ? "simple blocks"
+                      : method == PartitionMethod::Ptscotch
+                          ? "PT-Scotch in parallel"
+                          : "METIS on the graph gathered on rank 0";
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -42,6 +42,7 @@ struct LocalMesh {
   PetscInt global_vertices = 0, global_triangles = 0, global_hinges = 0, global_boundary = 0;
   PetscInt global_edges = 0, edge_cut = 0, global_junctions = 0;
   int components = 0, reoriented = 0;
+  std::string partitioner; ///< how the triangles were partitioned (-mesh_view says it)
 
   // Local vertices: owned first (global numbers owned_begin .. owned_begin + num_owned - 1, in
   // increasing order), then ghosts.
@@ -113,8 +114,9 @@ PetscErrorCode load_local_mesh(MPI_Comm comm, const std::string &path, const Mes
 
 /// Read a thinshell mesh file (-mesh_convert's .h5) in parallel: every rank reads a share, the
 /// triangles are partitioned (METIS on the dual graph gathered on rank 0, PT-Scotch in parallel,
-/// or contiguous blocks), and every rank gathers its part. With the same partition, the same LocalMesh as load_local_mesh on the mesh it
-/// was converted from. load_local_mesh calls it for a .h5 path. Collective.
+/// or contiguous blocks), and every rank gathers its part. With the same partition, the same
+/// LocalMesh as load_local_mesh on the mesh it was converted from. load_local_mesh calls it for a
+/// .h5 path. Collective.
 PetscErrorCode load_mesh_file(MPI_Comm comm, const std::string &path, PartitionMethod method,
                               LocalMesh &local, bool flaps = false, bool edges = false);
 
