@@ -40,20 +40,25 @@ inline PetscErrorCode exchange(MPI_Comm comm, const std::vector<std::vector<T>> 
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_size(comm, &size));
   std::vector<int> sc(size), rc(size), sd(size + 1, 0), rd(size + 1, 0);
+  // Past MPI's int counts (2 GB a rank) on any rank: an error on every rank, decided together.
+  constexpr std::int64_t kMax = std::numeric_limits<int>::max();
   std::int64_t stotal = 0;
   for (int q = 0; q < size; ++q) {
-    stotal += static_cast<std::int64_t>(send[q].size() * sizeof(T));
-    PetscCheck(stotal <= std::numeric_limits<int>::max(), comm, PETSC_ERR_SUP,
-               "mesh input: one rank would send more than 2 GB; run on more ranks");
-    sc[q] = static_cast<int>(send[q].size() * sizeof(T));
-    sd[q + 1] = sd[q] + sc[q];
+    const std::int64_t bytes = static_cast<std::int64_t>(send[q].size() * sizeof(T));
+    stotal += bytes;
+    sc[q] = static_cast<int>(std::min(bytes, kMax));
   }
   PetscCallMPI(MPI_Alltoall(sc.data(), 1, MPI_INT, rc.data(), 1, MPI_INT, comm));
   std::int64_t rtotal = 0;
   for (int q = 0; q < size; ++q)
     rtotal += rc[q];
-  PetscCheck(rtotal <= std::numeric_limits<int>::max(), PETSC_COMM_SELF, PETSC_ERR_SUP,
-             "mesh input: one rank would receive more than 2 GB; run on more ranks");
+  int too_big = stotal > kMax || rtotal > kMax;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &too_big, 1, MPI_INT, MPI_MAX, comm));
+  PetscCheck(!too_big, comm, PETSC_ERR_SUP,
+             "mesh input: a rank would send or receive more than 2 GB in one exchange; run on "
+             "more ranks");
+  for (int q = 0; q < size; ++q)
+    sd[q + 1] = sd[q] + sc[q];
   for (int q = 0; q < size; ++q)
     rd[q + 1] = rd[q] + rc[q];
   std::vector<char> sbuf(sd[size]), rbuf(rd[size]);

@@ -75,13 +75,12 @@ std::vector<std::vector<std::string>> surface_sets(const SurfaceMesh &mesh,
 }
 
 void dual_graph(const SurfaceMesh &mesh, const Topology &topo, std::vector<std::int64_t> &ptr,
-                std::vector<int> &adj, bool sorted) {
+                std::vector<int> &adj) {
   const int nt = mesh.num_triangles();
   ptr.assign(nt + 1, 0);
   adj.clear();
   adj.reserve(3 * static_cast<std::size_t>(nt));
   for (int t = 0; t < nt; ++t) {
-    const std::size_t row = adj.size();
     for (int k = 0; k < 3; ++k) {
       const int e = topo.tri_edges[t][k];
       const auto &et = topo.edge_tris[e];
@@ -92,10 +91,6 @@ void dual_graph(const SurfaceMesh &mesh, const Topology &topo, std::vector<std::
       }
       const int s = et[0] == t ? et[1] : et[0];
       if (s >= 0) adj.push_back(s);
-    }
-    if (sorted) {
-      std::sort(adj.begin() + row, adj.end());
-      adj.erase(std::unique(adj.begin() + row, adj.end()), adj.end());
     }
     ptr[t + 1] = static_cast<std::int64_t>(adj.size());
   }
@@ -127,7 +122,7 @@ void write(const std::string &path, const SurfaceMesh &mesh, const Topology &top
     put(file, "tri_set", tri_set);
     std::vector<std::int64_t> ptr;
     std::vector<int> adj;
-    dual_graph(mesh, topo, ptr, adj, false);
+    dual_graph(mesh, topo, ptr, adj);
     put(file, "adj_ptr", ptr);
     put(file, "adj", adj);
     // Groups of each vertex, groups numbered in name order.

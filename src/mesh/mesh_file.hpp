@@ -60,11 +60,10 @@ bool is_mesh_file(const std::string &path);
 std::vector<std::vector<std::string>> surface_sets(const SurfaceMesh &mesh,
                                                    std::vector<int> &tri_set);
 
-/// The triangle dual graph: neighbours through an interior edge, or at a junction (in the order
-/// of the triangle's edges; sorted and without repeats, as PETSc's MatMPIAdj takes them, where
-/// asked: two junction edges may join the same pair).
+/// The triangle dual graph: neighbours through an interior edge, or at a junction, in the order
+/// of the triangle's edges (METIS's input on the serial path; a junction may repeat a pair).
 void dual_graph(const SurfaceMesh &mesh, const Topology &topo, std::vector<std::int64_t> &ptr,
-                std::vector<int> &adj, bool sorted);
+                std::vector<int> &adj);
 
 /// METIS k-way parts of a graph (CSR), the serial path's settings (seed 1). Throws on failure.
 std::vector<int> metis_parts(const std::vector<std::int64_t> &ptr, const std::vector<int> &adj,

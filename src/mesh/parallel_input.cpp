@@ -81,17 +81,20 @@ PetscErrorCode partition_gathered(MPI_Comm comm, const std::vector<std::int64_t>
   const int mine[2] = {n, static_cast<int>(adj.size())};
   std::vector<int> counts(2 * size), rows(size), rdis(size + 1, 0), ents(size), edis(size + 1, 0);
   PetscCallMPI(MPI_Gather(mine, 2, MPI_INT, counts.data(), 2, MPI_INT, 0, comm));
+  int too_big = 0;
   if (rank == 0)
     for (int r = 0; r < size; ++r) {
       rows[r] = counts[2 * r];
       ents[r] = counts[2 * r + 1];
       rdis[r + 1] = rdis[r] + rows[r];
-      PetscCheck(static_cast<std::int64_t>(edis[r]) + ents[r] <= std::numeric_limits<int>::max(),
-                 PETSC_COMM_SELF, PETSC_ERR_SUP,
-                 "-partition metis: the dual graph has more than 2^31 entries; use -partition "
-                 "ptscotch (parallel)");
-      edis[r + 1] = edis[r] + ents[r];
+      too_big =
+          too_big || static_cast<std::int64_t>(edis[r]) + ents[r] > std::numeric_limits<int>::max();
+      edis[r + 1] = too_big ? 0 : edis[r] + ents[r];
     }
+  PetscCallMPI(MPI_Bcast(&too_big, 1, MPI_INT, 0, comm));
+  PetscCheck(!too_big, comm, PETSC_ERR_SUP,
+             "-partition metis: the dual graph has more than 2^31 entries; use -partition "
+             "ptscotch (parallel)");
   std::vector<int> all_deg(rank == 0 ? rdis[size] : 0), all_adj(rank == 0 ? edis[size] : 0);
   PetscCallMPI(MPI_Gatherv(deg.data(), n, MPI_INT, all_deg.data(), rows.data(), rdis.data(),
                            MPI_INT, 0, comm));
@@ -386,11 +389,13 @@ PetscErrorCode load_mesh_file(MPI_Comm comm, const std::string &path, PartitionM
     }
     release(sub_tris, vrec, sub_groups);
     Topology topo;
+    std::string error;
     try {
       topo = build_topology(sub);
-    } catch (const MeshError &e) {
-      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "%s", e.what());
+    } catch (const MeshError &e) { // a damaged file (the conversion checked the mesh)
+      error = e.what();
     }
+    PetscCall(raise_any(comm, error));
     build_hinges(sub, topo);
 
     // 9. Vertex numbers: contiguous per owner, along the Morton curve (ties in global order).

@@ -18,7 +18,7 @@ std::vector<int> partition_triangles(const SurfaceMesh &mesh, const Topology &to
   }
   std::vector<std::int64_t> ptr;
   std::vector<int> adj;
-  mesh_file::dual_graph(mesh, topo, ptr, adj, false);
+  mesh_file::dual_graph(mesh, topo, ptr, adj);
   return mesh_file::metis_parts(ptr, adj, nparts);
 }
 
