@@ -309,6 +309,7 @@ PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &re
   MeshReadOptions ropts;
   ropts.mesh_size = c.mesh.size;
   ropts.size_field = request.size_field;
+  ropts.refine = request.refine;
   const BendingModelInfo &bending = bending_model(c.model.bending);
   PetscCall(load_local_mesh(comm, c.mesh.file, ropts, c.mesh.partition, mesh, bending.flaps,
                             bending.edges));

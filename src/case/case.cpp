@@ -78,18 +78,24 @@ bool group_word(const char *name) {
   return false;
 }
 
-// -accuracy remeshes the .geo at smaller and smaller sizes and estimates the probes' errors.
+// -accuracy remeshes the .geo at smaller and smaller sizes (or splits a .msh's triangles) and
+// estimates the probes' errors.
 PetscErrorCode check_accuracy_case(MPI_Comm comm, const Case &c) {
   PetscFunctionBeginUser;
   const std::string &f = c.mesh.file;
-  const bool geo = f.size() > 4 && f.compare(f.size() - 4, 4, ".geo") == 0;
-  PetscCheck(f.empty() || geo, comm, PETSC_ERR_USER_INPUT,
-             "option -accuracy needs a .geo mesh (it remeshes at finer sizes), but -mesh_file is "
-             "'%s'; give the .geo it was made from",
+  auto ends = [&](const char *e) {
+    const std::size_t n = std::strlen(e);
+    return f.size() > n && f.compare(f.size() - n, n, e) == 0;
+  };
+  PetscCheck(f.empty() || ends(".geo") || ends(".msh"), comm, PETSC_ERR_USER_INPUT,
+             "option -accuracy needs a .geo mesh (it remeshes at finer sizes) or a .msh (its "
+             "triangles are split), but -mesh_file is '%s'; give the .geo or .msh it was made "
+             "from",
              f.c_str());
-  PetscCheck(c.mesh.size > 0, comm, PETSC_ERR_USER_INPUT,
-             "option -accuracy needs the starting element size -mesh_size h (> 0); the loop "
-             "refines from it by -accuracy_refine");
+  PetscCheck(!ends(".geo") || c.mesh.size > 0, comm, PETSC_ERR_USER_INPUT,
+             "option -accuracy needs the starting element size -mesh_size h (> 0) for the .geo "
+             "'%s'; the loop refines from it by -accuracy_refine",
+             f.c_str());
   PetscCheck(!c.output.probes.empty(), comm, PETSC_ERR_USER_INPUT,
              "option -accuracy estimates the error of the probes, but the case has none; add "
              "-probe NAME -probe_NAME x,y,z at the points whose accuracy matters");

@@ -385,7 +385,8 @@ PetscErrorCode AccuracySettings::read(OptionReader &o) {
   PetscBool set = PETSC_FALSE;
   PetscCall(o.string("-accuracy",
                      "relative error wanted on every probe: solve on finer meshes of the .geo "
-                     "(adaptive by default) until the Richardson estimate is below it",
+                     "(adaptive by default; a .msh: its triangles split) until the Richardson "
+                     "estimate is below it",
                      "0", s, &set));
   if (set) {
     double v;

@@ -33,6 +33,15 @@ thinshell_accuracy(unreachable plate_simply_supported 1e-6 EXIT_CODE 1
                    ARGS -mesh_size 0.125 -accuracy_max_unknowns 10000 -accuracy_adapt false
                    CHECK check ${CHECK_ACC} ${ACC_RUN}/unreachable 1e-6 --unreached)
 
+# Issue 25: a .msh has no geometry to remesh: its triangles are split in four per mesh (uniform;
+# the curved roof's split keeps its facets, which the run says). 2 ranks for the flat square.
+thinshell_accuracy(msh_split_1e-3 plate_simply_supported 1e-3 NP 2
+                   ARGS -mesh_file ${PROJECT_SOURCE_DIR}/tests/meshes/square_msh4.msh
+                   CHECK check ${CHECK_ACC} ${ACC_RUN}/msh_split_1e-3 1e-3 --split)
+thinshell_accuracy(msh_split_curved_1e-2 scordelis_lo 1e-2
+                   ARGS -mesh_file ${PROJECT_SOURCE_DIR}/tests/meshes/scordelis_quarter_coarse.msh
+                   CHECK check ${CHECK_ACC} ${ACC_RUN}/msh_split_curved_1e-2 1e-2 --split=faceted)
+
 # Issue 25: adaptive meshes (the default; about 2e5 unknowns, 9 s; uniform meshes need 1.3e6,
 # docs/verification/adaptive.md) on the clamped square under a central point load, where the
 # error concentrates at the load (the reference: the series of tests/solver/plate_series.py);

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Check the "accuracy" section of a -accuracy run's summary.json against the published answer.
 
-usage: check_accuracy.py OUTPUT_DIR TARGET [--unreached] [--probe=NAME]
+usage: check_accuracy.py OUTPUT_DIR TARGET [--unreached] [--probe=NAME] [--split[=faceted]]
 
 Reached (the default): the loop says it reached TARGET, on at least three meshes; the true
 error of its answer (the finest value or the extrapolated one, against the case's
@@ -11,6 +11,12 @@ the convergence not oscillating) within a factor of 3 of it.
 --unreached: the loop says it did not reach TARGET, with a message and the best estimate (the
 estimated error of every probe after at least three meshes), and the output folder holds the
 last solved mesh.
+--split: a .msh input: the meshes are its triangles split in four per mesh (refinement "split",
+four times the triangles and half the effective size each time, not adaptive); =faceted: its
+surface is curved and the run says so (model_bias_warnings holds faceted_surface), =flat: it
+is flat and says nothing of facets. A faceted run's estimate is of the error against the
+faceted surface, not against the smooth surface's published answer: only its true error is
+checked then.
 """
 import json
 import math
@@ -42,6 +48,23 @@ def main():
                  f"mesh's {meshes[-1]['unknowns']}")
     if os.path.exists(os.path.join(folder, ".accuracy_mesh")):
         sys.exit(f"{folder}: the staging folder .accuracy_mesh was left behind")
+    split = next((a.split("=", 1)[1] if "=" in a else "flat" for a in sys.argv
+                  if a.startswith("--split")), None)
+    if split is not None:
+        if acc["refinement"] != "split" or acc["adapt"]:
+            sys.exit(f"{folder}: refinement {acc['refinement']!r} (adapt {acc['adapt']}), not "
+                     "the .msh's split")
+        for a, b in zip(meshes, meshes[1:]):
+            if b["triangles"] != 4 * a["triangles"] or b["adaptive"]:
+                sys.exit(f"{folder}: {a['triangles']} then {b['triangles']} triangles: not a "
+                         "split in four")
+            if abs(a["h_effective"] / b["h_effective"] - 2) > 1e-9:
+                sys.exit(f"{folder}: effective sizes {a['h_effective']} then "
+                         f"{b['h_effective']}: not halved")
+        faceted = "faceted_surface" in acc["model_bias_warnings"]
+        if faceted != (split == "faceted"):
+            sys.exit(f"{folder}: model_bias_warnings {acc['model_bias_warnings']}: expected "
+                     f"faceted_surface {'' if split == 'faceted' else 'not '}to be there")
     est = acc["estimated_error"]
     if unreached:
         if acc["reached"] or "cannot reach" not in acc["message"]:
@@ -74,6 +97,8 @@ def main():
         sys.exit(f"{folder}: true error {true:.3e} exceeds 1.5 x target {target:g}")
     # The finest value's estimate against its true error; an extrapolated answer's bar is a bound
     # (its true error is often far below it, down to the reference's own digits).
+    if split == "faceted":
+        return
     if kind == "finest" and not acc["oscillating"][probe] and not (1 / 3 <= ratio <= 3):
         sys.exit(f"{folder}: estimate {e:.3e} is not within a factor 3 of the true error "
                  f"{true:.3e}")

@@ -111,11 +111,11 @@ thinshell_bad(yaml_not_mapping EXIT_CODE 2 ARGS ${BAD_CASES}/yaml_not_mapping.ya
   MATCH "${ERROR}case file '[^']*yaml_not_mapping.yaml' is YAML that PETSc cannot read as options \\(Unsupported YAML node type: expected mapping\\)")
 thinshell_bad(output_resultants_not_bool EXIT_CODE 2 ARGS ${GOOD} -output_resultants maybe
   MATCH "${ERROR}option -output_resultants: 'maybe' is not a boolean \\(expected true or false\\)")
-# -accuracy (issue 13): it remeshes a .geo, needs a positive relative target, probes to estimate
+# -accuracy (issue 13): it remeshes a .geo or splits a .msh (not a converted .h5), needs a positive relative target, probes to estimate
 # and a refinement factor above 1; each is one line before anything is written.
-thinshell_bad(accuracy_msh EXIT_CODE 2
-  ARGS ${GOOD} -accuracy 1e-3 -mesh_file ${PROJECT_SOURCE_DIR}/tests/meshes/square_msh4.msh
-  MATCH "${ERROR}option -accuracy needs a .geo mesh [^\n]*square_msh4.msh'. give the .geo it was made from")
+thinshell_bad(accuracy_mesh_file EXIT_CODE 2
+  ARGS ${GOOD} -accuracy 1e-3 -mesh_file ${PROJECT_SOURCE_DIR}/tests/meshes/square.h5
+  MATCH "${ERROR}option -accuracy needs a .geo mesh [^\n]*or a .msh [^\n]*square.h5'. give the .geo or .msh it was made from")
 thinshell_bad(accuracy_zero EXIT_CODE 2 ARGS ${GOOD} -accuracy 0
   MATCH "${ERROR}option -accuracy: the target must be a relative error in \\(0, 1\\), such as 1e-3. got 0")
 thinshell_bad(accuracy_negative EXIT_CODE 2 ARGS ${GOOD} -accuracy -1e-3

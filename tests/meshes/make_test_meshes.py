@@ -116,3 +116,6 @@ with open("not_a_mesh.msh", "w") as f:
 #   gmsh -2 ../../meshes/square.geo -clscale 5 -format msh22 -bin -o square_msh2_bin.msh
 #   gmsh -2 ../../meshes/square.geo -clscale 5 -format msh41 -o square_msh4.msh
 #   gmsh -2 ../../meshes/square.geo -clscale 5 -format msh41 -bin -o square_msh4_bin.msh
+
+# A coarse gmsh-written Scordelis-Lo quarter roof (a curved .msh: -accuracy splits its facets):
+#   gmsh -2 ../../meshes/scordelis_lo_quarter.geo -clscale 3 -format msh41 -o scordelis_quarter_coarse.msh

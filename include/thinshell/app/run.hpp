@@ -24,6 +24,8 @@ struct RunRequest {
   bool soft_memory = false;
   /// Mesh the .geo with this size field (rank 0's; the accuracy loop's adaptive meshes).
   const SizeField *size_field = nullptr;
+  /// Split a .msh's triangles uniformly this many times (the accuracy loop on a .msh).
+  int refine = 0;
   /// Gather the last converged step's error estimate per triangle to rank 0
   /// (RunResult::triangles).
   bool gather_estimate = false;

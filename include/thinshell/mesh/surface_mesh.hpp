@@ -104,11 +104,19 @@ struct MeshReadOptions {
   /// A .geo meshed with this size field instead (adaptive refinement; mesh_size then bounds it
   /// from above where positive). Only the rank that reads the mesh needs it.
   const SizeField *size_field = nullptr;
+  /// A .msh split uniformly this many times (gmsh's refine: every triangle into four, the new
+  /// vertices at the edges' midpoints, the groups kept). A .msh has no geometry to remesh: the
+  /// surface stays the file's facets. Ignored for a .geo.
+  int refine = 0;
 };
 
 /// The largest side of a .geo's bounding box (0 where gmsh cannot tell): the accuracy loop's
 /// scale for its first mesh. Does not mesh.
 double geometry_extent(const std::string &path);
+
+/// Whether a .msh's vertices lie in one plane (within 1e-9 of its extent); false where gmsh
+/// cannot read it.
+bool planar_msh(const std::string &path);
 
 /// Read a .msh (formats 2 and 4, ASCII or binary) or a .geo (meshed in-process) through the gmsh
 /// API; check it and orient it consistently. Throws MeshError.
