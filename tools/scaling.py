@@ -22,6 +22,9 @@ Studies (names for --study):
   shells_morley   the same shells with the default model only, 1e4 .. 1e6 unknowns
   roof_thickness  Scordelis-Lo at t/R = 1e-2 .. 1e-5 (1.3e5 unknowns), bddc and direct paths
   hemisphere_thickness  the pinched hemisphere at t/R = 1e-2 .. 1e-5 (4e4 unknowns), the same
+  auto            -solver auto against the direct and iterative paths on shells and plates the
+                  solve-time model was not fitted to (2e5-3e5 unknowns): its choice, and its
+                  solve time over the faster path's
   ranks           many ranks (oversubscribed on a small machine: iterations and memory only):
                   the morley clamped plate and Scordelis-Lo from the parallel input
                   (-mesh_convert), the iterative path, 2 to 16 ranks at 5e4 unknowns a rank
@@ -193,6 +196,42 @@ def study_shells(args, outdir, models=("hinge", "morley"), study="shells"):
     return rows
 
 
+def study_auto(args, outdir):
+    """-solver auto against both paths on cases outside the rows its time model was fitted to
+    (src/solver/time_model.cpp): which path it took, and how much slower than the faster one."""
+    rows = []
+    ex = lambda y: os.path.join(ROOT, "examples", y)
+    cases = [
+        ("Scordelis-Lo, morley, t/R 1e-2", ex("scordelis_lo.yaml"), ["-mesh_size", "0.12"]),
+        ("Scordelis-Lo, morley, t/R 1e-3", ex("scordelis_lo.yaml"),
+         ["-mesh_size", "0.12", "-material_thickness", "0.025"]),
+        ("Scordelis-Lo, hinge", ex("scordelis_lo.yaml"),
+         ["-mesh_size", "0.085", "-model_bending", "hinge"]),
+        ("hemisphere, morley", ex("pinched_hemisphere.yaml"), ["-mesh_size", "0.06"]),
+        ("clamped plate, morley", ex("plate_clamped.yaml"), ["-mesh_size", "0.0055"]),
+        ("clamped plate, hinge", ex("plate_clamped.yaml"),
+         ["-mesh_size", "0.0039", "-model_bending", "hinge"]),
+        ("clamped plate, hinge", ex("plate_clamped.yaml"),
+         ["-mesh_size", "0.0033", "-model_bending", "hinge"]),
+    ]
+    for k, (label, case, extra) in enumerate(cases):
+        got = {}
+        for solver in ("auto", "direct", "iterative"):
+            name = f"auto_{k}_{solver}"
+            print(f"{name} ({label}) ...", flush=True)
+            s, wall = run(args, name, case, extra + SOLVERS[solver], outdir)
+            if s:
+                got[solver] = record("auto", label, solver, s, wall)
+                print(f"  {got[solver]['unknowns']} unknowns: solve "
+                      f"{got[solver]['solve_s']:.2f} s, path {got[solver]['path']}", flush=True)
+        if len(got) == 3:
+            best = min(got["direct"]["solve_s"], got["iterative"]["solve_s"])
+            for solver, row in got.items():
+                row["over_best"] = row["solve_s"] / best
+                rows.append(row)
+    return rows
+
+
 def study_shell_thickness(args, outdir, study, label, yaml, radius, h_hinge, h_morley):
     rows = []
     case = os.path.join(ROOT, "examples", yaml)
@@ -354,6 +393,8 @@ def main():
             rows = study_shells(a, a.out, ("morley",), study)
         elif study == "ranks":
             rows = study_ranks(a, a.out)
+        elif study == "auto":
+            rows = study_auto(a, a.out)
         elif study == "roof_thickness":
             rows = study_shell_thickness(a, a.out, study, "Scordelis-Lo", "scordelis_lo.yaml",
                                          25.0, 0.11, 0.155)
@@ -368,7 +409,9 @@ def main():
                 [("scaling", "mode", "{}")] if study == "ranks" else \
                 [("t/R", "t_over_R", "{:g}")] if study.endswith("_thickness") else []
             more = [("GB mean rank", "rss_mean_gb", "{:.2f}"),
-                    ("largest / mean", "max_over_mean", "{:.2f}")] if study == "ranks" else []
+                    ("largest / mean", "max_over_mean", "{:.2f}")] if study == "ranks" else \
+                [("path", "path", "{}"), ("solve / faster path's", "over_best", "{:.2f}")] \
+                if study == "auto" else []
             f.write(table(rows, COLS[:2] + extra + COLS[2:] + more))
         if study in ("plate_hinge", "plate_morley", "shells", "shells_morley") and rows:
             plot(rows, os.path.join(a.out, f"{study}.png"), study)

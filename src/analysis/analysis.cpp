@@ -53,6 +53,11 @@ PetscErrorCode Analysis::setup(const Case &c, Model &model, Assembler &assembler
   SolverScene scene;
   scene.plate = scene_.flat;
   scene.transverse = scene_.flat && in_plane_loads(c, scene_).empty();
+  const double t_thin = scene_.t_min > 0 ? scene_.t_min : c.material.thickness;
+  // Curved, or flat sheets meeting at folds (no finite radius: the span stands for it, which
+  // errs toward the direct path).
+  if (!scene_.flat && t_thin > 0)
+    scene.slenderness = (std::isfinite(scene_.radius) ? scene_.radius : scene_.span) / t_thin;
   PetscCall(newton_.setup(c, model, assembler, scene));
   const LinearSolver &ls = newton_.linear_solver();
   PetscCall(PetscPrintf(model.mesh().comm, "linear solver: %s (%s)\n", ls.description().c_str(),

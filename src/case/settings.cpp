@@ -335,12 +335,10 @@ PetscErrorCode RunSettings::read(OptionReader &o) {
 
 PetscErrorCode SolverSettings::read(OptionReader &o) {
   PetscFunctionBeginUser;
-  const std::string bound = fmt(kPlateDirectMaxUnknowns);
   const std::string path_help =
-      "linear solver: auto (direct while its predicted factor fits the memory and, on a flat "
-      "plate under transverse loads, up to " +
-      bound +
-      " unknowns; else iterative), direct (MUMPS Cholesky or LU), iterative (Krylov with "
+      "linear solver: auto (direct while its predicted factor fits the memory and the "
+      "solve-time model does not predict the iterative path faster, or a nonlinear analysis "
+      "needs its inertia; else iterative), direct (MUMPS Cholesky or LU), iterative (Krylov with "
       "algebraic multigrid), bddc (Krylov with domain decomposition, one subdomain per rank: "
       "PCBDDC); -ksp_type and -pc_type override it";
   PetscCall(o.choice<SolverPath>("-solver", path_help.c_str(),
@@ -363,11 +361,10 @@ PetscErrorCode SolverSettings::read(OptionReader &o) {
       fmt(kPcReuseSlowdown) +
       " as fast per iteration, set it up afresh when not (-snes_lag_preconditioner replaces it)";
   PetscCall(o.boolean("-solver_pc_reuse", reuse_help.c_str(), pc_reuse));
-  // Not given: auto's own bound (kPlateDirectMaxUnknowns on a transversely loaded flat plate,
-  // none elsewhere), which -help shows as -1.
+  // Not given: auto's solve-time model, which -help shows as -1.
   const std::string max_help =
-      "auto: the largest problem solved directly (0: no bound but the memory; not given: " + bound +
-      " on a flat plate under transverse loads and load control, no bound elsewhere)";
+      "auto: the largest problem solved directly, instead of the solve-time model's choice (0: "
+      "no bound but the memory)";
   PetscBool given = PETSC_FALSE;
   PetscCall(o.real("-solver_direct_max_unknowns", max_help.c_str(), direct_max_unknowns,
                    RealCheck::any(), &given));

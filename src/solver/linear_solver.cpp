@@ -6,6 +6,7 @@
 
 #include "thinshell/io/json.hpp"
 #include "thinshell/solver/memory.hpp"
+#include "thinshell/solver/time_model.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -98,32 +99,51 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
     MemoryEstimate est;
     PetscCall(
         estimate_memory(c, assembler, symmetric ? FactorKind::Cholesky : FactorKind::LU, &est));
-    // The direct path is faster on shells, whatever the thickness, and gives the inertia (the
-    // stability report): auto bounds it by memory only, unless -solver_direct_max_unknowns says
-    // otherwise; on a transversely loaded flat plate the iterative path is faster from about
-    // 2e5 unknowns (docs/SCALING.md, 2 ranks: the hinge model with W-cycles 0.9x at 3e5,
-    // 0.6-0.7x at 1e6; morley with the field split 0.61x at 2.8e5, 0.46x at 1.1e6), so the
-    // bound is 2e5 there unless given.
-    const bool user_bound = c.solver.direct_max_unknowns >= 0;
-    const double bound = user_bound         ? c.solver.direct_max_unknowns
-                         : transverse_plate ? SolverSettings::kPlateDirectMaxUnknowns
-                                            : 0;
-    const bool bounded = bound > 0;
-    const bool within = !bounded || n <= bound;
     const bool fits = est.limit <= 0 || est.needed <= 0.8 * est.limit;
-    direct_ = fits && within;
     std::ostringstream why;
     why << "auto: " << fmt_g(n) << " unknowns on " << size
         << " rank(s); a direct factor would need "
         << "about " << fmt_g(est.needed / 1e9) << " GB of the " << fmt_g(est.limit / 1e9)
         << " GB available (" << (fits ? "within" : "more than") << " 80 %)";
-    if (bounded && user_bound)
-      why << ", " << (within ? "within" : "above") << " -solver_direct_max_unknowns "
-          << fmt_g(bound);
-    else if (bounded)
-      why << ", " << (within ? "within" : "above") << " the " << fmt_g(bound)
-          << " of a flat plate under transverse loads (the iterative path faster beyond; "
-             "-solver_direct_max_unknowns)";
+    // The stability report of a nonlinear analysis (and a buckling analysis) counts the
+    // tangent's negative eigenvalues: the direct path has them from its factor's inertia; a
+    // plate under transverse loads cannot lose stability unseen (advice: snap-through) and
+    // needs none.
+    const bool wants_inertia =
+        c.analysis != AnalysisKind::Static || (!c.model.linear && !transverse_plate);
+    if (c.solver.direct_max_unknowns >= 0) {
+      const double bound = c.solver.direct_max_unknowns;
+      const bool within = bound <= 0 || n <= bound;
+      direct_ = fits && within;
+      if (bound > 0)
+        why << ", " << (within ? "within" : "above") << " -solver_direct_max_unknowns "
+            << fmt_g(bound);
+    } else {
+      SolveTimeInput in;
+      in.unknowns = n;
+      in.ranks = size;
+      in.edge_dofs = assembler.model().edge_dofs();
+      in.flat = scene.plate;
+      in.slenderness = scene.slenderness;
+      // Newton solves a step: 1 for a linear model, about 3 otherwise (the plates measured).
+      in.solves_per_step = c.model.linear ? 1 : 3;
+      in.linear = c.model.linear;
+      in.steps = c.steps.steps;
+      const SolveTimePrediction t = predict_solve_time(in);
+      const bool faster = t.iterative < kIterativeMargin * t.direct;
+      const bool quick = t.direct < kDirectSeconds;
+      direct_ = fits && (wants_inertia || quick || !faster);
+      why << "; predicted solve time direct " << fmt_g(t.direct) << " s, iterative "
+          << fmt_g(t.iterative) << " s (" << fmt_g(t.iterations) << " its a solve";
+      if (!scene.plate) why << ", R/t " << fmt_g(scene.slenderness);
+      why << ")";
+      if (fits && quick && faster && !wants_inertia)
+        why << "; the direct path predicted under " << fmt_g(kDirectSeconds)
+            << " s, exact to round-off and with the inertia";
+      if (fits && wants_inertia && faster)
+        why << "; the direct path's inertia is the stability report of this nonlinear analysis "
+               "(-solver iterative: the tangent's lowest eigenvalues instead)";
+    }
     why << ": " << (direct_ ? "direct" : "iterative");
     reason_ = why.str();
   }

@@ -474,19 +474,28 @@ solver_expect(solver_plate_kelley_roundoff_iterative_np2
 solver_expect(solver_cantilever_roundoff_iterative_np2
   MATCH "step 3/8[^\n]*converged \\(CONVERGED_(ROUNDOFF|SNORM_RELATIVE)\\) in 1[0-9] Newton"
   ARGS ${EX}/cantilever_shear.yaml -solver iterative)
-# auto on a transversely loaded flat plate above 2e5 unknowns: the iterative path, for the hinge
-# model with W-cycles (2.2e5 unknowns), for morley with the field split (2.3e5), and the choice
-# printed with its reason.
+# auto from the solve-time model (src/solver/time_model.cpp, fitted to docs/SCALING.md), its
+# reason printed with both predictions: the iterative path where it is predicted faster by the
+# margin, on the transversely loaded plate for the hinge model with W-cycles (3.2e5 unknowns; at
+# 2.3e5 the model predicts 0.81x, within the margin: direct) and for morley with the field split
+# (2.3e5), and on a shell (Scordelis-Lo, linear, 2.1e5: 0.70x predicted); ...
 solver_expect(solver_auto_plate_iterative_np2
-  MATCH "linear solver: iterative: cg \\+ hypre[^\n]*above the 2e\\+05 of a flat plate under transverse loads[^\n]*: iterative\\).*Cycle type W.*converged \\(CONVERGED"
-  ARGS ${EX}/plate_clamped.yaml -mesh_size 0.0039 -model_bending hinge -ksp_view)
+  MATCH "linear solver: iterative: cg \\+ hypre[^\n]*predicted solve time direct [^\n]* s, iterative [^\n]* s [^\n]*: iterative\\).*Cycle type W.*converged \\(CONVERGED"
+  ARGS ${EX}/plate_clamped.yaml -mesh_size 0.0033 -model_bending hinge -ksp_view)
 solver_expect(solver_auto_plate_morley_iterative_np2
-  MATCH "linear solver: iterative: cg \\+ fieldsplit[^\n]*above the 2e\\+05 of a flat plate under transverse loads[^\n]*: iterative\\).*converged \\(CONVERGED"
+  MATCH "linear solver: iterative: cg \\+ fieldsplit[^\n]*predicted solve time direct [^\n]*: iterative\\).*converged \\(CONVERGED"
   ARGS ${EX}/plate_clamped.yaml -mesh_size 0.0055)
-# ... and not where the plate is loaded in its plane (direct, whatever its size) or with edge
-# unknowns (morley: V-cycles), nor on a shell (V-cycles).
+solver_expect(solver_auto_shell_iterative_np2
+  MATCH "linear solver: iterative: cg \\+ fieldsplit[^\n]*predicted solve time direct [^\n]*R/t 9[0-9.]*\\): iterative\\).*converged \\(CONVERGED.*relative error [-+][0-9.]*e-0[45]"
+  ARGS ${EX}/scordelis_lo.yaml -mesh_size 0.12)
+# ... and the direct path on the same roof ten times thinner (the split's iterations grow with
+# R/t: 380 predicted), and where the plate is loaded in its plane (a nonlinear analysis whose
+# stability report needs the inertia; small: direct anyway).
+solver_expect(solver_auto_thin_shell_direct_np2
+  MATCH "linear solver: direct[^\n]*R/t 9[0-9][0-9][.0-9]*\\): direct\\)"
+  ARGS ${EX}/scordelis_lo.yaml -mesh_size 0.12 -material_thickness 0.025)
 solver_expect(solver_auto_plate_in_plane_direct_np2
-  MATCH "linear solver: direct[^\n]*within 80 %\\): direct\\)"
+  MATCH "linear solver: direct[^\n]*within 80 %\\). predicted solve time [^\n]*: direct\\)"
   ARGS ${EX}/plate_clamped.yaml -model_bending hinge -load_traction 1e-4,0,0)
 # (and CG without a divergence test: its true residual rises by up to the square root of the
 # condition number first, past PETSc's 1e5 on the 4e6 plate)

@@ -213,10 +213,6 @@ enum class SolverPath { Auto, Direct, Iterative, Bddc };
 /// The linear-solver policy (src/solver/linear_solver.cpp); PETSc's -ksp_* / -pc_* options
 /// override whatever it chooses.
 struct SolverSettings {
-  /// Auto's bound on the direct path for a transversely loaded flat plate under load control
-  /// (-solver_direct_max_unknowns not given): the iterative path (W-cycles for the hinge model,
-  /// the field split for morley) is the faster beyond (docs/SCALING.md).
-  static constexpr double kPlateDirectMaxUnknowns = 2e5;
   /// The iterative paths keep a preconditioner's setup while a solve's convergence rate (decades
   /// per iteration) stays above the rate right after the setup divided by this.
   static constexpr double kPcReuseSlowdown = 1.5;
@@ -226,7 +222,7 @@ struct SolverSettings {
   int reuse_max_its = 5;    ///< -solver_reuse_max_its: refactor after a solve that took more
   bool pc_reuse = true;     ///< -solver_pc_reuse: iterative and bddc paths, the preconditioner's
                             ///< setup kept within a load step while it converges as fast
-  /// -solver_direct_max_unknowns (0: memory only; -1, not given: auto's own, LinearSolver)
+  /// -solver_direct_max_unknowns (0: memory only; -1, not given: auto's solve-time model)
   double direct_max_unknowns = -1;
   PetscErrorCode read(OptionReader &o);
 };

@@ -22,15 +22,12 @@
 // On a flat plate with vertex unknowns only (the hinge model) BoomerAMG runs W-cycles: its
 // iterations grow slowly with the mesh there (9-12 a Newton step from 1e5 to 1e6 unknowns, 20
 // at 4e6; V-cycles 17-41 to 1e6).
-// Auto: direct while its predicted memory fits the machine and the problem is within
-// -solver_direct_max_unknowns, iterative beyond. That bound is, unless given, none (the memory
-// only), except on such a plate under transverse loads under load control: 2e5 unknowns. On the
-// 2-core machine measured (docs/SCALING.md) the direct path costs 1-11 times less than the
-// iterative one on shells and with edge unknowns, does not depend on the thickness, and gives
-// the inertia; on the transversely loaded hinge plate the iterative path with W-cycles is
-// as fast from about 1e5 unknowns and faster beyond (0.9x the direct path's time at 3e5,
-// 0.6-0.7x at 1e6, in 0.4x its memory), and a plate under transverse loads needs no inertia to
-// tell it is stable.
+// Auto: the direct path where its predicted memory fits the machine and the solve-time model
+// (time_model.hpp, fitted to docs/SCALING.md) does not predict the iterative path to be faster
+// by a margin (kIterativeMargin), or where the stability report needs the inertia the direct
+// path gives (a nonlinear analysis that is not a transversely loaded plate); the iterative
+// path beyond. -solver_direct_max_unknowns N replaces the time model by a bound on the size.
+// The reason, with both predictions, is printed and kept in summary.json.
 #pragma once
 
 #include "thinshell/petsc_compat.hpp"
@@ -64,7 +61,8 @@ using OptionsCheck = std::function<PetscErrorCode(bool stability_later)>;
 struct SolverScene {
   bool plate = false; ///< the rest surface is flat
   bool transverse =
-      false; ///< a plate whose loads and prescribed displacements are all normal to it
+      false;              ///< a plate whose loads and prescribed displacements are all normal to it
+  double slenderness = 0; ///< curved: curvature radius over the thinnest section (0: flat)
 };
 
 class LinearSolver {
@@ -132,6 +130,24 @@ public:
 
   /// The last solve used a reused factorization (or preconditioner setup).
   bool last_reused() const { return reused_; }
+
+  /// The direct path reuses its factorization under a Krylov method (-solver_factor_reuse):
+  /// a caller may then precondition its own Krylov solve with ksp's factor (arc-length's
+  /// bordered system), asking factor_reusable() first and telling solved() after.
+  bool factor_reuse() const { return factor_reuse_ && factorization_; }
+  /// ksp's factorization may precondition the next solve (the last one converged within
+  /// -solver_reuse_max_its); false: factor afresh first.
+  bool factor_reusable() const { return reuse_next_; }
+  /// A solve preconditioned by ksp's factorization outside ksp (`reused`: not factored for
+  /// it), counted like ksp's own; `keep`: the next may reuse the factor (the caller's rule).
+  void solved(int its, bool reused, bool keep) {
+    ++solves_;
+    krylov_its_ += its;
+    reused_ = reused;
+    reuse_next_ = keep;
+  }
+  /// Factorizations (and preconditioner setups) so far: a factor's identity.
+  long factorizations() const { return factorizations_; }
 
   /// True when the factorization gives the inertia (MUMPS Cholesky).
   bool inertia_available() const { return inertia_; }
