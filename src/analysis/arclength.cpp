@@ -11,8 +11,11 @@
 // factorization of K and two solves with it, a = -K^-1 F and b = K^-1 q, then
 //   dl = -(c + 2 (u - u_n).a / u0^2) / (2 (u - u_n).b / u0^2 + 2 (l - l_n)),   du = a + dl b,
 // the exact linearization of the two equations. K is factored once a step, at the converged
-// state (for its inertia and the next predictor's tangent); the corrector's solves iterate on
-// each iterate's K with that factor (GMRES, as load control's Newton does) while they converge in
+// state (for its inertia and the next predictor's tangent). On the direct path with factor reuse
+// the corrector solves that linearization as one bordered system of n + 1 unknowns, by GMRES
+// preconditioned by the kept factorization (block elimination, src/solver/bordered.cpp): one
+// Krylov solve an iteration instead of two; on the other paths the two solves above. Either way
+// the factorization (or setup) is kept while the solves on it converge in
 // a few iterations (-solver_reuse_max_its), and factor afresh where they do not. Predictor: the
 // tangent (b, 1) at (u_n, l_n), scaled to arc length ds, with the sign that keeps it pointing the
 // way the last increment went (the sign of its scaled projection on the last increment, not of det
@@ -25,6 +28,7 @@
 // first arc length is the one whose predictor has the load increment 1 / -load_steps.
 #include "thinshell/analysis/analysis.hpp"
 
+#include "thinshell/solver/bordered.hpp"
 #include "thinshell/solver/interrupt.hpp"
 
 #include <cmath>
@@ -69,11 +73,25 @@ private:
   Vec un_ = nullptr, q_ = nullptr, b_ = nullptr, a_ = nullptr, r_ = nullptr, du_ = nullptr,
       dprev_ = nullptr;
   double u02_ = 1.0, qnorm_ = 0.0;
+  BorderedSolver bordered_; ///< the corrector's update on the direct path (factor reuse)
+  /// factor_tangent, timed: the last factorization's seconds (the slowest rank's).
+  PetscErrorCode factor(Vec u, double lambda);
+  double factor_seconds_ = 0;
 };
 
 ArcLengthAnalysis::~ArcLengthAnalysis() {
   for (Vec *v : {&un_, &q_, &b_, &a_, &r_, &du_, &dprev_})
     VecDestroy(v);
+}
+
+PetscErrorCode ArcLengthAnalysis::factor(Vec u, double lambda) {
+  PetscFunctionBeginUser;
+  double t = MPI_Wtime();
+  PetscCall(factor_tangent(u, lambda));
+  t = MPI_Wtime() - t;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &t, 1, MPI_DOUBLE, MPI_MAX, model_->mesh().comm));
+  factor_seconds_ = t;
+  PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 PetscErrorCode ArcLengthAnalysis::sdot(Vec x, double a, Vec y, double b, double *r) const {
@@ -172,44 +190,80 @@ PetscErrorCode ArcLengthAnalysis::correct(double &lambda, double ln, double ds, 
       c.reason = "ABANDONED";
       break;
     }
-    // K at this iterate (its factorization reused while the solves converge fast), two solves;
-    // a solve that failed with a reused factorization is repeated with a fresh one.
-    PetscCall(update_tangent(u_, lambda));
-    PetscCall(assembler_->load_vector(u_, lambda, q_));
     PetscCall(VecScale(r_, -1.0));
-    const LinearSolver &ls = newton_.linear_solver();
-    auto solve = [&](Vec rhs, Vec x, KSPConvergedReason *kr) -> PetscErrorCode {
-      PetscFunctionBeginUser;
-      PetscCall(KSPSolve(ksp(), rhs, x));
-      PetscCall(KSPGetConvergedReason(ksp(), kr));
-      if (*kr <= 0 && ls.last_reused()) {
-        PetscCall(KSPSolve(ksp(), rhs, x)); // the failed solve asked for a fresh setup
-        PetscCall(KSPGetConvergedReason(ksp(), kr));
-      }
-      PetscFunctionReturn(PETSC_SUCCESS);
-    };
-    KSPConvergedReason k1, k2;
-    PetscCall(solve(r_, a_, &k1));
-    PetscCall(solve(q_, b_, &k2));
-    if (k1 <= 0 || k2 <= 0) {
-      c.reason = "DIVERGED_LINEAR_SOLVE";
-      break;
-    }
     PetscCall(VecWAXPY(du_, -1.0, un_, u_));
     const double dl = lambda - ln;
-    double dudu = 0, dua = 0, dub = 0;
+    double dudu = 0;
     PetscCall(sdot(du_, dl, du_, dl, &dudu));
-    PetscCall(sdot(du_, 0.0, a_, 0.0, &dua));
-    PetscCall(sdot(du_, dl, b_, 1.0, &dub));
     const double cval = dudu - ds * ds;
-    const double den = 2.0 * dub;
-    if (!(std::abs(den) > 1e-14 * ds)) {
-      c.reason = "DIVERGED_CONSTRAINT"; // the update cannot move along the constraint
-      break;
+    double dlam = 0;
+    LinearSolver &ls = newton_.linear_solver();
+    if (ls.factor_reuse()) {
+      // The direct path: one GMRES solve of the bordered system on the factorization kept from
+      // an earlier iterate (factored afresh when the last solve on it was slow or failed).
+      // Its constraint row: c_u = 2 (u - u_n) / u0^2, c_l = 2 (l - l_n).
+      PetscCall(VecCopy(du_, b_));
+      PetscCall(VecScale(b_, 2.0 / u02_));
+      // The factor is kept while a solve on it takes less time than a factorization took
+      // (each is the slowest rank's): then one more iteration on it costs less than factoring.
+      BorderedSolver::Result br;
+      for (int attempt = 0; attempt < 2; ++attempt) {
+        const bool fresh = attempt > 0 || !ls.factor_reusable();
+        if (fresh)
+          PetscCall(factor(u_, lambda));
+        else
+          PetscCall(update_tangent(u_, lambda));
+        PetscCall(assembler_->load_vector(u_, lambda, q_));
+        double t = MPI_Wtime();
+        PetscCall(bordered_.solve(ksp(), ls.factorizations(), q_, b_, 2.0 * dl, r_, -cval, a_,
+                                  &dlam, &br));
+        t = MPI_Wtime() - t;
+        PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &t, 1, MPI_DOUBLE, MPI_MAX, comm));
+        ls.solved(br.iterations, !fresh, br.converged && !br.singular && t <= factor_seconds_);
+        if ((br.converged && !br.singular) || fresh) break;
+      }
+      if (br.singular) {
+        c.reason = "DIVERGED_CONSTRAINT"; // the update cannot move along the constraint
+        break;
+      }
+      if (!br.converged) {
+        c.reason = "DIVERGED_LINEAR_SOLVE";
+        break;
+      }
+    } else {
+      // K at this iterate (its factorization reused while the solves converge fast), two solves;
+      // a solve that failed with a reused factorization is repeated with a fresh one.
+      PetscCall(update_tangent(u_, lambda));
+      PetscCall(assembler_->load_vector(u_, lambda, q_));
+      auto solve = [&](Vec rhs, Vec x, KSPConvergedReason *kr) -> PetscErrorCode {
+        PetscFunctionBeginUser;
+        PetscCall(KSPSolve(ksp(), rhs, x));
+        PetscCall(KSPGetConvergedReason(ksp(), kr));
+        if (*kr <= 0 && ls.last_reused()) {
+          PetscCall(KSPSolve(ksp(), rhs, x)); // the failed solve asked for a fresh setup
+          PetscCall(KSPGetConvergedReason(ksp(), kr));
+        }
+        PetscFunctionReturn(PETSC_SUCCESS);
+      };
+      KSPConvergedReason k1, k2;
+      PetscCall(solve(r_, a_, &k1));
+      PetscCall(solve(q_, b_, &k2));
+      if (k1 <= 0 || k2 <= 0) {
+        c.reason = "DIVERGED_LINEAR_SOLVE";
+        break;
+      }
+      double dua = 0, dub = 0;
+      PetscCall(sdot(du_, 0.0, a_, 0.0, &dua));
+      PetscCall(sdot(du_, dl, b_, 1.0, &dub));
+      const double den = 2.0 * dub;
+      if (!(std::abs(den) > 1e-14 * ds)) {
+        c.reason = "DIVERGED_CONSTRAINT"; // the update cannot move along the constraint
+        break;
+      }
+      dlam = -(cval + 2.0 * dua) / den;
+      // du = a + dlam b
+      PetscCall(VecAXPY(a_, dlam, b_));
     }
-    const double dlam = -(cval + 2.0 * dua) / den;
-    // du = a + dlam b
-    PetscCall(VecAXPY(a_, dlam, b_));
     PetscCall(VecNorm(a_, NORM_2, &dunorm));
     PetscCall(VecAXPY(u_, 1.0, a_));
     lambda += dlam;
@@ -257,7 +311,7 @@ PetscErrorCode ArcLengthAnalysis::run(ResultWriter *writer, SolveOutcome &out,
   // The scale u0: the linear response to the whole load at the rest state.
   PetscCall(VecZeroEntries(u_));
   PetscCall(assembler_->impose_constraints(u_, 0.0));
-  PetscCall(factor_tangent(u_, 0.0));
+  PetscCall(factor(u_, 0.0));
   PetscCall(tangent(u_, 0.0));
   if (!tangent_failure_.empty()) {
     PetscCall(fail_on_tangent(writer, out, t_start));
@@ -294,7 +348,7 @@ PetscErrorCode ArcLengthAnalysis::run(ResultWriter *writer, SolveOutcome &out,
     PetscCall(VecCopy(un_, u_));
     // The factorization at the last saved state, which the interrupted run's next corrector
     // reused.
-    PetscCall(factor_tangent(un_, ln));
+    PetscCall(factor(un_, ln));
     if (restart->has_vector(last, "path_tangent")) {
       // The tangent the interrupted run had, so that the restarted run takes the same steps.
       PetscCall(restart->read_vector(last, "path_tangent", "path_tangent_edge", b_));
@@ -378,7 +432,7 @@ PetscErrorCode ArcLengthAnalysis::run(ResultWriter *writer, SolveOutcome &out,
       PetscCall(PetscPrintf(comm, "  cutback %d: arc length halved to %g\n", cutbacks, ds));
       // The retry's corrector starts from the factorization at the step's start, not from one
       // of the failed iterates.
-      PetscCall(factor_tangent(un_, ln));
+      PetscCall(factor(un_, ln));
     }
     if (cr.abandoned) {
       PetscCall(PetscPrintf(comm,
@@ -431,7 +485,7 @@ PetscErrorCode ArcLengthAnalysis::run(ResultWriter *writer, SolveOutcome &out,
     PetscCall(record_step(u_, lambda, nr, rec));
     // The inertia and the tangent from the factorization at the converged state (the next
     // step's corrector reuses it).
-    PetscCall(factor_tangent(u_, lambda));
+    PetscCall(factor(u_, lambda));
     PetscCall(stability(u_, lambda, false, rec));
     PetscCall(VecWAXPY(dprev_, -1.0, un_, u_));
     dl_prev = lambda - ln;

@@ -1,0 +1,167 @@
+#include "thinshell/solver/bordered.hpp"
+
+#include <cmath>
+
+namespace thinshell {
+
+// An (n + 1)-vector's local array: the first n_local entries are this rank's part of the
+// n-vector; the last rank holds one more, the bordered unknown.
+
+BorderedSolver::~BorderedSolver() {
+  KSPDestroy(&ksp_);
+  MatDestroy(&B_);
+  for (Vec *v : {&X_, &R_, &xu_, &yu_, &b0_, &q0_})
+    VecDestroy(v);
+}
+
+PetscErrorCode BorderedSolver::setup(Vec like) {
+  PetscFunctionBeginUser;
+  if (ksp_) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(PetscObjectGetComm(reinterpret_cast<PetscObject>(like), &comm_));
+  PetscMPIInt size;
+  PetscCallMPI(MPI_Comm_rank(comm_, &rank_));
+  PetscCallMPI(MPI_Comm_size(comm_, &size));
+  last_rank_ = size - 1;
+  PetscInt n_global;
+  PetscCall(VecGetLocalSize(like, &n_local_));
+  PetscCall(VecGetSize(like, &n_global));
+  const PetscInt m = n_local_ + (rank_ == last_rank_ ? 1 : 0);
+  PetscCall(VecCreateMPI(comm_, m, n_global + 1, &X_));
+  PetscCall(VecDuplicate(X_, &R_));
+  PetscCall(VecCreateMPIWithArray(comm_, 1, n_local_, n_global, nullptr, &xu_));
+  PetscCall(VecCreateMPIWithArray(comm_, 1, n_local_, n_global, nullptr, &yu_));
+  PetscCall(VecDuplicate(like, &b0_));
+  PetscCall(VecDuplicate(like, &q0_));
+  PetscCall(MatCreateShell(comm_, m, m, n_global + 1, n_global + 1, this, &B_));
+  PetscCall(MatShellSetOperation(B_, MATOP_MULT, reinterpret_cast<void (*)(void)>(mult)));
+  PetscCall(KSPCreate(comm_, &ksp_));
+  PetscCall(KSPSetOperators(ksp_, B_, B_));
+  PetscCall(KSPSetType(ksp_, KSPGMRES));
+  PetscCall(KSPSetPCSide(ksp_, PC_RIGHT));
+  PetscCall(KSPSetNormType(ksp_, KSP_NORM_UNPRECONDITIONED));
+  PC pc;
+  PetscCall(KSPGetPC(ksp_, &pc));
+  PetscCall(PCSetType(pc, PCSHELL));
+  PetscCall(PCShellSetContext(pc, this));
+  PetscCall(PCShellSetApply(pc, apply));
+  PetscCall(PCShellSetName(pc, "block elimination with the reused factorization"));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode BorderedSolver::mult(Mat B, Vec x, Vec y) {
+  BorderedSolver *s;
+  const PetscScalar *xa;
+  PetscScalar *ya;
+  PetscFunctionBeginUser;
+  PetscCall(MatShellGetContext(B, &s));
+  PetscCall(VecGetArrayRead(x, &xa));
+  PetscCall(VecGetArray(y, &ya));
+  double xl = s->rank_ == s->last_rank_ ? PetscRealPart(xa[s->n_local_]) : 0.0;
+  PetscCallMPI(MPI_Bcast(&xl, 1, MPI_DOUBLE, s->last_rank_, s->comm_));
+  PetscCall(VecPlaceArray(s->xu_, xa));
+  PetscCall(VecPlaceArray(s->yu_, ya));
+  PetscCall(MatMult(s->K_, s->xu_, s->yu_));
+  PetscCall(VecAXPY(s->yu_, -xl, s->q_));
+  PetscScalar d;
+  PetscCall(VecDot(s->xu_, s->cu_, &d));
+  PetscCall(VecResetArray(s->xu_));
+  PetscCall(VecResetArray(s->yu_));
+  if (s->rank_ == s->last_rank_) ya[s->n_local_] = PetscRealPart(d) + s->cl_ * xl;
+  PetscCall(VecRestoreArrayRead(x, &xa));
+  PetscCall(VecRestoreArray(y, &ya));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode BorderedSolver::apply(PC pc, Vec x, Vec y) {
+  BorderedSolver *s;
+  const PetscScalar *xa;
+  PetscScalar *ya;
+  PetscFunctionBeginUser;
+  PetscCall(PCShellGetContext(pc, &s));
+  PetscCall(VecGetArrayRead(x, &xa));
+  PetscCall(VecGetArray(y, &ya));
+  double xl = s->rank_ == s->last_rank_ ? PetscRealPart(xa[s->n_local_]) : 0.0;
+  PetscCallMPI(MPI_Bcast(&xl, 1, MPI_DOUBLE, s->last_rank_, s->comm_));
+  PetscCall(VecPlaceArray(s->xu_, xa));
+  PetscCall(VecPlaceArray(s->yu_, ya));
+  PetscCall(PCApply(s->pc0_, s->xu_, s->yu_)); // z_u' = K0^-1 x_u
+  PetscScalar d;
+  PetscCall(VecDot(s->yu_, s->cu_, &d));
+  const double zl = (xl - PetscRealPart(d)) / s->schur_;
+  PetscCall(VecAXPY(s->yu_, zl, s->b0_));
+  PetscCall(VecResetArray(s->xu_));
+  PetscCall(VecResetArray(s->yu_));
+  if (s->rank_ == s->last_rank_) ya[s->n_local_] = zl;
+  PetscCall(VecRestoreArrayRead(x, &xa));
+  PetscCall(VecRestoreArray(y, &ya));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode BorderedSolver::solve(KSP factored, long factor_id, Vec q, Vec c_u, double c_l,
+                                     Vec r_u, double r_l, Vec du, double *dl, Result *res) {
+  PetscFunctionBeginUser;
+  *res = Result();
+  PetscCall(setup(du));
+  // The factor stays as it is: PCApply would otherwise factor the changed operator anew.
+  PetscCall(KSPSetReusePreconditioner(factored, PETSC_TRUE));
+  PetscCall(KSPGetOperators(factored, &K_, nullptr));
+  PetscCall(KSPGetPC(factored, &pc0_));
+  q_ = q;
+  cu_ = c_u;
+  cl_ = c_l;
+  PetscBool same = PETSC_FALSE;
+  if (factor_id == b0_factor_) PetscCall(VecEqual(q, q0_, &same));
+  if (!same) {
+    PetscCall(PCApply(pc0_, q, b0_));
+    PetscCall(VecCopy(q, q0_));
+    b0_factor_ = factor_id;
+  }
+  PetscScalar d;
+  PetscCall(VecDot(b0_, c_u, &d));
+  schur_ = c_l + PetscRealPart(d);
+  PetscReal unorm;
+  PetscCall(VecNorm(c_u, NORM_2, &unorm));
+  if (!(std::abs(schur_) > 1e-14 * (std::abs(c_l) + unorm))) {
+    res->singular = true;
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  PetscReal rtol, abstol, dtol;
+  PetscInt maxits;
+  PetscCall(KSPGetTolerances(factored, &rtol, &abstol, &dtol, &maxits));
+  PetscCall(KSPSetTolerances(ksp_, rtol, abstol, dtol, maxits));
+  // R = (r_u, r_l)
+  {
+    const PetscScalar *ra;
+    PetscScalar *Ra;
+    PetscCall(VecGetArrayRead(r_u, &ra));
+    PetscCall(VecGetArray(R_, &Ra));
+    for (PetscInt i = 0; i < n_local_; ++i)
+      Ra[i] = ra[i];
+    if (rank_ == last_rank_) Ra[n_local_] = r_l;
+    PetscCall(VecRestoreArrayRead(r_u, &ra));
+    PetscCall(VecRestoreArray(R_, &Ra));
+  }
+  PetscCall(VecZeroEntries(X_));
+  PetscCall(KSPSolve(ksp_, R_, X_));
+  PetscInt its;
+  PetscCall(KSPGetIterationNumber(ksp_, &its));
+  PetscCall(KSPGetConvergedReason(ksp_, &res->reason));
+  res->iterations = static_cast<int>(its);
+  res->converged = res->reason > 0;
+  {
+    const PetscScalar *Xa;
+    PetscScalar *ua;
+    PetscCall(VecGetArrayRead(X_, &Xa));
+    PetscCall(VecGetArray(du, &ua));
+    for (PetscInt i = 0; i < n_local_; ++i)
+      ua[i] = Xa[i];
+    double l = rank_ == last_rank_ ? PetscRealPart(Xa[n_local_]) : 0.0;
+    PetscCallMPI(MPI_Bcast(&l, 1, MPI_DOUBLE, last_rank_, comm_));
+    *dl = l;
+    PetscCall(VecRestoreArrayRead(X_, &Xa));
+    PetscCall(VecRestoreArray(du, &ua));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+} // namespace thinshell
