@@ -48,52 +48,55 @@ PetscErrorCode BorderedSolver::setup(Vec like) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode BorderedSolver::mult(Mat B, Vec x, Vec y) {
-  BorderedSolver *s;
+template <class Op> PetscErrorCode BorderedSolver::on_parts(Vec x, Vec y, Op &&op) {
   const PetscScalar *xa;
   PetscScalar *ya;
   PetscFunctionBeginUser;
-  PetscCall(MatShellGetContext(B, &s));
   PetscCall(VecGetArrayRead(x, &xa));
   PetscCall(VecGetArray(y, &ya));
-  double xl = s->rank_ == s->last_rank_ ? PetscRealPart(xa[s->n_local_]) : 0.0;
-  PetscCallMPI(MPI_Bcast(&xl, 1, MPI_DOUBLE, s->last_rank_, s->comm_));
-  PetscCall(VecPlaceArray(s->xu_, xa));
-  PetscCall(VecPlaceArray(s->yu_, ya));
-  PetscCall(MatMult(s->K_, s->xu_, s->yu_));
-  PetscCall(VecAXPY(s->yu_, -xl, s->q_));
-  PetscScalar d;
-  PetscCall(VecDot(s->xu_, s->cu_, &d));
-  PetscCall(VecResetArray(s->xu_));
-  PetscCall(VecResetArray(s->yu_));
-  if (s->rank_ == s->last_rank_) ya[s->n_local_] = PetscRealPart(d) + s->cl_ * xl;
+  double xl = rank_ == last_rank_ ? PetscRealPart(xa[n_local_]) : 0.0;
+  PetscCallMPI(MPI_Bcast(&xl, 1, MPI_DOUBLE, last_rank_, comm_));
+  PetscCall(VecPlaceArray(xu_, xa));
+  PetscCall(VecPlaceArray(yu_, ya));
+  double yl = 0;
+  PetscCall(op(xl, &yl));
+  PetscCall(VecResetArray(xu_));
+  PetscCall(VecResetArray(yu_));
+  if (rank_ == last_rank_) ya[n_local_] = yl;
   PetscCall(VecRestoreArrayRead(x, &xa));
   PetscCall(VecRestoreArray(y, &ya));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode BorderedSolver::mult(Mat B, Vec x, Vec y) {
+  BorderedSolver *s;
+  PetscFunctionBeginUser;
+  PetscCall(MatShellGetContext(B, &s));
+  PetscCall(s->on_parts(x, y, [s](double xl, double *yl) -> PetscErrorCode {
+    PetscFunctionBeginUser;
+    PetscCall(MatMult(s->K_, s->xu_, s->yu_)); // K x_u - q x_l
+    PetscCall(VecAXPY(s->yu_, -xl, s->q_));
+    PetscScalar d;
+    PetscCall(VecDot(s->xu_, s->cu_, &d)); // c_u.x_u + c_l x_l
+    *yl = PetscRealPart(d) + s->cl_ * xl;
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode BorderedSolver::apply(PC pc, Vec x, Vec y) {
   BorderedSolver *s;
-  const PetscScalar *xa;
-  PetscScalar *ya;
   PetscFunctionBeginUser;
   PetscCall(PCShellGetContext(pc, &s));
-  PetscCall(VecGetArrayRead(x, &xa));
-  PetscCall(VecGetArray(y, &ya));
-  double xl = s->rank_ == s->last_rank_ ? PetscRealPart(xa[s->n_local_]) : 0.0;
-  PetscCallMPI(MPI_Bcast(&xl, 1, MPI_DOUBLE, s->last_rank_, s->comm_));
-  PetscCall(VecPlaceArray(s->xu_, xa));
-  PetscCall(VecPlaceArray(s->yu_, ya));
-  PetscCall(PCApply(s->pc0_, s->xu_, s->yu_)); // z_u' = K0^-1 x_u
-  PetscScalar d;
-  PetscCall(VecDot(s->yu_, s->cu_, &d));
-  const double zl = (xl - PetscRealPart(d)) / s->schur_;
-  PetscCall(VecAXPY(s->yu_, zl, s->b0_));
-  PetscCall(VecResetArray(s->xu_));
-  PetscCall(VecResetArray(s->yu_));
-  if (s->rank_ == s->last_rank_) ya[s->n_local_] = zl;
-  PetscCall(VecRestoreArrayRead(x, &xa));
-  PetscCall(VecRestoreArray(y, &ya));
+  PetscCall(s->on_parts(x, y, [s](double xl, double *yl) -> PetscErrorCode {
+    PetscFunctionBeginUser;
+    PetscCall(PCApply(s->pc0_, s->xu_, s->yu_)); // z_u' = K0^-1 x_u
+    PetscScalar d;
+    PetscCall(VecDot(s->yu_, s->cu_, &d));
+    *yl = (xl - PetscRealPart(d)) / s->schur_; // z_l
+    PetscCall(VecAXPY(s->yu_, *yl, s->b0_));   // z_u = z_u' + z_l b0
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -44,6 +44,9 @@ public:
 
 private:
   PetscErrorCode setup(Vec like);
+  /// y = op on the parts of x: x's n-vector part in xu_, y's in yu_ (their arrays placed
+  /// there), x's bordered entry to every rank; op(x_l, &y_l) sets y_u and y_l.
+  template <class Op> PetscErrorCode on_parts(Vec x, Vec y, Op &&op);
   /// y = B x, the bordered matrix (K from the current solve).
   static PetscErrorCode mult(Mat B, Vec x, Vec y);
   /// y = P^-1 x, the block elimination with K0's factorization.
