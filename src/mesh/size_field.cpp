@@ -91,9 +91,42 @@ double SizeField::at(double x, double y, double z) const {
   return scale_ * (found >= 0 ? sizes_[found] : max_);
 }
 
+void SizeField::limit_gradation(double g) {
+  // Sweeps until no size falls (each pass propagates the bound by about a bucket).
+  for (int pass = 0; pass < 100; ++pass) {
+    bool changed = false;
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      const auto &p = points_[i];
+      std::array<int, 3> c;
+      for (int d = 0; d < 3; ++d)
+        c[d] = std::clamp(static_cast<int>((p[d] - lo_[d]) / cell_[d]), 0, n_[d] - 1);
+      for (int k = std::max(0, c[2] - 1); k <= std::min(n_[2] - 1, c[2] + 1); ++k)
+        for (int j = std::max(0, c[1] - 1); j <= std::min(n_[1] - 1, c[1] + 1); ++j)
+          for (int l = std::max(0, c[0] - 1); l <= std::min(n_[0] - 1, c[0] + 1); ++l) {
+            const int b = bucket({l, j, k});
+            for (int s = start_[b]; s < start_[b + 1]; ++s) {
+              const auto &q = points_[items_[s]];
+              const double d =
+                  std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                            (p[2] - q[2]) * (p[2] - q[2]));
+              const double bound = sizes_[items_[s]] + g * d;
+              if (sizes_[i] > bound * (1 + 1e-12)) {
+                sizes_[i] = bound;
+                changed = true;
+              }
+            }
+          }
+    }
+    if (!changed) break;
+  }
+  min_ = *std::min_element(sizes_.begin(), sizes_.end());
+  max_ = *std::max_element(sizes_.begin(), sizes_.end());
+}
+
 SizeField adapted_size_field(const std::vector<std::array<double, 3>> &centroids,
                              const std::vector<double> &areas, const std::vector<double> &eta,
-                             double triangles, double p, double max_refine, double max_coarsen) {
+                             double triangles, double p, double max_refine, double max_coarsen,
+                             double gradation) {
   const std::size_t n = centroids.size();
   if (n == 0 || areas.size() != n || eta.size() != n || !(triangles > 0) || !(p > 0))
     throw std::invalid_argument("adapted_size_field: one area and estimate per centroid");
@@ -113,7 +146,9 @@ SizeField adapted_size_field(const std::vector<std::array<double, 3>> &centroids
     if (sum > 0 && eta[t] > 0) f = std::pow(star_e / std::pow(eta[t], e), 0.5);
     sizes[t] = h * std::clamp(f, 1.0 / max_refine, max_coarsen);
   }
-  return SizeField(centroids, sizes);
+  SizeField field(centroids, sizes);
+  if (gradation > 0) field.limit_gradation(gradation);
+  return field;
 }
 
 } // namespace thinshell

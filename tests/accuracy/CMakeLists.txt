@@ -46,11 +46,16 @@ thinshell_accuracy(msh_split_curved_1e-2 scordelis_lo 1e-2
 # docs/verification/adaptive.md) on the clamped square under a central point load, where the
 # error concentrates at the load (the reference: the series of tests/solver/plate_series.py);
 # the recovered edge moment of the clamped square as the accuracy quantity (-reference_field
-# moment_nodal, uniform meshes, -accuracy_adapt false: on adapted meshes its convergence
-# oscillates, docs/guide/accuracy.md).
+# moment_nodal), on uniform meshes and on adapted ones (graded: without the grading the adapted
+# meshes' edge moment oscillated and did not reach 1e-3 in memory, docs/guide/accuracy.md; now
+# about 1.8e5 unknowns, 11 s).
 thinshell_accuracy(point_adapt_1e-3 plate_clamped_point 1e-3 MATCH "accuracy: mesh 4 "
                    CHECK check ${CHECK_ACC} ${ACC_RUN}/point_adapt_1e-3 1e-3)
 thinshell_test(accuracy_edge_moment_1e-3 NP 1
                ARGS ${CMAKE_CURRENT_SOURCE_DIR}/clamped_edge_moment.yaml -accuracy 1e-3
                -accuracy_adapt false OUTPUT ${ACC_RUN}/edge_moment_1e-3 ${ACC}
                CHECK check ${CHECK_ACC} ${ACC_RUN}/edge_moment_1e-3 1e-3)
+thinshell_test(accuracy_edge_moment_adapt_1e-3 NP 1
+               ARGS ${CMAKE_CURRENT_SOURCE_DIR}/clamped_edge_moment.yaml -accuracy 1e-3
+               OUTPUT ${ACC_RUN}/edge_moment_adapt_1e-3 ${ACC} MATCH "accuracy: mesh 4 "
+               CHECK check ${CHECK_ACC} ${ACC_RUN}/edge_moment_adapt_1e-3 1e-3)

@@ -1,5 +1,6 @@
-// The size field of the adaptive meshes (src/mesh/size_field.cpp): nearest-sample lookup, and
-// the equidistribution of the error estimate (equal errors per triangle for the count asked).
+// The size field of the adaptive meshes (src/mesh/size_field.cpp): nearest-sample lookup, the
+// equidistribution of the error estimate (equal errors per triangle for the count asked) and
+// the grading.
 #include "thinshell/mesh/size_field.hpp"
 
 #include <gtest/gtest.h>
@@ -63,6 +64,41 @@ TEST(SizeField, EquidistributesTheError) {
     EXPECT_NEAR(e_new / first, 1.0, 1e-9);
   }
   EXPECT_NEAR(count, want, 1e-6 * want);
+}
+
+// The grading: no size above a near sample's plus g times their distance; sizes only fall; a
+// field that is graded already stays as it was.
+TEST(SizeField, LimitsTheGradation) {
+  std::vector<std::array<double, 3>> pts;
+  std::vector<double> sizes;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < 500; ++i) {
+    pts.push_back({u(rng), u(rng), 0});
+    sizes.push_back(i == 0 ? 1e-3 : 0.02 + 0.2 * u(rng));
+  }
+  SizeField f(pts, sizes);
+  const double g = 0.3;
+  f.limit_gradation(g);
+  // Samples closer than a bucket (the box's side over sqrt(500 / 2): 0.063) are neighbours.
+  int pairs = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const double hi = f.at(pts[i][0], pts[i][1], 0);
+    EXPECT_LE(hi, sizes[i] * (1 + 1e-12));
+    for (std::size_t j = 0; j < pts.size(); ++j) {
+      const double d = std::hypot(pts[i][0] - pts[j][0], pts[i][1] - pts[j][1]);
+      if (d > 0.05 || i == j) continue;
+      ++pairs;
+      EXPECT_LE(hi, f.at(pts[j][0], pts[j][1], 0) + g * d + 1e-12);
+    }
+  }
+  EXPECT_GT(pairs, 1000);
+  EXPECT_NEAR(f.min(), 1e-3, 1e-15);
+  // Uniform sizes: nothing to limit.
+  SizeField uni(pts, std::vector<double>(pts.size(), 0.05));
+  uni.limit_gradation(g);
+  EXPECT_DOUBLE_EQ(uni.min(), 0.05);
+  EXPECT_DOUBLE_EQ(uni.max(), 0.05);
 }
 
 } // namespace

@@ -22,6 +22,10 @@ public:
   /// Every size times f: the same mesh shape, finer or coarser.
   void set_scale(double f) { scale_ = f; }
   double scale() const { return scale_; }
+  /// Limit the sizes' growth from sample to sample: no size above a neighbour's plus `g` times
+  /// their distance (the samples of the same and the adjacent buckets), so that the mesh is
+  /// graded instead of jumping where the field does.
+  void limit_gradation(double g);
 
 private:
   std::vector<std::array<double, 3>> points_;
@@ -40,10 +44,15 @@ private:
 /// energy norm over an area O(h^2)), the sizes that give every triangle the same error with
 /// about `triangles` triangles: h_T' = h_T (eta* / eta_T)^(1 / (p + 1)), h_T the side of the
 /// equilateral triangle of area A_T, eta* from sum_T (h_T / h_T')^2 = triangles; each size
-/// within [h_T / max_refine, max_coarsen h_T].
+/// within [h_T / max_refine, max_coarsen h_T]; then graded (limit_gradation(gradation): a
+/// size grows by at most 0.3 per unit distance, neighbouring triangles' sizes about 1.3 apart).
+/// Without the grading the nearest-sample field jumps from triangle to triangle, and the
+/// recovered moment at a clamped edge converged irregularly on the adapted meshes (errors
+/// -4.5e-3, +1.0e-3, -2.5e-3, +2.0e-4 from 7e3 to 3.9e5 unknowns; graded: -1.2e-2, -2.6e-3,
+/// -2.5e-4 from 7e3 to 1.8e5).
 SizeField adapted_size_field(const std::vector<std::array<double, 3>> &centroids,
                              const std::vector<double> &areas, const std::vector<double> &eta,
                              double triangles, double p = 1.0, double max_refine = 4.0,
-                             double max_coarsen = 2.0);
+                             double max_coarsen = 2.0, double gradation = 0.3);
 
 } // namespace thinshell
