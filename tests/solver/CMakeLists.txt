@@ -476,12 +476,12 @@ solver_expect(solver_cantilever_roundoff_iterative_np2
   ARGS ${EX}/cantilever_shear.yaml -solver iterative)
 # auto from the solve-time model (src/solver/time_model.cpp, fitted to docs/SCALING.md), its
 # reason printed with both predictions: the iterative path where it is predicted faster by the
-# margin, on the transversely loaded plate for the hinge model with W-cycles (3.2e5 unknowns; at
-# 2.3e5 the model predicts 0.81x, within the margin: direct) and for morley with the field split
-# (2.3e5), and on a shell (Scordelis-Lo, linear, 2.1e5: 0.70x predicted); ...
+# margin, on the transversely loaded plate for the hinge model with W-cycles (linear, 1.7e5
+# unknowns: 0.53x predicted, measured 1.92 against 3.11 s) and for morley with the field split
+# (nonlinear, 2.3e5), and on a shell (Scordelis-Lo, linear, 2.1e5: 0.70x predicted); ...
 solver_expect(solver_auto_plate_iterative_np2
   MATCH "linear solver: iterative: cg \\+ hypre[^\n]*predicted solve time direct [^\n]* s, iterative [^\n]* s [^\n]*: iterative\\).*Cycle type W.*converged \\(CONVERGED"
-  ARGS ${EX}/plate_clamped.yaml -mesh_size 0.0033 -model_bending hinge -ksp_view)
+  ARGS ${EX}/plate_clamped.yaml -model_linear -mesh_size 0.0045 -model_bending hinge -ksp_view)
 solver_expect(solver_auto_plate_morley_iterative_np2
   MATCH "linear solver: iterative: cg \\+ fieldsplit[^\n]*predicted solve time direct [^\n]*: iterative\\).*converged \\(CONVERGED"
   ARGS ${EX}/plate_clamped.yaml -mesh_size 0.0055)

@@ -48,11 +48,12 @@ thinshell_test(roof_arclength_ranks_agree ${STAB_CHECK}
 # The corrector on the direct path solves its bordered system once an iteration, by GMRES on the
 # factorization kept from an earlier iterate (src/solver/bordered.cpp); without factor reuse it
 # factors every iterate and solves K a = -F and K b = q (exact Newton): the same path, step by
-# step, to 1e-7.
-stab_run(roof_arclength_no_reuse NP 1 ARGS ${EX}/hinged_roof.yaml -solver_factor_reuse false)
+# step, to 1e-7 (h = 16, 2 ranks, against roof_arclength_direct_h16 below).
+stab_run(roof_arclength_no_reuse NP 2 ARGS ${EX}/hinged_roof.yaml -mesh_size 16
+         -solver_factor_reuse false)
 thinshell_test(roof_arclength_bordered_agrees ${STAB_CHECK}
-               REQUIRES roof_arclength_np1 roof_arclength_no_reuse
-               COMMAND ${CHECK_OUT} ${STAB_RUN}/roof_arclength_np1
+               REQUIRES roof_arclength_direct_h16 roof_arclength_no_reuse
+               COMMAND ${CHECK_OUT} ${STAB_RUN}/roof_arclength_direct_h16
                        --compare ${STAB_RUN}/roof_arclength_no_reuse --rtol 1e-7)
 
 # Arc-length with the other bending models (no edge unknowns): through both limit points onto
