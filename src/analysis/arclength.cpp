@@ -14,9 +14,11 @@
 // state (for its inertia and the next predictor's tangent). On the direct path with factor reuse
 // the corrector solves that linearization as one bordered system of n + 1 unknowns, by GMRES
 // preconditioned by the kept factorization (block elimination, src/solver/bordered.cpp): one
-// Krylov solve an iteration instead of two; on the other paths the two solves above. Either way
-// the factorization (or setup) is kept while the solves on it converge in
-// a few iterations (-solver_reuse_max_its), and factor afresh where they do not. Predictor: the
+// Krylov solve an iteration instead of two, its factorization kept while a solve on it takes
+// less time than the last factorization took (a timed rule: on a machine whose speed varies the
+// count of factorizations may vary, the converged states not beyond Newton's tolerance); on the
+// other paths the two solves above, the factorization (or setup) kept while they converge in a
+// few iterations (-solver_reuse_max_its), and factor afresh where they do not. Predictor: the
 // tangent (b, 1) at (u_n, l_n), scaled to arc length ds, with the sign that keeps it pointing the
 // way the last increment went (the sign of its scaled projection on the last increment, not of det
 // K: that also changes at bifurcation points, where the path does not turn). The arc length adapts
@@ -201,7 +203,8 @@ PetscErrorCode ArcLengthAnalysis::correct(double &lambda, double ln, double ds, 
     if (ls.factor_reuse()) {
       // The direct path: one GMRES solve of the bordered system on the factorization kept from
       // an earlier iterate (factored afresh when the last solve on it was slow or failed).
-      // Its constraint row: c_u = 2 (u - u_n) / u0^2, c_l = 2 (l - l_n).
+      // Its constraint row: c_u = 2 (u - u_n) / u0^2 (in b_, free until the next tangent),
+      // c_l = 2 (l - l_n).
       PetscCall(VecCopy(du_, b_));
       PetscCall(VecScale(b_, 2.0 / u02_));
       // The factor is kept while a solve on it takes less time than a factorization took

@@ -63,8 +63,7 @@ PetscErrorCode run_accuracy(MPI_Comm comm, const Case &c, int &status) {
     probe_names += (probe_names.empty() ? "" : ", ") + p.name;
   // A .msh has no geometry to remesh: its own mesh first, then its triangles split in four per
   // mesh (uniformly: the estimate cannot place gmsh's sizes on it).
-  const std::string &file = c.mesh.file;
-  loop.split = file.size() > 4 && file.compare(file.size() - 4, 4, ".msh") == 0;
+  loop.split = file_extension(c.mesh.file) == ".msh";
   loop.adapt = c.accuracy.adapt && !loop.split;
   const bool adapt = loop.adapt;
   if (loop.split) {
@@ -76,15 +75,6 @@ PetscErrorCode run_accuracy(MPI_Comm comm, const Case &c, int &status) {
                   c.accuracy.target, probe_names.c_str(),
                   c.accuracy.adapt ? ", not adapted to the error estimate" : "",
                   expected_order(c.model.bending), c.model.bending.c_str()));
-    int planar = rank == 0 ? planar_msh(file) : 0;
-    PetscCallMPI(MPI_Bcast(&planar, 1, MPI_INT, 0, comm));
-    if (!planar) {
-      loop.bias_warnings.push_back("faceted_surface");
-      PetscCall(say(comm,
-                    "accuracy: warning: the .msh's surface is not flat; splitting keeps its "
-                    "facets, so the meshes converge to the faceted surface, not to the smooth "
-                    "one it was made from (give the .geo to remesh the smooth surface)\n"));
-    }
   }
   // The first mesh: coarser than the case's where the target allows (the sequence then goes
   // down to what the target needs, not up from the case's mesh): two refinements above the
@@ -218,6 +208,15 @@ PetscErrorCode run_accuracy(MPI_Comm comm, const Case &c, int &status) {
     PetscCall(publish_results(comm, staging, c.output.dir));
     best = res;
     have_best = true;
+    if (k == 0 && loop.split && !res.flat) {
+      // The scene's measure (the normals within about a degree): a curved .msh's splits keep
+      // its facets.
+      loop.bias_warnings.push_back("faceted_surface");
+      PetscCall(say(comm, "accuracy: warning: the .msh's surface is not flat; splitting keeps its "
+                          "facets, so the meshes converge to the faceted surface, not to the "
+                          "smooth one it was made from (give the .geo to remesh the smooth "
+                          "surface)\n"));
+    }
     if (k == 0 && loop.max_unknowns <= 0)
       loop.max_unknowns = largest_fitting(res.memory, res.unknowns, ranks);
     for (const auto &w : res.warnings)

@@ -480,6 +480,7 @@ PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &re
     result.goal_oriented = all != 0;
   }
   result.area = analysis->scene().area;
+  result.flat = analysis->scene().flat;
   if (request.gather_estimate) PetscCall(gather_triangle_samples(mesh, eta, result.triangles));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

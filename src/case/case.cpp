@@ -2,10 +2,21 @@
 // each, then the checks that involve several of them, and the paths resolved.
 #include "options.hpp"
 
+#include <cctype>
 #include <cstring>
 #include <filesystem>
 
 namespace thinshell {
+
+std::string file_extension(const std::string &path) {
+  const auto dot = path.find_last_of('.');
+  const auto slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string ext = path.substr(dot);
+  for (char &ch : ext)
+    ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return ext;
+}
 
 namespace {
 
@@ -78,21 +89,19 @@ bool group_word(const char *name) {
   return false;
 }
 
+
 // -accuracy remeshes the .geo at smaller and smaller sizes (or splits a .msh's triangles) and
 // estimates the probes' errors.
 PetscErrorCode check_accuracy_case(MPI_Comm comm, const Case &c) {
   PetscFunctionBeginUser;
   const std::string &f = c.mesh.file;
-  auto ends = [&](const char *e) {
-    const std::size_t n = std::strlen(e);
-    return f.size() > n && f.compare(f.size() - n, n, e) == 0;
-  };
-  PetscCheck(f.empty() || ends(".geo") || ends(".msh"), comm, PETSC_ERR_USER_INPUT,
+  const std::string ext = file_extension(f);
+  PetscCheck(f.empty() || ext == ".geo" || ext == ".msh", comm, PETSC_ERR_USER_INPUT,
              "option -accuracy needs a .geo mesh (it remeshes at finer sizes) or a .msh (its "
              "triangles are split), but -mesh_file is '%s'; give the .geo or .msh it was made "
              "from",
              f.c_str());
-  PetscCheck(!ends(".geo") || c.mesh.size > 0, comm, PETSC_ERR_USER_INPUT,
+  PetscCheck(ext != ".geo" || c.mesh.size > 0, comm, PETSC_ERR_USER_INPUT,
              "option -accuracy needs the starting element size -mesh_size h (> 0) for the .geo "
              "'%s'; the loop refines from it by -accuracy_refine",
              f.c_str());

@@ -3,7 +3,8 @@
 
 #include "msh_check.hpp"
 
-#include <Eigen/Dense>
+#include "thinshell/case/case.hpp"
+
 #include <gmsh.h>
 
 #include <algorithm>
@@ -22,15 +23,6 @@ std::string fmt_g(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
-}
-
-std::string extension(const std::string &path) {
-  const auto dot = path.find_last_of('.');
-  const auto slash = path.find_last_of('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-  std::string ext = path.substr(dot);
-  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-  return ext;
 }
 
 // gmsh is one global state: one session at a time.
@@ -160,40 +152,12 @@ double geometry_extent(const std::string &path) {
   return extent;
 }
 
-bool planar_msh(const std::string &path) {
-  std::lock_guard<std::mutex> lock(gmsh_mutex());
-  GmshSession session;
-  std::vector<std::size_t> tags;
-  std::vector<double> x, param;
-  try {
-    msh_check::check_file(path, element_type);
-    gmsh::open(path);
-    gmsh::model::mesh::getNodes(tags, x, param, -1, -1, false, false);
-  } catch (...) {
-    return false;
-  }
-  const std::size_t n = tags.size();
-  if (n < 3) return true;
-  // The smallest principal extent of the vertices against the largest.
-  double mean[3] = {0, 0, 0};
-  for (std::size_t i = 0; i < n; ++i)
-    for (int d = 0; d < 3; ++d)
-      mean[d] += x[3 * i + d] / n;
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < n; ++i) {
-    Eigen::Vector3d p(x[3 * i] - mean[0], x[3 * i + 1] - mean[1], x[3 * i + 2] - mean[2]);
-    cov += p * p.transpose() / double(n);
-  }
-  const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues();
-  return std::sqrt(std::max(0.0, ev[0])) <= 1e-9 * std::sqrt(std::max(0.0, ev[2]));
-}
-
 SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts) {
   {
     std::ifstream f(path);
     if (!f.good()) throw MeshError("mesh file '" + path + "' does not exist or cannot be read");
   }
-  const std::string ext = extension(path);
+  const std::string ext = file_extension(path);
   if (ext != ".msh" && ext != ".geo")
     throw MeshError("mesh file '" + path + "': unknown format '" + ext +
                     "'; thinshell reads gmsh .msh (formats 2 and 4) and .geo files");

@@ -42,10 +42,7 @@ SizeField::SizeField(std::vector<std::array<double, 3>> points, std::vector<doub
   std::vector<int> of(points_.size());
   start_.assign(nb + 1, 0);
   for (std::size_t i = 0; i < points_.size(); ++i) {
-    std::array<int, 3> c;
-    for (int d = 0; d < 3; ++d)
-      c[d] = std::clamp(static_cast<int>((points_[i][d] - lo_[d]) / cell_[d]), 0, n_[d] - 1);
-    of[i] = bucket(c);
+    of[i] = bucket(cell_of(points_[i]));
     ++start_[of[i] + 1];
   }
   for (std::size_t b = 0; b < nb; ++b)
@@ -56,11 +53,15 @@ SizeField::SizeField(std::vector<std::array<double, 3>> points, std::vector<doub
     items_[fill[of[i]]++] = static_cast<int>(i);
 }
 
-double SizeField::at(double x, double y, double z) const {
-  const double q[3] = {x, y, z};
+std::array<int, 3> SizeField::cell_of(const std::array<double, 3> &q) const {
   std::array<int, 3> c;
   for (int d = 0; d < 3; ++d)
     c[d] = std::clamp(static_cast<int>(std::floor((q[d] - lo_[d]) / cell_[d])), 0, n_[d] - 1);
+  return c;
+}
+
+double SizeField::at(double x, double y, double z) const {
+  const std::array<int, 3> c = cell_of({x, y, z});
   double best = std::numeric_limits<double>::infinity();
   int found = -1;
   // Rings of buckets around q's: done once the ring's nearest possible point is farther than
@@ -92,14 +93,13 @@ double SizeField::at(double x, double y, double z) const {
 }
 
 void SizeField::limit_gradation(double g) {
-  // Sweeps until no size falls (each pass propagates the bound by about a bucket).
-  for (int pass = 0; pass < 100; ++pass) {
+  // Sweeps until no size falls: a bound travels at least one sample a sweep, so as many sweeps
+  // as samples always suffice (Bellman and Ford); a few do in practice.
+  for (std::size_t pass = 0; pass < points_.size(); ++pass) {
     bool changed = false;
     for (std::size_t i = 0; i < points_.size(); ++i) {
       const auto &p = points_[i];
-      std::array<int, 3> c;
-      for (int d = 0; d < 3; ++d)
-        c[d] = std::clamp(static_cast<int>((p[d] - lo_[d]) / cell_[d]), 0, n_[d] - 1);
+      const std::array<int, 3> c = cell_of(p);
       for (int k = std::max(0, c[2] - 1); k <= std::min(n_[2] - 1, c[2] + 1); ++k)
         for (int j = std::max(0, c[1] - 1); j <= std::min(n_[1] - 1, c[1] + 1); ++j)
           for (int l = std::max(0, c[0] - 1); l <= std::min(n_[0] - 1, c[0] + 1); ++l) {

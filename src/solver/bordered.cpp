@@ -4,9 +4,6 @@
 
 namespace thinshell {
 
-// An (n + 1)-vector's local array: the first n_local entries are this rank's part of the
-// n-vector; the last rank holds one more, the bordered unknown.
-
 BorderedSolver::~BorderedSolver() {
   KSPDestroy(&ksp_);
   MatDestroy(&B_);
@@ -122,9 +119,9 @@ PetscErrorCode BorderedSolver::solve(KSP factored, long factor_id, Vec q, Vec c_
   PetscScalar d;
   PetscCall(VecDot(b0_, c_u, &d));
   schur_ = c_l + PetscRealPart(d);
-  PetscReal unorm;
-  PetscCall(VecNorm(c_u, NORM_2, &unorm));
-  if (!(std::abs(schur_) > 1e-14 * (std::abs(c_l) + unorm))) {
+  // Both terms are dimensionless (c_u.b0 and c_l): zero but for round-off, the elimination is
+  // undefined.
+  if (!(std::abs(schur_) > 1e-14 * (std::abs(c_l) + std::abs(PetscRealPart(d))))) {
     res->singular = true;
     PetscFunctionReturn(PETSC_SUCCESS);
   }
@@ -132,18 +129,13 @@ PetscErrorCode BorderedSolver::solve(KSP factored, long factor_id, Vec q, Vec c_
   PetscInt maxits;
   PetscCall(KSPGetTolerances(factored, &rtol, &abstol, &dtol, &maxits));
   PetscCall(KSPSetTolerances(ksp_, rtol, abstol, dtol, maxits));
-  // R = (r_u, r_l)
-  {
-    const PetscScalar *ra;
-    PetscScalar *Ra;
-    PetscCall(VecGetArrayRead(r_u, &ra));
-    PetscCall(VecGetArray(R_, &Ra));
-    for (PetscInt i = 0; i < n_local_; ++i)
-      Ra[i] = ra[i];
-    if (rank_ == last_rank_) Ra[n_local_] = r_l;
-    PetscCall(VecRestoreArrayRead(r_u, &ra));
-    PetscCall(VecRestoreArray(R_, &Ra));
-  }
+  // R = (r_u, r_l): R's n-vector part in yu_.
+  PetscCall(on_parts(X_, R_, [&](double, double *yl) -> PetscErrorCode {
+    PetscFunctionBeginUser;
+    PetscCall(VecCopy(r_u, yu_));
+    *yl = r_l;
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }));
   PetscCall(VecZeroEntries(X_));
   PetscCall(KSPSolve(ksp_, R_, X_));
   PetscInt its;
@@ -151,19 +143,14 @@ PetscErrorCode BorderedSolver::solve(KSP factored, long factor_id, Vec q, Vec c_
   PetscCall(KSPGetConvergedReason(ksp_, &res->reason));
   res->iterations = static_cast<int>(its);
   res->converged = res->reason > 0;
-  {
-    const PetscScalar *Xa;
-    PetscScalar *ua;
-    PetscCall(VecGetArrayRead(X_, &Xa));
-    PetscCall(VecGetArray(du, &ua));
-    for (PetscInt i = 0; i < n_local_; ++i)
-      ua[i] = Xa[i];
-    double l = rank_ == last_rank_ ? PetscRealPart(Xa[n_local_]) : 0.0;
-    PetscCallMPI(MPI_Bcast(&l, 1, MPI_DOUBLE, last_rank_, comm_));
-    *dl = l;
-    PetscCall(VecRestoreArrayRead(X_, &Xa));
-    PetscCall(VecRestoreArray(du, &ua));
-  }
+  // (du, dl) = X: X's n-vector part in xu_ (R, no longer needed, as the output).
+  PetscCall(on_parts(X_, R_, [&](double xl, double *yl) -> PetscErrorCode {
+    PetscFunctionBeginUser;
+    PetscCall(VecCopy(xu_, du));
+    *dl = xl;
+    *yl = 0;
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

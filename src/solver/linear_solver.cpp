@@ -125,8 +125,6 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
       in.edge_dofs = assembler.model().edge_dofs();
       in.flat = scene.plate;
       in.slenderness = scene.slenderness;
-      // Newton solves a step: 1 for a linear model, about 3 otherwise (the plates measured).
-      in.solves_per_step = c.model.linear ? 1 : 3;
       in.linear = c.model.linear;
       in.steps = c.steps.steps;
       const SolveTimePrediction t = predict_solve_time(in);

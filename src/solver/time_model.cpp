@@ -11,7 +11,7 @@ SolveTimePrediction predict_solve_time(const SolveTimeInput &in) {
   SolveTimePrediction p;
   const double n = std::max(in.unknowns, 1.0);
   const double m = n / 1e6;
-  const int solves = std::max(in.solves_per_step, 1);
+  const int solves = in.linear ? 1 : kNewtonSolves;
   const int steps = std::max(in.steps, 1);
   // Direct: MUMPS's nested-dissection factorization of a surface mesh grows like n^1.25 at these
   // sizes (Scordelis-Lo 1.28e5 -> 1.26e6: 3.21 -> 56.45 s; the hemisphere alike), 44 s at 1e6

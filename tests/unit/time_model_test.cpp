@@ -27,7 +27,7 @@ struct Row {
   const char *name;
   bool edge_dofs, flat;
   double slenderness; ///< radius / thickness as the scene measures it (0: flat)
-  int solves;         ///< Newton solves (the plates: nonlinear, 3; 1: a linear model)
+  int solves;         ///< Newton solves (1: a linear model; the nonlinear plates: 3)
   double unknowns, direct, iterative;
 };
 
@@ -72,7 +72,6 @@ SolveTimeInput input(const Row &r) {
   in.edge_dofs = r.edge_dofs;
   in.flat = r.flat;
   in.slenderness = r.slenderness;
-  in.solves_per_step = r.solves;
   in.linear = r.solves == 1; // the shells' rows are linear too (their formula is fitted so)
   return in;
 }

@@ -43,6 +43,7 @@ struct RunResult {
   std::string message;          ///< why it failed ("" on success)
   bool memory_exceeded = false; ///< soft_memory: the estimate did not fit, nothing was solved
   double mesh_size = 0;         ///< the element size asked of the .geo
+  bool flat = true;             ///< the rest surface is flat (SceneGeometry::flat)
   PetscInt unknowns = 0;
   MemoryEstimate memory;             ///< the prediction for this mesh (before assembly)
   double seconds = 0;                ///< wall time of the whole run (meshing to the last file)

@@ -29,6 +29,9 @@ using Vec3 = std::array<double, 3>;
 enum class HingeEnergyKind { Shells, Willmore, Cloth };
 enum class MembraneModel { StVK, Linear, None };
 
+/// A file name's extension, lower case, with its dot (".msh"); "" when it has none.
+std::string file_extension(const std::string &path);
+
 struct MeshSettings {
   std::string file;    ///< -mesh_file, resolved against the case file's folder
   double size = 0.0;   ///< -mesh_size (0: as the .geo says)

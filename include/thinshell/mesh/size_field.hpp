@@ -36,6 +36,8 @@ private:
   std::array<int, 3> n_{};
   std::vector<int> start_, items_; ///< bucket b holds items_[start_[b] .. start_[b + 1])
   int bucket(const std::array<int, 3> &c) const { return (c[2] * n_[1] + c[1]) * n_[0] + c[0]; }
+  /// The grid cell holding a point (clamped to the grid).
+  std::array<int, 3> cell_of(const std::array<double, 3> &q) const;
 };
 
 /// The size field of an adapted mesh (Zienkiewicz and Zhu's equidistribution of the error,

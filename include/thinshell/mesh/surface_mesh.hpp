@@ -114,10 +114,6 @@ struct MeshReadOptions {
 /// scale for its first mesh. Does not mesh.
 double geometry_extent(const std::string &path);
 
-/// Whether a .msh's vertices lie in one plane (within 1e-9 of its extent); false where gmsh
-/// cannot read it.
-bool planar_msh(const std::string &path);
-
 /// Read a .msh (formats 2 and 4, ASCII or binary) or a .geo (meshed in-process) through the gmsh
 /// API; check it and orient it consistently. Throws MeshError.
 SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts = {});

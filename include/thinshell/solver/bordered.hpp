@@ -9,9 +9,10 @@
 //
 //   z_u' = K0^-1 r_u,   z_l = (r_l - c_u.z_u') / (c_l + c_u.b0),   z_u = z_u' + z_l b0,
 //
-// which is the exact inverse of the bordered matrix with K0 in place of K. Where K0 = K, GMRES
-// converges in one iteration; with the factor of an earlier iterate, in about as many as one
-// solve with K on that factor. Two separate solves (K a = r_u, K b = q) cost twice that.
+// which is the exact inverse of the bordered matrix with K0 in place of K. An (n + 1)-vector is
+// laid out as the n-vector, the last rank holding one entry more: the bordered unknown. Where K0 =
+// K, GMRES converges in one iteration; with the factor of an earlier iterate, in about as many as
+// one solve with K on that factor. Two separate solves (K a = r_u, K b = q) cost twice that.
 #pragma once
 
 #include "thinshell/petsc_compat.hpp"

@@ -135,8 +135,8 @@ public:
   /// a caller may then precondition its own Krylov solve with ksp's factor (arc-length's
   /// bordered system), asking factor_reusable() first and telling solved() after.
   bool factor_reuse() const { return factor_reuse_ && factorization_; }
-  /// ksp's factorization may precondition the next solve (the last one converged within
-  /// -solver_reuse_max_its); false: factor afresh first.
+  /// ksp's factorization may precondition the next solve (the last solve's reuse rule allowed
+  /// it); false: factor afresh first.
   bool factor_reusable() const { return reuse_next_; }
   /// A solve preconditioned by ksp's factorization outside ksp (`reused`: not factored for
   /// it), counted like ksp's own; `keep`: the next may reuse the factor (the caller's rule).

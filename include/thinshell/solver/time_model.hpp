@@ -11,16 +11,20 @@
 
 namespace thinshell {
 
+/// Newton solves a load step the model assumes for a nonlinear model (the plates measured: 2-3).
+constexpr int kNewtonSolves = 3;
+
 /// What the model needs of a case.
 struct SolveTimeInput {
   double unknowns = 0;
   int ranks = 1;
-  bool edge_dofs = false;  ///< edge unknowns (morley): the field split; else BoomerAMG
-  bool flat = false;       ///< a flat rest surface
-  double slenderness = 0;  ///< curved: the curvature radius over the thinnest section's thickness
-  int solves_per_step = 1; ///< Newton solves a load step (1 for a linear model)
-  bool linear = false;     ///< a linear model: its one solve to 1e-10 (Newton's: Eisenstat-Walker)
-  int steps = 1;           ///< load steps
+  bool edge_dofs = false; ///< edge unknowns (morley): the field split; else BoomerAMG
+  bool flat = false;      ///< a flat rest surface
+  double slenderness = 0; ///< curved: the curvature radius over the thinnest section's thickness
+  /// A linear model: one solve a step, to 1e-10; else kNewtonSolves a step (Newton's, to
+  /// Eisenstat-Walker's tolerance on the iterative path).
+  bool linear = false;
+  int steps = 1; ///< load steps
 };
 
 /// The model's answer, in seconds of this machine (the ratio is what auto compares).
