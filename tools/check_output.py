@@ -35,7 +35,8 @@ Reads solution.xdmf with xml.etree, follows its HDF5 references with h5py and ch
 With --compare OTHER_DIR, OTHER_DIR is checked the same way and then compared: same mesh arrays
 (exactly), same load factors, converged flags and step counts; displacements, edge rotations,
 fields, probe values and energies equal to --rtol (relative to the largest component of the
-step's displacement or field, or to the energy's magnitude).
+step's displacement or field, or to the energy's magnitude); with --krylov-within N, the two
+runs' Krylov iterations within N of each other.
 Exits 0 when everything holds, 1 with a message naming the file and the mismatch otherwise.
 """
 
@@ -804,6 +805,9 @@ def main():
                     help="with --compare: compare FIELD relative to at least VALUE (a field whose "
                          "values are all round-off, such as the moments of a free plate under a "
                          "temperature change, against the scale they would have)")
+    ap.add_argument("--krylov-within", type=int, default=None, metavar="N",
+                    help="with --compare: the two runs' Krylov iterations (summary.json "
+                         "solver.krylov_iterations, all solves) differ by at most N")
     args = ap.parse_args()
     floors = {}
     for item in args.floor:
@@ -815,6 +819,13 @@ def main():
         if args.compare:
             b = Output(args.compare, args.probe_tol, log)
             compare(a, b, args.rtol, log, floors)
+            if args.krylov_within is not None:
+                ka = a.summary["solver"]["krylov_iterations"]
+                kb = b.summary["solver"]["krylov_iterations"]
+                if abs(ka - kb) > args.krylov_within:
+                    raise CheckError(f"Krylov iterations {ka} ({args.dir}) and {kb} "
+                                     f"({args.compare}) differ by more than {args.krylov_within}")
+                log(f"Krylov iterations {ka} and {kb}, within {args.krylov_within}")
     except CheckError as e:
         print(f"check_output.py: FAILED: {e}", file=sys.stderr)
         return 1

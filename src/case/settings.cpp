@@ -435,6 +435,9 @@ const std::vector<const char *> &PetscChoices::names() {
                                               "-fieldsplit_u_pc_type",
                                               "-fieldsplit_u_mg_levels_ksp_chebyshev_esteig",
                                               "-fieldsplit_u_pc_gamg_threshold",
+                                              "-fieldsplit_u_pc_gamg_reuse_interpolation",
+                                              "-fieldsplit_u_pc_gamg_use_sa_esteig",
+                                              "-mat_product_clear",
                                               "-fieldsplit_r_pc_type",
                                               "-fieldsplit_r_pc_sor_local_symmetric"};
   return n;

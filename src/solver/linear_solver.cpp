@@ -6,6 +6,7 @@
 
 #include "thinshell/io/json.hpp"
 #include "thinshell/solver/memory.hpp"
+#include "thinshell/solver/split_preconditioner.hpp"
 #include "thinshell/solver/time_model.hpp"
 
 #include <algorithm>
@@ -196,8 +197,16 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
       // displacements: on Scordelis-Lo (t/R 1e-2) 385-975 CG iterations from 1.2e4 to 1.3e5
       // unknowns, against 43-96 to 2e5 with the split; on the pinched hemisphere 1312 against
       // 136 at 7e4, 8x faster (docs/SCALING.md, The default model's preconditioner).
-      PetscCall(PCSetType(pc, PCFIELDSPLIT));
-      PetscCall(default_option(user_, "-pc_fieldsplit_type", "symmetric_multiplicative"));
+      // thinshell's own sweep (split_preconditioner.hpp) unless the user names PCFieldSplit's
+      // composition: the same iterations without PCFieldSplit's copy of A's rows (0.37 GB a
+      // rank at 1e6 unknowns).
+      split_ = !user_.given("-pc_fieldsplit_type");
+      PetscCall(PCSetType(pc, split_ ? PCSHELL : PCFIELDSPLIT));
+      // GAMG keeps the data of each level's Galerkin product for a later product with the same
+      // prolongator, which its setup never makes (it rebuilds the hierarchy on a new operator
+      // unless -pc_gamg_reuse_interpolation): freed, 0.45 GB a rank at 1e6 unknowns.
+      if (!user_.given("-fieldsplit_u_pc_gamg_reuse_interpolation"))
+        PetscCall(default_option(user_, "-mat_product_clear", "true"));
       PetscCall(default_option(user_, "-fieldsplit_u_pc_type", "gamg"));
       // Chebyshev smoothing up to 1.2 times GAMG's estimate of the largest eigenvalue (PETSc:
       // 1.1): with the loaded cantilever's tangent the default bound left the smoother
@@ -205,6 +214,12 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
       // at its second step); 1-3 % more iterations on the shells.
       PetscCall(
           default_option(user_, "-fieldsplit_u_mg_levels_ksp_chebyshev_esteig", "0,0.1,0,1.2"));
+      // The smoothers' bound from their own estimate on each level's operator, not from the
+      // one GAMG makes for smoothing its prolongators: on the stressed tangent of a clamped
+      // plate in large deflection (-load_pressure 30, h 0.03) the latter was low, the smoother
+      // diverged and the preconditioner was indefinite (CG: DIVERGED_INDEFINITE_PC at the third
+      // Newton solve, and Newton failed at every cutback where the direct path took 7 iterations).
+      PetscCall(default_option(user_, "-fieldsplit_u_pc_gamg_use_sa_esteig", "false"));
       // Couplings below 0.05 of the strongest dropped from the aggregation graph: on thin shells
       // the membrane couplings dominate and the aggregates then follow them (Scordelis-Lo at 5e4
       // unknowns, t/R 1e-3: 323 iterations instead of 724; t/R 1e-4: 2220, where without it CG
@@ -252,6 +267,10 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
 PetscErrorCode LinearSolver::pre_solve(KSP ksp, Vec b, Vec x, void *ctx) {
   auto *s = static_cast<LinearSolver *>(ctx);
   PetscFunctionBeginUser;
+  if (s->resolving_) { // post_solve's repeat on a fresh setup: the same tolerances
+    ++s->factorizations_;
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   if (s->newton_) {
     PetscBool ew = PETSC_FALSE;
     PetscCall(SNESKSPGetUseEW(s->newton_, &ew));
@@ -304,6 +323,24 @@ PetscErrorCode LinearSolver::post_solve(KSP ksp, Vec b, Vec x, void *ctx) {
   PetscInt its;
   KSPConvergedReason r;
   PetscFunctionBeginUser;
+  if (s->resolving_) PetscFunctionReturn(PETSC_SUCCESS);
+  // A solve that failed on a reused setup (or factorization) is repeated at once on a fresh one:
+  // Newton would otherwise take the failed solve's update. The split's sweep with the blocks of
+  // an earlier tangent is indefinite where the tangent stiffened much since (a plate in large
+  // deflection: CG stopped after 2 iterations, DIVERGED_INDEFINITE_PC, and Newton diverged).
+  PetscCall(KSPGetConvergedReason(ksp, &r));
+  if (r < 0 && s->reused_ && !s->user_lag_) {
+    PetscCall(KSPGetIterationNumber(ksp, &its));
+    ++s->solves_;
+    s->krylov_its_ += its;
+    ++s->repeated_;
+    PetscCall(KSPSetReusePreconditioner(ksp, PETSC_FALSE));
+    s->resolving_ = true;
+    const PetscErrorCode e = KSPSolve(ksp, b, x);
+    s->resolving_ = false;
+    PetscCall(e);
+    s->reused_ = false;
+  }
   if (s->newton_) {
     PetscBool ew = PETSC_FALSE;
     PetscCall(SNESKSPGetUseEW(s->newton_, &ew));
@@ -381,15 +418,22 @@ PetscErrorCode LinearSolver::finish(KSP ksp, Assembler &assembler) {
   PetscBool bddc;
   PetscCall(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCBDDC, &bddc));
   if (amg || bddc) PetscCall(assembler.attach_near_null_space());
-  PetscBool split;
+  PetscBool split, shell;
   PetscCall(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCFIELDSPLIT, &split));
-  if (split && assembler.model().edge_dofs()) {
-    // -pc_type fieldsplit: the displacements ("u", near null space the rigid-body modes) and
-    // the edge rotations ("r"), for -fieldsplit_u_* and -fieldsplit_r_* options.
+  PetscCall(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCSHELL, &shell));
+  split_ = split_ && shell && !user_.user_solver();
+  if ((split || split_) && assembler.model().edge_dofs()) {
+    // The displacements ("u", near null space the rigid-body modes) and the edge rotations
+    // ("r"), for -fieldsplit_u_* and -fieldsplit_r_* options: thinshell's sweep, or
+    // -pc_type fieldsplit (or -pc_fieldsplit_type) PETSc's.
     IS u, r;
     PetscCall(assembler.field_splits(&u, &r));
-    PetscCall(PCFieldSplitSetIS(pc, "u", u));
-    PetscCall(PCFieldSplitSetIS(pc, "r", r));
+    if (split_) {
+      PetscCall(split_preconditioner_set(pc, u, r));
+    } else {
+      PetscCall(PCFieldSplitSetIS(pc, "u", u));
+      PetscCall(PCFieldSplitSetIS(pc, "r", r));
+    }
     PetscCall(ISDestroy(&u));
     PetscCall(ISDestroy(&r));
   }
@@ -443,7 +487,8 @@ PetscErrorCode LinearSolver::finish(KSP ksp, Assembler &assembler) {
   description_ = factored ? std::string("direct: ") + (solver ? solver : "petsc") + " " +
                                 (cholesky ? "Cholesky (LDL^T)" : "LU") +
                                 (factor_reuse_ ? std::string(", reused under ") + ksptype : "")
-                          : std::string("iterative: ") + ksptype + " + " + pctype +
+                          : std::string("iterative: ") + ksptype + " + " +
+                                (split_ ? "fieldsplit" : pctype) +
                                 (rate_reuse_ ? ", setup reused within a load step" : "");
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -456,7 +501,8 @@ std::string LinearSolver::summary_json() const {
                        {"pc_reuse", json::boolean(rate_reuse_)},
                        {"solves", json::integer(solves_)},
                        {"setups", json::integer(factorizations_)},
-                       {"krylov_iterations", json::integer(krylov_its_)}});
+                       {"krylov_iterations", json::integer(krylov_its_)},
+                       {"repeated_solves", json::integer(repeated_)}});
 }
 
 } // namespace thinshell

@@ -239,8 +239,9 @@ PetscErrorCode Newton::setup(const Case &c, Model &model, Assembler &assembler,
     // iterations without convergence in its first step); capped at 1e-2 they converge like
     // exact Newton, in 1-1.3 times its iterations and 0.6-0.85 times its solve time (the roll-up,
     // the cantilever, iterative and bddc). -snes_ksp_ew_* options override.
-    if (pctype && (std::strcmp(pctype, PCHYPRE) == 0 || std::strcmp(pctype, PCBDDC) == 0 ||
-                   std::strcmp(pctype, PCFIELDSPLIT) == 0)) {
+    if (linear_.split() ||
+        (pctype && (std::strcmp(pctype, PCHYPRE) == 0 || std::strcmp(pctype, PCBDDC) == 0 ||
+                    std::strcmp(pctype, PCFIELDSPLIT) == 0))) {
       PetscCall(SNESKSPSetUseEW(snes_, PETSC_TRUE));
       PetscCall(SNESKSPSetParametersEW(snes_, PETSC_DEFAULT, 1e-2, 1e-2, PETSC_DEFAULT,
                                        PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT));

@@ -513,8 +513,35 @@ endforeach()
 # edge rotations; and the loaded cantilever (its stressed tangent made GAMG's default Chebyshev
 # bound an indefinite preconditioner) converges on that path.
 solver_expect(solver_iterative_split_plate_clamped_morley_np2
-  MATCH "divergence=1e\\+50.*FieldSplit with SYMMETRIC_MULTIPLICATIVE composition: total splits = 2.*type: gamg.*transform: .0. 0.1. 0. 1.2.*has attached near null space.*Split number 1.*type: sor"
+  MATCH "divergence=1e\\+50.*field split, symmetric block Gauss-Seidel .u, r, u., residuals from the operator.*split u:.*type: gamg.*transform: .0. 0.1. 0. 1.2.*has attached near null space.*split r:.*type: sor"
   ARGS ${EX}/plate_clamped.yaml -solver iterative -ksp_view)
+# thinshell's split sweep (src/solver/split_preconditioner.cpp) is PCFieldSplit's symmetric
+# multiplicative composition without its copy of A's rows: on a large-deflection plate (Newton, a
+# setup per load step, reuse within it) the same answer to 1e-8 in the same Krylov iterations
+# (within 2: the residuals are summed in another order) as PETSc's PCFieldSplit.
+foreach(split sweep petsc)
+  if(split STREQUAL "petsc")
+    set(split_args -pc_fieldsplit_type symmetric_multiplicative)
+  else()
+    set(split_args)
+  endif()
+  thinshell_test(solver_split_${split}_np2 NP 2
+                 ARGS ${EX}/plate_clamped.yaml -mesh_size 0.03 -load_pressure 300 -load_steps 2
+                      -solver iterative ${SOLVER_TIGHT} ${split_args}
+                 OUTPUT ${RUN}/solver_split_${split}_np2 ${SOLVERS} TIMEOUT 300)
+endforeach()
+thinshell_test(solver_split_sweep_same_as_fieldsplit
+               COMMAND ${CHECK_OUT} ${RUN}/solver_split_sweep_np2
+                       --compare ${RUN}/solver_split_petsc_np2 --rtol 1e-8 --krylov-within 2
+               ${SOLVERS} TIMEOUT 120
+               REQUIRES solver_split_sweep_np2 solver_split_petsc_np2)
+# GAMG's Galerkin products are freed after their numeric phase (-mat_product_clear), except
+# where the user asks GAMG to reuse its prolongators (which need them on the next setup).
+thinshell_test(solver_split_gamg_reuse_interpolation_np2 NP 2
+               ARGS ${EX}/plate_clamped.yaml -mesh_size 0.03 -load_pressure 300 -load_steps 2
+                    -solver iterative -solver_pc_reuse false
+                    -fieldsplit_u_pc_gamg_reuse_interpolation true
+               OUTPUT ${RUN}/solver_split_gamg_reuse_interpolation_np2 ${SOLVERS} TIMEOUT 300)
 # The split's own options are the user's to change (PETSc options override the policy): each of
 # thinshell's defaults there is replaced, none overwritten.
 solver_expect(solver_iterative_split_user_options_np2

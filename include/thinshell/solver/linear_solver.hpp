@@ -79,6 +79,8 @@ public:
   /// The chosen path preconditions with PCBDDC: the KSP's preconditioning matrix must be the
   /// assembler's subdomain matrix (set up before finish).
   bool needs_subdomain_matrix() const { return bddc_; }
+  /// The path's preconditioner is thinshell's field split (split_preconditioner.hpp).
+  bool split() const { return split_; }
   /// The next solve factors afresh (when the path has a factorization to reuse).
   void refactor_next() { reuse_next_ = false; }
   /// The solves that follow are Newton's, inside SNESSolve of `snes` (null: no longer): their
@@ -206,6 +208,7 @@ private:
   // reuse_: some reuse is on (set_defaults: the one the path asks for; finish: factor_reuse_ ||
   // rate_reuse_, what the solver the options made can do).
   bool direct_ = false, bddc_ = false, symmetric_ = true, reuse_ = false, reuse_next_ = false;
+  bool split_ = false;         // thinshell's field split sweep (edge unknowns, iterative path)
   bool factor_reuse_ = false;  // a factorization reused under a Krylov method (direct path)
   bool factorization_ = false; // the PC is LU or Cholesky
   bool eigen_stability_ = false, stability_iterative_ = true, linear_ = false;
@@ -225,6 +228,8 @@ private:
   double base_abstol_ = -1; // the KSP's absolute tolerance when the Newton solve began
   double fresh_rate_ = 0;
   long factorizations_ = 0, solves_ = 0, krylov_its_ = 0;
+  long repeated_ = 0;      // failed solves on a reused setup, repeated on a fresh one
+  bool resolving_ = false; // post_solve is repeating a failed solve (the hooks stand aside)
 };
 
 } // namespace thinshell
