@@ -14,9 +14,9 @@
 // state (for its inertia and the next predictor's tangent). On the direct path with factor reuse
 // the corrector solves that linearization as one bordered system of n + 1 unknowns, by GMRES
 // preconditioned by the kept factorization (block elimination, src/solver/bordered.cpp): one
-// Krylov solve an iteration instead of two, its factorization kept while a solve on it takes
-// less time than the last factorization took (a timed rule: on a machine whose speed varies the
-// count of factorizations may vary, the converged states not beyond Newton's tolerance); on the
+// Krylov solve an iteration instead of two, its factorization kept while a solve on it takes at
+// most kBorderedReuseMaxIts GMRES iterations (a count, not a time: the same run makes the same
+// choices on any machine); on the
 // other paths the two solves above, the factorization (or setup) kept while they converge in a
 // few iterations (-solver_reuse_max_its), and factor afresh where they do not. Predictor: the
 // tangent (b, 1) at (u_n, l_n), scaled to arc length ds, with the sign that keeps it pointing the
@@ -39,6 +39,13 @@
 namespace thinshell {
 
 namespace {
+
+// The bordered corrector keeps its factorization while a solve on it takes at most this many
+// GMRES iterations. On the hinged roof at 7.3e4 unknowns (one rank) an iteration on the kept
+// factor cost 0.07 s against 0.83-0.99 s a factorization, 12-14 iterations; the solves there took
+// 4-9 (the first of a step, at the predictor, the most). A larger mesh's factorization costs
+// relatively more (n^1.25 against a solve's n log n), so the bound errs towards factoring.
+constexpr int kBorderedReuseMaxIts = 12;
 
 class ArcLengthAnalysis : public Analysis {
 public:
@@ -76,24 +83,12 @@ private:
       dprev_ = nullptr;
   double u02_ = 1.0, qnorm_ = 0.0;
   BorderedSolver bordered_; ///< the corrector's update on the direct path (factor reuse)
-  /// factor_tangent, timed: the last factorization's seconds (the slowest rank's).
-  PetscErrorCode factor(Vec u, double lambda);
-  double factor_seconds_ = 0;
+  PetscErrorCode factor(Vec u, double lambda) { return factor_tangent(u, lambda); }
 };
 
 ArcLengthAnalysis::~ArcLengthAnalysis() {
   for (Vec *v : {&un_, &q_, &b_, &a_, &r_, &du_, &dprev_})
     VecDestroy(v);
-}
-
-PetscErrorCode ArcLengthAnalysis::factor(Vec u, double lambda) {
-  PetscFunctionBeginUser;
-  double t = MPI_Wtime();
-  PetscCall(factor_tangent(u, lambda));
-  t = MPI_Wtime() - t;
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &t, 1, MPI_DOUBLE, MPI_MAX, model_->mesh().comm));
-  factor_seconds_ = t;
-  PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 PetscErrorCode ArcLengthAnalysis::sdot(Vec x, double a, Vec y, double b, double *r) const {
@@ -207,8 +202,7 @@ PetscErrorCode ArcLengthAnalysis::correct(double &lambda, double ln, double ds, 
       // c_l = 2 (l - l_n).
       PetscCall(VecCopy(du_, b_));
       PetscCall(VecScale(b_, 2.0 / u02_));
-      // The factor is kept while a solve on it takes less time than a factorization took
-      // (each is the slowest rank's): then one more iteration on it costs less than factoring.
+      // The factor is kept while a solve on it takes at most kBorderedReuseMaxIts iterations.
       BorderedSolver::Result br;
       for (int attempt = 0; attempt < 2; ++attempt) {
         const bool fresh = attempt > 0 || !ls.factor_reusable();
@@ -217,12 +211,10 @@ PetscErrorCode ArcLengthAnalysis::correct(double &lambda, double ln, double ds, 
         else
           PetscCall(update_tangent(u_, lambda));
         PetscCall(assembler_->load_vector(u_, lambda, q_));
-        double t = MPI_Wtime();
         PetscCall(bordered_.solve(ksp(), ls.factorizations(), q_, b_, 2.0 * dl, r_, -cval, a_,
                                   &dlam, &br));
-        t = MPI_Wtime() - t;
-        PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &t, 1, MPI_DOUBLE, MPI_MAX, comm));
-        ls.solved(br.iterations, !fresh, br.converged && !br.singular && t <= factor_seconds_);
+        ls.solved(br.iterations, !fresh,
+                  br.converged && !br.singular && br.iterations <= kBorderedReuseMaxIts);
         if ((br.converged && !br.singular) || fresh) break;
       }
       if (br.singular) {
