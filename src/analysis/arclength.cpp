@@ -227,17 +227,14 @@ PetscErrorCode ArcLengthAnalysis::correct(double &lambda, double ln, double ds, 
       }
     } else {
       // K at this iterate (its factorization reused while the solves converge fast), two solves;
-      // a solve that failed with a reused factorization is repeated with a fresh one.
+      // a solve that failed with a reused factorization is repeated with a fresh one (by the
+      // linear solver's hook: LinearSolver::post_solve).
       PetscCall(update_tangent(u_, lambda));
       PetscCall(assembler_->load_vector(u_, lambda, q_));
       auto solve = [&](Vec rhs, Vec x, KSPConvergedReason *kr) -> PetscErrorCode {
         PetscFunctionBeginUser;
         PetscCall(KSPSolve(ksp(), rhs, x));
         PetscCall(KSPGetConvergedReason(ksp(), kr));
-        if (*kr <= 0 && ls.last_reused()) {
-          PetscCall(KSPSolve(ksp(), rhs, x)); // the failed solve asked for a fresh setup
-          PetscCall(KSPGetConvergedReason(ksp(), kr));
-        }
         PetscFunctionReturn(PETSC_SUCCESS);
       };
       KSPConvergedReason k1, k2;

@@ -118,6 +118,9 @@ PetscErrorCode LoadControlAnalysis::run(ResultWriter *writer, SolveOutcome &out,
       bool ok = nr.converged;
       StepRecord rec;
       if (ok) {
+        // Every step's first solve sets the preconditioner up afresh: the last one's is freed
+        // before the step is recorded (the recovery's memory then does not add to it).
+        PetscCall(newton_.linear_solver().release_setup(ksp()));
         std::vector<double> local;
         PetscCall(assembler_->local_values(u_, lam, local));
         model_->accept(local.data());

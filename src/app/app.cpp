@@ -1,5 +1,6 @@
 #include "thinshell/app/app.hpp"
 
+#include "exit_check.hpp"
 #include "thinshell/app/accuracy.hpp"
 #include "thinshell/app/run.hpp"
 
@@ -509,6 +510,8 @@ int run(int argc, char **argv) {
   if (SlepcInitialize(&pargc, &pargv, nullptr, help.c_str())) return 1;
   PetscPushErrorHandler(error_handler, nullptr);
   install_interrupt_handlers();
+  MPI_Comm exit_comm; // for all_ranks_failed only
+  MPI_Comm_dup(MPI_COMM_WORLD, &exit_comm);
   int status = 0;
   PetscErrorCode ierr;
   try {
@@ -542,9 +545,23 @@ int run(int argc, char **argv) {
     // job's other processes.
     std::fflush(stdout);
     std::fflush(stderr);
+    PetscMPIInt size = 1;
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+    if (size > 1 && !all_ranks_failed(exit_comm, 10.0)) {
+      PetscMPIInt rank = 0;
+      MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+      std::fprintf(stderr,
+                   "thinshell: the error above stopped rank %d while other ranks went on (they "
+                   "did not reach it within 10 s): aborting the job; the files saved before are "
+                   "intact\n",
+                   rank);
+      std::fflush(stderr);
+      MPI_Abort(MPI_COMM_WORLD, ierr == PETSC_ERR_USER_INPUT ? 2 : 1);
+    }
     // Unused-option warnings at finalize would only repeat the error.
     PetscOptionsSetValue(nullptr, "-options_left", "0");
   }
+  MPI_Comm_free(&exit_comm);
   SlepcFinalize();
   if (ierr == 0) return status;
   return ierr == PETSC_ERR_USER_INPUT ? 2 : 1;

@@ -251,7 +251,12 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
     // Newton step as 26 to a true 1e-2 (the membrane part of the residual weighs little in the
     // preconditioned norm); with EW's default tolerances on the preconditioned norm the first
     // step left a residual 255 times |F0| and Newton took 12 iterations.
-    if (!user_ksp && !minres && (bddc_path || !c.model.linear)) {
+    // The linear model's one solve too: its answer is tested on the true residual (sqrt of
+    // -snes_rtol), which the preconditioned norm does not bound. Scordelis-Lo at 4e6 unknowns
+    // (the split): the preconditioned residual down 1e-10 in 156 iterations left a true one of
+    // 5.4e-5 |F0|, above the test (3.2e-5), and the run failed; on the true residual 253
+    // iterations, probe within 3.3e-5 of the reference.
+    if (!user_ksp && !minres) {
       PetscCall(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED));
       if (gmres) PetscCall(KSPSetPCSide(ksp, PC_RIGHT));
     }
@@ -490,6 +495,16 @@ PetscErrorCode LinearSolver::finish(KSP ksp, Assembler &assembler) {
                           : std::string("iterative: ") + ksptype + " + " +
                                 (split_ ? "fieldsplit" : pctype) +
                                 (rate_reuse_ ? ", setup reused within a load step" : "");
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode LinearSolver::release_setup(KSP ksp) {
+  PC pc;
+  PetscFunctionBeginUser;
+  if (!split_ || eigen_stability_) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(KSPGetPC(ksp, &pc));
+  if (is_split_preconditioner(pc)) PetscCall(split_preconditioner_release(pc));
+  reuse_next_ = false;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

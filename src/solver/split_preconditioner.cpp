@@ -35,6 +35,8 @@ PetscErrorCode setup(PC pc) {
     PetscObject nsp = nullptr;
     PetscCall(PetscObjectQuery(reinterpret_cast<PetscObject>(s->u), "nearnullspace", &nsp));
     if (nsp) PetscCall(MatSetNearNullSpace(s->Auu, reinterpret_cast<MatNullSpace>(nsp)));
+  }
+  if (!s->t) {
     PetscCall(MatCreateVecs(P, nullptr, &s->t));
     PetscCall(MatCreateVecs(s->Auu, nullptr, &s->wu));
     PetscCall(MatCreateVecs(s->Arr, nullptr, &s->wr));
@@ -65,6 +67,7 @@ PetscErrorCode apply(PC pc, Vec x, Vec y) {
   Mat A;
   PetscFunctionBeginUser;
   PetscCall(get(pc, &s));
+  if (!s->Auu) PetscCall(setup(pc)); // released since the last setup
   PetscCall(PCGetOperators(pc, &A, nullptr));
   PetscCall(VecSet(y, 0.0));
   PetscCall(solve_add(pc, s->ku, s->u, x, y, s->wu));
@@ -101,15 +104,22 @@ PetscErrorCode view(PC pc, PetscViewer v) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+// The setup: the sub-solvers and the diagonal blocks.
+PetscErrorCode free_setup(Split *s) {
+  PetscFunctionBeginUser;
+  PetscCall(KSPDestroy(&s->ku));
+  PetscCall(KSPDestroy(&s->kr));
+  PetscCall(MatDestroy(&s->Auu));
+  PetscCall(MatDestroy(&s->Arr));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode destroy(PC pc) {
   Split *s = nullptr;
   PetscFunctionBeginUser;
   PetscCall(get(pc, &s));
   if (!s) PetscFunctionReturn(PETSC_SUCCESS);
-  PetscCall(KSPDestroy(&s->ku));
-  PetscCall(KSPDestroy(&s->kr));
-  PetscCall(MatDestroy(&s->Auu));
-  PetscCall(MatDestroy(&s->Arr));
+  PetscCall(free_setup(s));
   PetscCall(VecDestroy(&s->t));
   PetscCall(VecDestroy(&s->wu));
   PetscCall(VecDestroy(&s->wr));
@@ -150,6 +160,18 @@ PetscErrorCode split_preconditioner_set(PC pc, IS u, IS r) {
   PetscCall(PCShellSetApply(pc, apply));
   PetscCall(PCShellSetView(pc, view));
   PetscCall(PCShellSetDestroy(pc, destroy));
+  PetscCall(sub_solver(pc, "fieldsplit_u_", &s->ku));
+  PetscCall(sub_solver(pc, "fieldsplit_r_", &s->kr));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode split_preconditioner_release(PC pc) {
+  Split *s = nullptr;
+  PetscFunctionBeginUser;
+  PetscCall(get(pc, &s));
+  if (!s) PetscFunctionReturn(PETSC_SUCCESS);
+  // New sub-solvers (KSPReset leaves GAMG's level solvers holding the old levels' sizes).
+  PetscCall(free_setup(s));
   PetscCall(sub_solver(pc, "fieldsplit_u_", &s->ku));
   PetscCall(sub_solver(pc, "fieldsplit_r_", &s->kr));
   PetscFunctionReturn(PETSC_SUCCESS);

@@ -81,6 +81,11 @@ public:
   bool needs_subdomain_matrix() const { return bddc_; }
   /// The path's preconditioner is thinshell's field split (split_preconditioner.hpp).
   bool split() const { return split_; }
+  /// Free the iterative path's preconditioner setup (thinshell's field split: its blocks and
+  /// hierarchy) between load steps, which each start with a fresh one: the step's recording (the
+  /// recovered resultants, the output) then runs without it. Not where the stability check
+  /// needs it (eigen_stability). Nothing on the other paths.
+  PetscErrorCode release_setup(KSP ksp);
   /// The next solve factors afresh (when the path has a factorization to reuse).
   void refactor_next() { reuse_next_ = false; }
   /// The solves that follow are Newton's, inside SNESSolve of `snes` (null: no longer): their
@@ -129,9 +134,6 @@ public:
     fresh_rate_known_ = false;
     ++factorizations_;
   }
-
-  /// The last solve used a reused factorization (or preconditioner setup).
-  bool last_reused() const { return reused_; }
 
   /// The direct path reuses its factorization under a Krylov method (-solver_factor_reuse):
   /// a caller may then precondition its own Krylov solve with ksp's factor (arc-length's

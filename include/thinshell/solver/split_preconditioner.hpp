@@ -10,7 +10,7 @@
 // (-fieldsplit_r_*). It is PCFieldSplit's symmetric_multiplicative composition, except that the
 // residuals come from the whole operator's product: PCFieldSplit keeps a copy of the rows of A
 // for each field (about one more A), this keeps only the diagonal blocks. One extra product
-// with A a sweep; 1.49 against 1.86 GB a rank at 1e6 unknowns (docs/SCALING.md).
+// with A a sweep; 1.48 against 1.86 GB a rank on the plate at 1e6 unknowns (docs/SCALING.md).
 #pragma once
 
 #include "thinshell/petsc_compat.hpp"
@@ -23,6 +23,10 @@ namespace thinshell {
 /// partition the rows; each rank's part of each contiguous). The sub-solvers take their options
 /// under pc's prefix followed by fieldsplit_u_ and fieldsplit_r_ (KSPPREONLY by default).
 PetscErrorCode split_preconditioner_set(PC pc, IS u, IS r);
+
+/// Free the sweep's setup (the diagonal blocks, the sub-solvers' hierarchies); the next setup, or
+/// the next application, rebuilds it from pc's operators.
+PetscErrorCode split_preconditioner_release(PC pc);
 
 /// pc is a split sweep that split_preconditioner_set made.
 bool is_split_preconditioner(PC pc);
