@@ -528,7 +528,8 @@ foreach(split sweep petsc)
   thinshell_test(solver_split_${split}_np2 NP 2
                  ARGS ${EX}/plate_clamped.yaml -mesh_size 0.03 -load_pressure 300 -load_steps 2
                       -solver iterative ${SOLVER_TIGHT} ${split_args}
-                 OUTPUT ${RUN}/solver_split_${split}_np2 ${SOLVERS} TIMEOUT 300)
+                 OUTPUT ${RUN}/solver_split_${split}_np2 ${SOLVERS} TIMEOUT 300
+                 FIXTURE solver_split_${split}_np2)
 endforeach()
 thinshell_test(solver_split_sweep_same_as_fieldsplit
                COMMAND ${CHECK_OUT} ${RUN}/solver_split_sweep_np2
