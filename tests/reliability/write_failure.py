@@ -14,7 +14,7 @@
           than the third step needs (needs root and mount; otherwise the test is skipped: exit 77);
    moved  the output folder is renamed away (a folder that is gone).
 3. The failed run must exit 1 by itself, with exactly one line 'thinshell: error:' that names
-   solution.h5 (or the folder) and the reason (errno's text), no PETSc traceback, no signal, no
+   solution.h5 or summary.json (or the folder) and the reason (errno's text), no PETSc traceback, no signal, no
    core dump; every step it saved must be readable and equal to the reference's (1e-12), no
    *.tmp left beside them, and summary.json (where there was room) must say converged false
    with the message of the step that could not be saved.
@@ -172,8 +172,10 @@ def main():
         line = errors[0]
         if reason not in line:
             fail(f"the error line does not give the reason '{reason}': {line}")
-        if args.mode != "moved" and "solution.h5" not in line:
-            fail(f"the error line does not name solution.h5: {line}")
+        # The file system may fill at summary.json's write as well as at solution.h5's (the
+        # filler races with the run's writes): either is named.
+        if args.mode != "moved" and "solution.h5" not in line and "summary.json" not in line:
+            fail(f"the error line names neither solution.h5 nor summary.json: {line}")
         for n in NOISE:
             if n in text:
                 fail(f"the output holds '{n}'")
