@@ -89,7 +89,6 @@ bool group_word(const char *name) {
   return false;
 }
 
-
 // -accuracy remeshes the .geo at smaller and smaller sizes (or splits a .msh's triangles) and
 // estimates the probes' errors.
 PetscErrorCode check_accuracy_case(MPI_Comm comm, const Case &c) {

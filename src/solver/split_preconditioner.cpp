@@ -24,10 +24,10 @@ PetscErrorCode get(PC pc, Split **s) {
 
 PetscErrorCode setup(PC pc) {
   Split *s = nullptr;
-  Mat A, P;
+  Mat P;
   PetscFunctionBeginUser;
   PetscCall(get(pc, &s));
-  PetscCall(PCGetOperators(pc, &A, &P));
+  PetscCall(PCGetOperators(pc, nullptr, &P));
   const MatReuse reuse = s->Auu ? MAT_REUSE_MATRIX : MAT_INITIAL_MATRIX;
   PetscCall(MatCreateSubMatrix(P, s->u, s->u, reuse, &s->Auu));
   PetscCall(MatCreateSubMatrix(P, s->r, s->r, reuse, &s->Arr));
@@ -144,6 +144,14 @@ PetscErrorCode sub_solver(PC pc, const char *field, KSP *k) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+// The two sub-solvers, configured from the options.
+PetscErrorCode sub_solvers(PC pc, Split *s) {
+  PetscFunctionBeginUser;
+  PetscCall(sub_solver(pc, "fieldsplit_u_", &s->ku));
+  PetscCall(sub_solver(pc, "fieldsplit_r_", &s->kr));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 } // namespace
 
 PetscErrorCode split_preconditioner_set(PC pc, IS u, IS r) {
@@ -160,8 +168,7 @@ PetscErrorCode split_preconditioner_set(PC pc, IS u, IS r) {
   PetscCall(PCShellSetApply(pc, apply));
   PetscCall(PCShellSetView(pc, view));
   PetscCall(PCShellSetDestroy(pc, destroy));
-  PetscCall(sub_solver(pc, "fieldsplit_u_", &s->ku));
-  PetscCall(sub_solver(pc, "fieldsplit_r_", &s->kr));
+  PetscCall(sub_solvers(pc, s));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -172,8 +179,7 @@ PetscErrorCode split_preconditioner_release(PC pc) {
   if (!s) PetscFunctionReturn(PETSC_SUCCESS);
   // New sub-solvers (KSPReset leaves GAMG's level solvers holding the old levels' sizes).
   PetscCall(free_setup(s));
-  PetscCall(sub_solver(pc, "fieldsplit_u_", &s->ku));
-  PetscCall(sub_solver(pc, "fieldsplit_r_", &s->kr));
+  PetscCall(sub_solvers(pc, s));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
