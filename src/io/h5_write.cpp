@@ -177,6 +177,104 @@ void append_modes_h5(const std::string &path, const std::vector<double> &load_fa
   file.close("cannot close the file");
 }
 
+namespace {
+
+/// Copy the attributes of src onto dst, raw (each read and written in its own file type).
+void copy_attributes(hid_t src, hid_t dst, const std::string &what) {
+  H5O_info_t info;
+  h5_check(H5Oget_info(src, &info), "cannot query " + what);
+  for (hsize_t a = 0; a < info.num_attrs; ++a) {
+    H5Id attr(H5Aopen_by_idx(src, ".", H5_INDEX_NAME, H5_ITER_INC, a, H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose, "cannot open an attribute of " + what);
+    const ssize_t len = H5Aget_name(attr, 0, nullptr);
+    std::string name(static_cast<std::size_t>(std::max<ssize_t>(len, 0)), '\0');
+    H5Aget_name(attr, name.size() + 1, name.data());
+    H5Id type(H5Aget_type(attr), H5Tclose, "cannot query attribute " + name);
+    H5Id space(H5Aget_space(attr), H5Sclose, "cannot query attribute " + name);
+    const hssize_t n = H5Sget_simple_extent_npoints(space);
+    std::vector<unsigned char> buf(H5Tget_size(type) *
+                                   static_cast<std::size_t>(std::max<hssize_t>(n, 1)));
+    h5_check(H5Aread(attr, type, buf.data()), "cannot read attribute " + name + " of " + what);
+    H5Id copy(H5Acreate2(dst, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+              "cannot create attribute " + name + " of " + what);
+    h5_check(H5Awrite(copy, type, buf.data()), "cannot write attribute " + name + " of " + what);
+  }
+}
+
+/// Copy the dataset src as `name` under dst: the same type, shape and creation properties; a
+/// chunked one chunk by chunk as stored (still compressed), a contiguous one whole.
+void copy_dataset(hid_t src, hid_t dst, const std::string &name, hid_t lcpl,
+                  const std::string &what) {
+  H5Id type(H5Dget_type(src), H5Tclose, "cannot query " + what);
+  H5Id space(H5Dget_space(src), H5Sclose, "cannot query " + what);
+  H5Id dcpl(H5Dget_create_plist(src), H5Pclose, "cannot query " + what);
+  H5Id set(H5Dcreate2(dst, name.c_str(), type, space, lcpl, dcpl, H5P_DEFAULT), H5Dclose,
+           "cannot create " + what);
+  std::vector<unsigned char> buf;
+  if (H5Pget_layout(dcpl) == H5D_CHUNKED) {
+    hsize_t chunks = 0;
+    h5_check(H5Dget_num_chunks(src, space, &chunks), "cannot count the chunks of " + what);
+    std::vector<hsize_t> offset(static_cast<std::size_t>(H5Sget_simple_extent_ndims(space)));
+    for (hsize_t c = 0; c < chunks; ++c) {
+      unsigned mask = 0;
+      haddr_t addr = 0;
+      hsize_t size = 0;
+      h5_check(H5Dget_chunk_info(src, space, c, offset.data(), &mask, &addr, &size),
+               "cannot query a chunk of " + what);
+      buf.resize(static_cast<std::size_t>(size));
+      std::uint32_t filters = 0;
+      h5_check(H5Dread_chunk(src, H5P_DEFAULT, offset.data(), &filters, buf.data()),
+               "cannot read a chunk of " + what);
+      h5_check(H5Dwrite_chunk(set, H5P_DEFAULT, filters, offset.data(), buf.size(), buf.data()),
+               "cannot write a chunk of " + what);
+    }
+  } else {
+    const hssize_t n = H5Sget_simple_extent_npoints(space);
+    if (n > 0) {
+      buf.resize(H5Tget_size(type) * static_cast<std::size_t>(n));
+      h5_check(H5Dread(src, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()),
+               "cannot read " + what);
+      h5_check(H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()),
+               "cannot write " + what);
+    }
+  }
+  copy_attributes(src, set, what);
+}
+
+/// Copy the group src (at path `what`) as `name` under dst, with its groups, datasets and
+/// attributes.
+void copy_group(hid_t src, hid_t dst, const std::string &name, hid_t lcpl,
+                const std::string &what) {
+  H5Id group(H5Gcreate2(dst, name.c_str(), lcpl, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+             "cannot create group " + what);
+  H5G_info_t info;
+  h5_check(H5Gget_info(src, &info), "cannot query group " + what);
+  for (hsize_t k = 0; k < info.nlinks; ++k) {
+    const ssize_t len =
+        H5Lget_name_by_idx(src, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
+    std::string child(static_cast<std::size_t>(std::max<ssize_t>(len, 0)), '\0');
+    H5Lget_name_by_idx(src, ".", H5_INDEX_NAME, H5_ITER_INC, k, child.data(), child.size() + 1,
+                       H5P_DEFAULT);
+    const std::string path = what + "/" + child;
+    H5Id object(H5Oopen(src, child.c_str(), H5P_DEFAULT), H5Oclose, "cannot open " + path);
+    switch (H5Iget_type(object)) {
+    case H5I_GROUP:
+      copy_group(object, group, child, H5P_DEFAULT, path);
+      break;
+    case H5I_DATASET:
+      copy_dataset(object, group, child, H5P_DEFAULT, path);
+      break;
+    default:
+      throw H5Failure("cannot copy " + path + ": neither a group nor a dataset");
+    }
+  }
+  copy_attributes(src, group, what);
+}
+
+} // namespace
+
+// Not H5Ocopy: HDF5 1.10.8's H5Ocopy crashes (in H5T_close_real) when a write fails during the
+// copy, e.g. on a disk that fills up; this copy's failures are ordinary HDF5 errors.
 void copy_groups_h5(const std::string &from, const std::string &to,
                     const std::vector<std::string> &groups) {
   H5Id src(H5Fopen(from.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
@@ -185,9 +283,11 @@ void copy_groups_h5(const std::string &from, const std::string &to,
   {
     H5Id lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose, "cannot create link properties");
     h5_check(H5Pset_create_intermediate_group(lcpl, 1), "cannot set link properties");
-    for (const std::string &g : groups)
-      h5_check(H5Ocopy(src, g.c_str(), dst, g.c_str(), H5P_DEFAULT, lcpl),
-               "cannot copy " + g + " from '" + from + "'");
+    for (const std::string &g : groups) {
+      H5Id group(H5Gopen2(src, g.c_str(), H5P_DEFAULT), H5Gclose,
+                 "cannot open " + g + " in '" + from + "'");
+      copy_group(group, dst, g, lcpl, g);
+    }
     for (const char *name : {"num_steps", "num_modes"}) {
       if (H5Aexists(src, name) <= 0) continue;
       std::int64_t value = 0;

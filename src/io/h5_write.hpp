@@ -53,7 +53,8 @@ void append_modes_h5(const std::string &path, const std::vector<double> &load_fa
                      const std::vector<std::vector<double>> &rotations, int deflate = 0);
 
 /// Run `prepare` (returns "" or a message), then `write` on the file tmp, with HDF5's own error
-/// printing off; "" on success, else a message naming tmp (a thrown H5Failure or exception).
+/// printing off; "" on success, else a message naming tmp (a thrown H5Failure or exception; after
+/// an HDF5 failure the run ends without finalizing HDF5: h5_unclean_flag).
 template <class Prepare, class Write>
 std::string h5_write_file(const std::string &tmp, Prepare prepare, Write write) {
   std::string err;
@@ -63,6 +64,7 @@ std::string h5_write_file(const std::string &tmp, Prepare prepare, Write write) 
     if (err.empty()) write(tmp);
   } catch (const H5Failure &e) {
     err = "HDF5 cannot write '" + tmp + "': " + e.what();
+    h5_unclean_flag() = true;
   } catch (const std::exception &e) {
     err = "cannot write '" + tmp + "': " + e.what();
   }

@@ -113,9 +113,10 @@ struct H5Failure : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Set when HDF5 failed to close a file (its final flush failed, e.g. on a disk that filled up
-/// between the room check and the write): HDF5 then keeps the file and crashes flushing it again
-/// at MPI_Finalize, so that the run must end without finalizing (hdf5_left_unclean()).
+/// Set when HDF5 failed to write a file (h5_write_file) or to close one (its final flush failed,
+/// e.g. on a disk that filled up between the room check and the write): HDF5 may then keep the
+/// half-written file open and crash flushing it again at MPI_Finalize (or print "infinite loop
+/// closing library" at exit), so that the run must end without finalizing (hdf5_left_unclean()).
 inline bool &h5_unclean_flag() {
   static bool flag = false;
   return flag;

@@ -83,6 +83,25 @@ foreach(mode fsize tmpfs moved)
   endforeach()
 endforeach()
 
+# The same with a disk that fills at a chosen byte (enospc_shim.c, preloaded), at points spread
+# over all that the run writes: the failure falls in every part of the writes on every run (on a
+# tmpfs where it falls depends on a race; there HDF5's own H5Ocopy crashed in 1 run of about 15).
+# The roll-up in 8 steps on a mesh whose fields are chunked and compressed (HDF5 writes their
+# chunks at once, the small datasets at the file's close).
+add_library(enospc_shim MODULE enospc_shim.c)
+target_link_libraries(enospc_shim PRIVATE ${CMAKE_DL_LIBS})
+set_target_properties(enospc_shim PROPERTIES PREFIX "")
+foreach(np 1 2)
+  math(EXPR budgets "24 / ${np}")
+  thinshell_test(write_failure_budget_np${np} NP ${np}
+    COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/write_failure.py
+            --thinshell $<TARGET_FILE:thinshell_exe> --mpiexec "${mpiexec_str}" --np ${np}
+            --mode budget --shim $<TARGET_FILE:enospc_shim> --budgets ${budgets}
+            --workdir ${REL_RUN}/write_failure_budget_np${np} ${ROLLUP}
+            -mesh_size 0.1 -load_steps 8 -output_compression 1
+    LABELS reliability TIMEOUT 300)
+endforeach()
+
 # Outputs that fit (issue 27): every k-th step (and the last), a chosen set of fields, HDF5
 # compression, and the estimate of what a run writes against a file size limit (exit 2 before
 # the output folder exists). On 1 and 2 ranks.

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """A write that fails mid-run is an error, not a crash (issue 27, item 1).
 
-    write_failure.py --thinshell EXE --mpiexec "MPIEXEC ARGS" --np N --mode fsize|tmpfs|moved
+    write_failure.py --thinshell EXE --mpiexec "MPIEXEC ARGS" --np N
+                     --mode fsize|tmpfs|moved|budget [--shim SHIM.so --budgets K]
                      --workdir DIR CASE.yaml [thinshell options...]
 
 1. CASE into DIR/full, uninterrupted (must exit 0): the reference steps and the size of
@@ -13,6 +14,11 @@
    tmpfs  the output folder is on a tmpfs mounted for the test, and a file fills it but for less
           than the third step needs (needs root and mount; otherwise the test is skipped: exit 77);
    moved  the output folder is renamed away (a folder that is gone).
+   budget a disk that fills at a chosen byte (enospc_shim.c, preloaded): K runs, the disk full at
+          K bytes spread over all that the uninterrupted run writes into its folder, so that the
+          failure falls in every part of the writes (the geometry, a step's datasets, the copy of
+          the last step into the shadow file, the flush and the close). Where a real disk fills
+          (tmpfs) depends on a race; this one is the same every run.
 3. The failed run must exit 1 by itself, with exactly one line 'thinshell: error:' that names
    solution.h5 or summary.json (or the folder) and the reason (errno's text), no PETSc traceback, no signal, no
    core dump; every step it saved must be readable and equal to the reference's (1e-12), no
@@ -34,7 +40,7 @@ import h5py
 import numpy as np
 
 ERROR = "thinshell: error:"
-NOISE = ("PETSC ERROR", "Segmentation", "core dumped", "signal")
+NOISE = ("PETSC ERROR", "Segmentation", "core dumped", "signal", "infinite loop")
 
 
 def fail(msg):
@@ -68,12 +74,106 @@ def steps_of(folder):
         return [np.array(f[f"/steps/{k}/displacement"]) for k in range(n)]
 
 
+def check_failed(args, text, rc, folder, reference, reason, lo):
+    """The checks of a failed run (3. above); returns its error line and the steps it saved."""
+    print(text[-4000:])
+    if rc != 1:
+        fail(f"exit status {rc}, expected 1" + (" (a signal)" if rc < 0 or rc > 128 else ""))
+    errors = [l for l in text.splitlines() if l.startswith(ERROR)]
+    if len(errors) != 1:
+        fail(f"{len(errors)} error lines, expected exactly one")
+    line = errors[0]
+    if reason not in line:
+        fail(f"the error line does not give the reason '{reason}': {line}")
+    # The file system may fill at summary.json's write as well as at solution.h5's (the
+    # filler races with the run's writes): either is named.
+    if args.mode != "moved" and "solution.h5" not in line and "summary.json" not in line:
+        fail(f"the error line names neither solution.h5 nor summary.json: {line}")
+    for n in NOISE:
+        if n in text:
+            fail(f"the output holds '{n}'")
+    if glob.glob(os.path.join(folder, "core*")):
+        fail("a core file was written")
+    if lo == 0 and not os.path.exists(os.path.join(folder, "solution.h5")):
+        saved = []  # the disk filled at the geometry's write: nothing was published
+    else:
+        saved = steps_of(folder)
+    if not lo <= len(saved) < len(reference):
+        fail(f"{len(saved)} steps saved, expected {lo} to {len(reference) - 1}")
+    for k, u in enumerate(saved):
+        ref = reference[k]
+        err = np.max(np.abs(u - ref)) / max(np.max(np.abs(ref)), 1e-300)
+        if err > 1e-12:
+            fail(f"saved step {k} differs from the reference by {err:.3e}")
+    left = glob.glob(os.path.join(folder, "*.tmp"))
+    if left:
+        fail(f"temporary files left: {left}")
+    summary_path = os.path.join(folder, "summary.json")
+    if lo == 0 and not os.path.exists(summary_path):
+        return line, saved  # failed before the first summary
+    with open(summary_path, encoding="utf-8") as f:
+        summary = json.load(f)
+    if summary.get("converged") is not False:
+        fail("summary.json does not say converged false")
+    msg = summary.get("message", "")
+    if args.mode == "moved":
+        # The folder is gone: its summary is the last one written there.
+        if not msg.startswith("running:"):
+            fail(f"summary.json's message '{msg}' is not the last good one")
+    elif f"cannot save step {len(saved) + 1}" not in msg:
+        # The output may have filled between the writer's check and HDF5's write: then the
+        # run ends at once after the one line, and the last summary written stays.
+        if not msg.startswith("running:"):
+            fail(f"summary.json's message '{msg}' does not name the step not saved")
+    return line, saved
+
+
+def budget_runs(args, base, exe, extra, env):
+    """--mode budget: the uninterrupted run through the shim, then one run a budget."""
+    env = dict(env, LD_PRELOAD=os.path.abspath(args.shim))
+    full = os.path.join(args.workdir, "full")
+    shutil.rmtree(full, ignore_errors=True)
+    r = subprocess.run(base + exe + [args.case] + extra + ["-output", full],
+                       env=dict(env, THINSHELL_SHIM_DIR=full, THINSHELL_SHIM_REPORT="1"),
+                       stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
+    if r.returncode != 0:
+        print(r.stdout[-3000:])
+        fail(f"the reference run exited {r.returncode}")
+    reference = steps_of(full)
+    counts = [int(l.split()[-1]) for l in r.stdout.splitlines()
+              if l.startswith("enospc_shim: written")]
+    if not counts or max(counts) == 0:
+        fail("the shim saw no writes (is it preloaded into the ranks?)")
+    total = max(counts)
+    print(f"the uninterrupted run writes {total} bytes into its folder, {len(reference)} steps")
+    outcomes = {}
+    for i in range(args.budgets):
+        budget = total * (2 * i + 1) // (2 * args.budgets)
+        out = os.path.join(args.workdir, f"budget_{i}")
+        shutil.rmtree(out, ignore_errors=True)
+        print(f"+ disk full at byte {budget} of {total}", flush=True)
+        r = subprocess.run(base + exe + [args.case] + extra + ["-output", out],
+                           env=dict(env, THINSHELL_SHIM_DIR=out,
+                                    THINSHELL_SHIM_BUDGET=str(budget)),
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                           timeout=600)
+        line, saved = check_failed(args, r.stdout, r.returncode, out, reference,
+                                   "No space left on device", 0)
+        where = line.split("':", 1)[-1].split(":", 1)[0].split(" of /")[0].strip()
+        outcomes[where] = outcomes.get(where, 0) + 1
+        shutil.rmtree(out, ignore_errors=True)
+    print(f"OK: {args.budgets} runs, each exit 1 with one error line and the steps before "
+          f"intact; where the write failed: {outcomes}")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--thinshell", required=True)
     ap.add_argument("--mpiexec", default="")
     ap.add_argument("--np", type=int, default=1)
-    ap.add_argument("--mode", choices=("fsize", "tmpfs", "moved"), required=True)
+    ap.add_argument("--mode", choices=("fsize", "tmpfs", "moved", "budget"), required=True)
+    ap.add_argument("--shim", help="enospc_shim's library (--mode budget)")
+    ap.add_argument("--budgets", type=int, default=24, help="runs of --mode budget")
     ap.add_argument("--workdir", required=True)
     ap.add_argument("case")
     args, extra = ap.parse_known_args()
@@ -87,6 +187,11 @@ def main():
 
     base = launcher(args)
     exe = [args.thinshell] if base[0] != args.thinshell else []
+    if args.mode == "budget":
+        if not args.shim:
+            fail("--mode budget needs --shim")
+        budget_runs(args, base, exe, extra, env)
+        return
     r = subprocess.run(base + exe + [args.case] + extra + ["-output", full], env=env,
                        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
     if r.returncode != 0:
@@ -161,52 +266,7 @@ def main():
             shutil.rmtree(moved, ignore_errors=True)
             os.rename(out, moved)
         text, _ = p.communicate(timeout=600)
-        rc = p.returncode
-        print(text[-4000:])
-        folder = moved or out
-        if rc != 1:
-            fail(f"exit status {rc}, expected 1" + (" (a signal)" if rc < 0 or rc > 128 else ""))
-        errors = [l for l in text.splitlines() if l.startswith(ERROR)]
-        if len(errors) != 1:
-            fail(f"{len(errors)} error lines, expected exactly one")
-        line = errors[0]
-        if reason not in line:
-            fail(f"the error line does not give the reason '{reason}': {line}")
-        # The file system may fill at summary.json's write as well as at solution.h5's (the
-        # filler races with the run's writes): either is named.
-        if args.mode != "moved" and "solution.h5" not in line and "summary.json" not in line:
-            fail(f"the error line names neither solution.h5 nor summary.json: {line}")
-        for n in NOISE:
-            if n in text:
-                fail(f"the output holds '{n}'")
-        if glob.glob(os.path.join(folder, "core*")):
-            fail("a core file was written")
-        saved = steps_of(folder)
-        lo = 2
-        if not lo <= len(saved) < len(reference):
-            fail(f"{len(saved)} steps saved, expected {lo} to {len(reference) - 1}")
-        for k, u in enumerate(saved):
-            ref = reference[k]
-            err = np.max(np.abs(u - ref)) / max(np.max(np.abs(ref)), 1e-300)
-            if err > 1e-12:
-                fail(f"saved step {k} differs from the reference by {err:.3e}")
-        left = glob.glob(os.path.join(folder, "*.tmp"))
-        if left:
-            fail(f"temporary files left: {left}")
-        with open(os.path.join(folder, "summary.json"), encoding="utf-8") as f:
-            summary = json.load(f)
-        if summary.get("converged") is not False:
-            fail("summary.json does not say converged false")
-        msg = summary.get("message", "")
-        if args.mode == "moved":
-            # The folder is gone: its summary is the last one written there.
-            if not msg.startswith("running:"):
-                fail(f"summary.json's message '{msg}' is not the last good one")
-        elif f"cannot save step {len(saved) + 1}" not in msg:
-            # The output may have filled between the writer's check and HDF5's write: then the
-            # run ends at once after the one line, and the last summary written stays.
-            if not msg.startswith("running:"):
-                fail(f"summary.json's message '{msg}' does not name the step not saved")
+        line, saved = check_failed(args, text, p.returncode, moved or out, reference, reason, 2)
         print(f"OK: exit 1, one error line, {len(saved)} step(s) intact; {line}")
     finally:
         if mounted:
