@@ -136,6 +136,17 @@ PetscErrorCode report_reference(const Case &c, const SolveOutcome &out, bool pri
     if (p.name != c.reference.probe) continue;
     double v;
     if (!probe_quantity(c.reference, p, v)) continue;
+    if (!c.reference.changed_by.empty()) {
+      // The case file's value is for the case as written, not for the changed one.
+      if (print)
+        PetscCall(PetscPrintf(PETSC_COMM_WORLD,
+                              "probe %s: %s = %.8g; not compared with the case file's reference "
+                              "%.8g: it is for the case as written, which %s changes (give "
+                              "-reference_value for the changed case)\n",
+                              p.name.c_str(), c.reference.quantity_name().c_str(), v,
+                              c.reference.value, c.reference.changed_by.c_str()));
+      continue;
+    }
     // One sign convention everywhere: (computed - reference) / |reference|.
     const double err = (v - c.reference.value) / std::abs(c.reference.value);
     if (print)

@@ -42,6 +42,27 @@ bool on_command_line(int argc, char **argv, const char *name) {
   return false;
 }
 
+/// The first option of the command line that changes the physical case (what a reference value
+/// is for): its loads and their final factor, materials, sections, supports, mesh file or
+/// imperfection; not how it is solved (load steps, models, mesh size, solvers). "" if none.
+std::string option_changing_case(int argc, char **argv) {
+  const char *const changing[] = {"-load_",     "-material_", "-section_",
+                                  "-bc_",       "-mesh_file", "-imperfection"};
+  const char *const solving[] = {"-load_steps", "-load_max_cutbacks", "-load_predictor",
+                                 "-load_min_factor", "-load_control"};
+  for (int i = 1; i < argc; ++i) {
+    if (!argv[i]) continue;
+    const std::string a = argv[i];
+    bool changes = false;
+    for (const char *p : changing)
+      changes = changes || a.compare(0, std::strlen(p), p) == 0;
+    for (const char *p : solving)
+      changes = changes && a != p;
+    if (changes) return a;
+  }
+  return "";
+}
+
 std::string resolve(const std::string &path, const std::string &case_file, bool from_command_line) {
   if (path.empty() || path[0] == '/' || from_command_line || case_file.empty()) return path;
   return dirname_of(case_file) + "/" + path;
@@ -220,6 +241,8 @@ PetscErrorCode read_case(MPI_Comm comm, const std::string &case_file, int argc, 
   c.buckling.imperfection =
       resolve(c.buckling.imperfection, case_file, on_command_line(argc, argv, "-imperfection"));
   c.run.restart = resolve(c.run.restart, case_file, on_command_line(argc, argv, "-restart"));
+  if (c.reference.active() && !on_command_line(argc, argv, "-reference_value"))
+    c.reference.changed_by = option_changing_case(argc, argv);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
