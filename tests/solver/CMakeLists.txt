@@ -24,6 +24,25 @@ set(CHECK_OUT ${THINSHELL_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_output.py)
 # Reactions plus loads vanish to 1e-8 of the load at every step (src/assembly/reactions.cpp).
 set(CHECK_EQ ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_equilibrium.py)
 set(CHECK_DRIFT ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_drift.py)
+# A case file's reference is for the case as written: a load changed on the command line leaves
+# it uncompared (summary.json without reference_*), unless -reference_value comes with it; a
+# finer mesh keeps it.
+thinshell_test(reference_changed_case
+  ARGS ${PROJECT_SOURCE_DIR}/examples/plate_clamped.yaml -mesh_size 0.1 -load_pressure 2e-4
+  OUTPUT ${RUN}/reference_changed_case LABELS solver TIMEOUT 60
+  MATCH "probe center: u_z = [^\n]*. not compared with the case file's reference 1.26532e-06: it is for the case as written, which -load_pressure changes"
+  REJECT "relative error")
+thinshell_test(reference_changed_case_given
+  ARGS ${PROJECT_SOURCE_DIR}/examples/plate_clamped.yaml -mesh_size 0.1 -load_pressure 2e-4
+       -reference_value 2.53064e-06
+  OUTPUT ${RUN}/reference_changed_case_given LABELS solver TIMEOUT 60
+  MATCH "probe center: u_z = [^\n]*, reference 2.53064e-06 [^\n]*relative error [-+]")
+thinshell_test(reference_same_case
+  ARGS ${PROJECT_SOURCE_DIR}/examples/plate_clamped.yaml -mesh_size 0.1 -load_steps 2
+  OUTPUT ${RUN}/reference_same_case LABELS solver TIMEOUT 60
+  MATCH "probe center: u_z = [^\n]*, reference 1.26532e-06 [^\n]*relative error [-+]"
+  REJECT "not compared")
+
 foreach(plate plate_simply_supported plate_clamped)
   foreach(variant morley linear hinge midedge)
     set(extra_args "")
