@@ -43,11 +43,11 @@ bool on_command_line(int argc, char **argv, const char *name) {
 }
 
 /// The first option of the command line that changes the physical case (what a reference value
-/// is for): its loads and their final factor, materials, sections, supports, mesh file or
-/// imperfection; not how it is solved (load steps, models, mesh size, solvers). "" if none.
+/// is for): its loads and their final factor, materials, sections, supports or imperfection; not
+/// how it is solved (load steps, models, the mesh: -mesh_size, or -mesh_file with another mesh
+/// of the same surface, solvers). "" if none.
 std::string option_changing_case(int argc, char **argv) {
-  const char *const changing[] = {"-load_",     "-material_", "-section_",
-                                  "-bc_",       "-mesh_file", "-imperfection"};
+  const char *const changing[] = {"-load_", "-material_", "-section_", "-bc_", "-imperfection"};
   const char *const solving[] = {"-load_steps", "-load_max_cutbacks", "-load_predictor",
                                  "-load_min_factor", "-load_control"};
   for (int i = 1; i < argc; ++i) {

@@ -127,13 +127,17 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
       in.flat = scene.plate;
       in.slenderness = scene.slenderness;
       in.linear = c.model.linear;
-      in.steps = c.steps.steps;
+      // Arc-length's -load_steps is a bound, not the count: its steps are not known ahead, and
+      // the prediction is a step's (the ratio, which decides, is the same).
+      const bool arclength = c.steps.control == LoadControl::ArcLength;
+      in.steps = arclength ? 1 : c.steps.steps;
       const SolveTimePrediction t = predict_solve_time(in);
       const bool faster = t.iterative < kIterativeMargin * t.direct;
-      const bool quick = t.direct < kDirectSeconds;
+      const bool quick = t.direct * (arclength ? c.steps.steps : 1) < kDirectSeconds; // all
       direct_ = fits && (wants_inertia || quick || !faster);
-      why << "; predicted solve time direct " << fmt_g(t.direct) << " s, iterative "
-          << fmt_g(t.iterative) << " s (" << fmt_g(t.iterations) << " its a solve";
+      why << "; predicted solve time" << (arclength ? " a step" : "") << " direct "
+          << fmt_g(t.direct) << " s, iterative " << fmt_g(t.iterative) << " s ("
+          << fmt_g(t.iterations) << " its a solve";
       if (!scene.plate) why << ", R/t " << fmt_g(scene.slenderness);
       why << ")";
       if (fits && quick && faster && !wants_inertia)
