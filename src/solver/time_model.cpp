@@ -32,13 +32,16 @@ SolveTimePrediction predict_solve_time(const SolveTimeInput &in) {
   // (5e4 unknowns), (R/t)^0.87; it over-predicts the hemisphere (R/t as measured 375: 204
   // predicted against 108 at 1.34e6), which errs toward the direct path. BoomerAMG's V-cycles
   // 131 on Scordelis-Lo (R/t 100), 266 on the hemisphere: (R/t / 100)^0.54.
-  // A linear model's one solve goes to 1e-10 where Newton's (Eisenstat-Walker, the plate rows)
-  // stop at 1e-2: the linear clamped plate (morley, split) took 25, 31, 35 iterations at 3.1e4,
-  // 1.0e5, 2.3e5 unknowns, 1.56-1.78 times the Newton solves' (the shells' rows are linear).
+  // A linear model's one solve goes to 1e-10 of the true residual where Newton's
+  // (Eisenstat-Walker, the plate rows) stop at 1e-2: the linear clamped plate (2 ranks,
+  // 2026-12-25) took 32, 39, 45 iterations at 2.9e4, 9.3e4, 2.2e5 unknowns with the split, 2.0-2.3
+  // times the fit's Newton solves, and 23, 27 at 4.7e4, 1.7e5 with BoomerAMG (hinge), 2.7 times
+  // (the shells' rows are linear, measured on the preconditioned residual, which needed fewer:
+  // Scordelis-Lo 66 and 59 at 3.5e4 and 7.7e4 now, 1.2-1.5 times the fit below).
   const double slender = std::max(in.slenderness, 1.0);
   if (in.flat)
-    p.iterations = (in.linear ? 1.7 : 1.0) *
-                   (in.edge_dofs ? 18.0 * std::pow(n / 1e5, 0.1) : 9.3 * std::pow(n / 1e5, 0.11));
+    p.iterations = in.edge_dofs ? (in.linear ? 2.2 : 1.0) * 18.0 * std::pow(n / 1e5, 0.1)
+                                : (in.linear ? 2.7 : 1.0) * 9.3 * std::pow(n / 1e5, 0.11);
   else
     p.iterations = in.edge_dofs ? 0.91 * std::pow(slender, 0.87) * std::pow(n / 1e5, 0.1)
                                 : 131.0 * std::pow(slender / 100, 0.54);

@@ -495,12 +495,13 @@ solver_expect(solver_cantilever_roundoff_iterative_np2
   ARGS ${EX}/cantilever_shear.yaml -solver iterative)
 # auto from the solve-time model (src/solver/time_model.cpp, fitted to docs/SCALING.md), its
 # reason printed with both predictions: the iterative path where it is predicted faster by the
-# margin, on the transversely loaded plate for the hinge model with W-cycles (linear, 1.7e5
-# unknowns: 0.53x predicted, measured 1.92 against 3.11 s) and for morley with the field split
+# margin, on the transversely loaded plate for the hinge model with W-cycles (linear, 3.4e5
+# unknowns: 0.76x predicted, measured 6.35 against 9.17 s; at 1.7e5 0.84x, measured 0.85x:
+# direct, within the margin) and for morley with the field split
 # (nonlinear, 2.3e5), and on a shell (Scordelis-Lo, linear, 2.1e5: 0.70x predicted); ...
 solver_expect(solver_auto_plate_iterative_np2
   MATCH "linear solver: iterative: cg \\+ hypre[^\n]*predicted solve time direct [^\n]* s, iterative [^\n]* s [^\n]*: iterative\\).*Cycle type W.*converged \\(CONVERGED"
-  ARGS ${EX}/plate_clamped.yaml -model_linear -mesh_size 0.0045 -model_bending hinge -ksp_view)
+  ARGS ${EX}/plate_clamped.yaml -model_linear -mesh_size 0.0032 -model_bending hinge -ksp_view)
 solver_expect(solver_auto_plate_morley_iterative_np2
   MATCH "linear solver: iterative: cg \\+ fieldsplit[^\n]*predicted solve time direct [^\n]*: iterative\\).*converged \\(CONVERGED"
   ARGS ${EX}/plate_clamped.yaml -mesh_size 0.0055)

@@ -1,7 +1,8 @@
 // The solve-time model of -solver auto (src/solver/time_model.cpp) against the measurements it
 // stands on (docs/SCALING.md, 2 ranks: the "solve s" of the direct and iterative paths, the
 // default model's shells since the field split, the hinge plate of 2026-12-19, the hinge shells
-// and the thickness rows; the linear morley plate measured 2026-12-25). The model was fitted to
+// and the thickness rows; the linear plates measured 2026-12-25 with the linear solve on the true
+// residual, two runs each, their mean). The model was fitted to
 // these rows, so this is a check that it represents them, not a prediction: each predicted time
 // within a factor 2 of the measured one from 2e4 unknowns (below, both paths take under half a
 // second, and the coarsest meshes' extra iterations, 115 against 45 on Scordelis-Lo at 1.3e4, are
@@ -45,9 +46,11 @@ const std::vector<Row> &rows() {
       {"hemisphere, morley", true, false, 340, 1, 1.34e6, 65.18, 54.94},
       {"clamped plate, morley", true, true, 0, 3, 2.8e5, 9.2, 5.6},
       {"clamped plate, morley", true, true, 0, 3, 1.1e6, 61.8, 28.2},
-      {"linear clamped plate, morley", true, true, 0, 1, 3.06e4, 0.65, 0.43},
-      {"linear clamped plate, morley", true, true, 0, 1, 1.02e5, 2.07, 1.76},
-      {"linear clamped plate, morley", true, true, 0, 1, 2.31e5, 6.60, 3.81},
+      {"linear clamped plate, morley", true, true, 0, 1, 2.91e4, 0.63, 0.57},
+      {"linear clamped plate, morley", true, true, 0, 1, 9.28e4, 2.36, 1.88},
+      {"linear clamped plate, morley", true, true, 0, 1, 2.15e5, 5.90, 4.71},
+      {"linear clamped plate, hinge", false, true, 0, 1, 1.73e5, 3.68, 3.11},
+      {"linear clamped plate, hinge", false, true, 0, 1, 3.41e5, 9.17, 6.35},
       {"clamped plate, hinge", false, true, 0, 3, 1.04e4, 0.21, 0.26},
       {"clamped plate, hinge", false, true, 0, 3, 3.07e4, 0.66, 0.48},
       {"clamped plate, hinge", false, true, 0, 3, 1.01e5, 1.97, 2.02},
