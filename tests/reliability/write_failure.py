@@ -20,7 +20,7 @@
           the last step into the shadow file, the flush and the close). Where a real disk fills
           (tmpfs) depends on a race; this one is the same every run.
 3. The failed run must exit 1 by itself, with exactly one line 'thinshell: error:' that names
-   solution.h5 or summary.json (or the folder) and the reason (errno's text), no PETSc traceback, no signal, no
+   solution.h5, solution.xdmf or summary.json (or the folder) and the reason (errno's text), no PETSc traceback, no signal, no
    core dump; every step it saved must be readable and equal to the reference's (1e-12), no
    *.tmp left beside them, and summary.json (where there was room) must say converged false
    with the message of the step that could not be saved.
@@ -40,6 +40,7 @@ import h5py
 import numpy as np
 
 ERROR = "thinshell: error:"
+OUTPUTS = ("solution.h5", "solution.xdmf", "summary.json")
 NOISE = ("PETSC ERROR", "Segmentation", "core dumped", "signal", "infinite loop")
 
 
@@ -85,10 +86,10 @@ def check_failed(args, text, rc, folder, reference, reason, lo):
     line = errors[0]
     if reason not in line:
         fail(f"the error line does not give the reason '{reason}': {line}")
-    # The file system may fill at summary.json's write as well as at solution.h5's (the
-    # filler races with the run's writes): either is named.
-    if args.mode != "moved" and "solution.h5" not in line and "summary.json" not in line:
-        fail(f"the error line names neither solution.h5 nor summary.json: {line}")
+    # The file system may fill at solution.xdmf's or summary.json's write as well as at
+    # solution.h5's (the filler races with the run's writes): any of them is named.
+    if args.mode != "moved" and not any(f in line for f in OUTPUTS):
+        fail(f"the error line names none of {', '.join(OUTPUTS)}: {line}")
     for n in NOISE:
         if n in text:
             fail(f"the output holds '{n}'")
