@@ -311,6 +311,7 @@ PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &re
                         RunResult &result) {
   PetscFunctionBeginUser;
   const double t_start = MPI_Wtime();
+  interrupt_at_once(true); // until the output folder is open: nothing to save
   result = RunResult();
   Case c = case_in;
   if (request.mesh_size >= 0) c.mesh.size = request.mesh_size;
@@ -373,6 +374,7 @@ PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &re
   ResultWriter writer;
   writer.set_compression(c.output.compression);
   PetscCall(writer.open(mesh, c.output.dir));
+  interrupt_at_once(false); // from here a signal ends the run through its summary
   // Model advice: where the scene needs what the chosen model lacks (printed, and in summary.json).
   Advice advice;
   PetscCall(advice.before_solve(comm, c, analysis->scene()));

@@ -2,18 +2,41 @@
 
 #include <csignal>
 #include <cstdio>
+#include <unistd.h>
 
 namespace thinshell {
 
 namespace {
 
 volatile std::sig_atomic_t g_signal = 0;
+volatile std::sig_atomic_t g_setup = 1; // until the output folder is open: end at once
+
+/// End the process now (async-signal-safe: write and _exit only).
+[[noreturn]] void end_in_setup(int sig) {
+  const char *msg =
+      sig == SIGINT
+          ? "thinshell: interrupted by SIGINT during the setup (mesh, partition, assembly "
+            "plan): nothing was solved or saved\n"
+          : "thinshell: interrupted by SIGTERM during the setup (mesh, partition, assembly "
+            "plan): nothing was solved or saved\n";
+  std::size_t n = 0;
+  while (msg[n]) ++n;
+  const ssize_t ignored = write(STDERR_FILENO, msg, n);
+  (void)ignored;
+  _exit(128 + sig); // as a shell reports a process killed by the signal
+}
 
 extern "C" void on_signal(int sig) {
   g_signal = sig;
+  if (g_setup) end_in_setup(sig);
 }
 
 } // namespace
+
+void interrupt_at_once(bool on) {
+  g_setup = on ? 1 : 0;
+  if (on && g_signal) end_in_setup(static_cast<int>(g_signal));
+}
 
 void install_interrupt_handlers() {
   struct sigaction sa = {};

@@ -36,6 +36,17 @@ foreach(np 1 2)
             --workdir ${REL_RUN}/interrupt_np${np} ${ROLLUP} -load_steps 100 -mesh_size 0.15
     LABELS reliability TIMEOUT 600 FIXTURE interrupt_np${np})
 endforeach()
+# SIGTERM and SIGINT while a huge .geo is meshed (one process, no mpiexec): the run ends within
+# seconds with the signal's exit status and one line, and no output folder (before, the handler
+# only recorded the signal, which nothing polled until the first Newton iteration: hours later).
+foreach(sig TERM INT)
+  thinshell_test(interrupt_setup_${sig}
+    COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_setup.py
+            --thinshell $<TARGET_FILE:thinshell_exe> --signal ${sig}
+            --workdir ${REL_RUN}/interrupt_setup_${sig}
+            ${PROJECT_SOURCE_DIR}/examples/plate_clamped.yaml -mesh_size 1e-5
+    LABELS reliability TIMEOUT 60)
+endforeach()
 # The same with edge unknowns (morley): the edge rotations are saved and read back, from 2
 # ranks' output (stopped) into a restart on 2 ranks, compared with an uninterrupted run.
 thinshell_test(interrupt_restart_morley_np2 NP 2
