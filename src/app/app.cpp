@@ -323,6 +323,7 @@ PetscErrorCode run_once(MPI_Comm comm, const Case &case_in, const RunRequest &re
   ropts.mesh_size = c.mesh.size;
   ropts.size_field = request.size_field;
   ropts.refine = request.refine;
+  ropts.memory_bytes = c.run.memory_limit > 0 ? c.run.memory_limit * 1e9 : mem_available();
   const BendingModelInfo &bending = bending_model(c.model.bending);
   PetscCall(load_local_mesh(comm, c.mesh.file, ropts, c.mesh.partition, mesh, bending.flaps,
                             bending.edges));

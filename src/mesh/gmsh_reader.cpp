@@ -134,6 +134,65 @@ void check_geometry(const std::string &path, double mesh_size) {
                     " triangles; give a size above " + fmt_g(extent / kMaxExtentPerSize));
 }
 
+// gmsh's memory for a triangle while it meshes a surface (a .geo of the unit square at 5.8e5
+// triangles: 466 MB peak, 800 bytes each): a bound from below of what the reading rank needs.
+constexpr double kGmshBytesPerTriangle = 800;
+// Meshes up to about this many triangles (at uniform size: an extent of 1e3 sizes) are not
+// checked: the coarse trial mesh of the check would cost more than it saves.
+constexpr double kCheckedExtentPerSize = 1e3;
+
+// Before a .geo is meshed at the uniform size h: whether gmsh could make that mesh in
+// memory_bytes. Its triangles, about area / (sqrt(3)/4 h^2), from the area of a coarse trial mesh
+// (sizes of the extent / 40, removed after).
+void check_mesh_memory(const std::string &path, double h, double memory_bytes) {
+  double lo[3], hi[3];
+  try {
+    gmsh::model::getBoundingBox(-1, -1, lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+  } catch (...) {
+    return;
+  }
+  const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  if (!(h > 0 && memory_bytes > 0 && extent > kCheckedExtentPerSize * h)) return;
+  gmsh::option::setNumber("Mesh.MeshSizeMax", extent / 40);
+  gmsh::model::mesh::generate(2);
+  std::vector<int> types;
+  std::vector<std::vector<std::size_t>> tags, nodes;
+  gmsh::model::mesh::getElements(types, tags, nodes, 2, -1);
+  std::vector<std::size_t> node_tags;
+  std::vector<double> x, param;
+  gmsh::model::mesh::getNodes(node_tags, x, param, -1, -1, true, false);
+  std::vector<std::size_t> index;
+  for (std::size_t i = 0; i < node_tags.size(); ++i) {
+    if (node_tags[i] >= index.size()) index.resize(node_tags[i] + 1, 0);
+    index[node_tags[i]] = i;
+  }
+  double area = 0;
+  for (std::size_t t = 0; t < types.size(); ++t) {
+    if (types[t] != 2) continue; // 3-node triangles
+    for (std::size_t e = 0; e + 2 < nodes[t].size(); e += 3) {
+      const double *a = &x[3 * index[nodes[t][e]]], *b = &x[3 * index[nodes[t][e + 1]]],
+                   *c = &x[3 * index[nodes[t][e + 2]]];
+      const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+      const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+      const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                           u[0] * v[1] - u[1] * v[0]};
+      area += 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    }
+  }
+  gmsh::model::mesh::clear();
+  gmsh::option::setNumber("Mesh.MeshSizeMax", h);
+  const double triangles = area / (std::sqrt(3.0) / 4 * h * h);
+  const double need = triangles * kGmshBytesPerTriangle;
+  if (need <= memory_bytes) return;
+  const double h_min = h * std::sqrt(need / memory_bytes);
+  throw MeshError("mesh file '" + path + "': at -mesh_size " + fmt_g(h) + " its surface (area " +
+                  fmt_g(area) + ") would have about " + fmt_g(triangles) +
+                  " triangles; gmsh needs about " + fmt_g(need / 1e9) +
+                  " GB to make them on the rank that reads the mesh, more than its " +
+                  fmt_g(memory_bytes / 1e9) +
+                  " GB (MemAvailable, or -memory_limit); give -mesh_size above " + fmt_g(h_min));
+}
+
 } // namespace
 
 double geometry_extent(const std::string &path) {
@@ -201,6 +260,7 @@ SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts) {
         gmsh::option::setNumber("Mesh.MeshSizeMax", sf ? sf->max() : opts.mesh_size);
         gmsh::option::setNumber("Mesh.MeshSizeMin", 0);
       }
+      if (!sf) check_mesh_memory(path, opts.mesh_size, opts.memory_bytes);
       if (sf) {
         // The field alone: no size from the curves' lengths or curvature (gmsh's defaults).
         gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 0);

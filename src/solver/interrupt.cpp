@@ -20,7 +20,8 @@ volatile std::sig_atomic_t g_setup = 1; // until the output folder is open: end 
           : "thinshell: interrupted by SIGTERM during the setup (mesh, partition, assembly "
             "plan): nothing was solved or saved\n";
   std::size_t n = 0;
-  while (msg[n]) ++n;
+  while (msg[n])
+    ++n;
   const ssize_t ignored = write(STDERR_FILENO, msg, n);
   (void)ignored;
   _exit(128 + sig); // as a shell reports a process killed by the signal

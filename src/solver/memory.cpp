@@ -8,9 +8,6 @@
 
 namespace thinshell {
 
-namespace {
-
-/// MemAvailable of /proc/meminfo in bytes, or a negative number when it cannot be read.
 double mem_available() {
   std::FILE *f = std::fopen("/proc/meminfo", "r");
   if (!f) return -1;
@@ -21,8 +18,6 @@ double mem_available() {
   std::fclose(f);
   return kb < 0 ? -1 : 1024.0 * kb;
 }
-
-} // namespace
 
 double predicted_memory(double unknowns, double nonzeros, int ranks, FactorKind factor) {
   const double n = std::max(2.0, unknowns);

@@ -26,6 +26,16 @@ endfunction()
 
 thinshell_bad(missing_mesh EXIT_CODE 2 ARGS ${BAD_CASES}/missing_mesh.yaml
   MATCH "${ERROR}mesh file '[^']*no_such_mesh.msh' does not exist")
+# A .geo whose uniform mesh at -mesh_size gmsh could not make in the memory there (the unit
+# square at 1e-5: 2.3e10 triangles): an error at once, from a coarse trial mesh's area, not
+# gmsh meshing until killed. With -memory_limit 1 also a size that would fit 24 GB (9e-4: 2.9e6
+# triangles, 2.3 GB).
+thinshell_bad(mesh_too_fine EXIT_CODE 2 ARGS ${PROJECT_SOURCE_DIR}/examples/plate_clamped.yaml
+  -mesh_size 1e-5
+  MATCH "${ERROR}square.geo': at -mesh_size 1e-05 its surface .area 1. would have about 2.3[0-9]*e.10 triangles. gmsh needs about [0-9.]* GB [^\n]* give -mesh_size above")
+thinshell_bad(mesh_too_fine_limit EXIT_CODE 2 ARGS ${PROJECT_SOURCE_DIR}/examples/plate_clamped.yaml
+  -mesh_size 9e-4 -memory_limit 1
+  MATCH "${ERROR}square.geo': at -mesh_size 0.0009 its surface .area 1. would have about 2.85[0-9]*e.06 triangles. gmsh needs about 2.28[0-9]* GB [^\n]* more than its 1 GB")
 thinshell_bad(not_a_mesh EXIT_CODE 2 ARGS ${BAD_CASES}/not_a_mesh.yaml
   MATCH "${ERROR}not_a_mesh.msh' is not a gmsh mesh")
 thinshell_bad(truncated EXIT_CODE 2 ARGS ${BAD_CASES}/truncated.yaml

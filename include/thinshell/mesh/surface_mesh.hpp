@@ -108,6 +108,9 @@ struct MeshReadOptions {
   /// vertices at the edges' midpoints, the groups kept). A .msh has no geometry to remesh: the
   /// surface stays the file's facets. Ignored for a .geo.
   int refine = 0;
+  /// The memory the reading rank may use, bytes (0: unchecked): a .geo whose uniform mesh at
+  /// mesh_size gmsh could not make in it is an error before it is meshed.
+  double memory_bytes = 0;
 };
 
 /// The largest side of a .geo's bounding box (0 where gmsh cannot tell): the accuracy loop's

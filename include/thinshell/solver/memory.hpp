@@ -23,6 +23,9 @@ struct MemoryEstimate {
   double machine_share = 1;
 };
 
+/// MemAvailable of /proc/meminfo in bytes, or a negative number when it cannot be read.
+double mem_available();
+
 /// Predicted memory of the whole run in bytes, over all ranks (fitted to peak RSS on this
 /// machine: MUMPS LU about 640 n ln n bytes, Cholesky 0.65 of that, 17 % more in total on several
 /// ranks; iterative: the matrix, a multigrid hierarchy of about three times its size and a few
