@@ -39,12 +39,13 @@ endforeach()
 # SIGTERM and SIGINT while a huge .geo is meshed (one process, no mpiexec): the run ends within
 # seconds with the signal's exit status and one line, and no output folder (before, the handler
 # only recorded the signal, which nothing polled until the first Newton iteration: hours later).
+# -memory_limit 1e5 (GB) lets gmsh start on the 2.3e10 triangles the memory check would refuse.
 foreach(sig TERM INT)
   thinshell_test(interrupt_setup_${sig}
     COMMAND ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_setup.py
             --thinshell $<TARGET_FILE:thinshell_exe> --signal ${sig}
             --workdir ${REL_RUN}/interrupt_setup_${sig}
-            ${PROJECT_SOURCE_DIR}/examples/plate_clamped.yaml -mesh_size 1e-5
+            ${PROJECT_SOURCE_DIR}/examples/plate_clamped.yaml -mesh_size 1e-5 -memory_limit 1e5
     LABELS reliability TIMEOUT 60)
 endforeach()
 # The same with edge unknowns (morley): the edge rotations are saved and read back, from 2
