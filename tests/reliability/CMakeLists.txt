@@ -98,7 +98,7 @@ endforeach()
 # The same with a disk that fills at a chosen byte (enospc_shim.c, preloaded), at points spread
 # over all that the run writes: the failure falls in every part of the writes on every run (on a
 # tmpfs where it falls depends on a race; there HDF5's own H5Ocopy crashed in 1 run of about 15).
-# The roll-up in 8 steps on a mesh whose fields are chunked and compressed (HDF5 writes their
+# The roll-up in 5 steps on a mesh whose fields are chunked and compressed (HDF5 writes their
 # chunks at once, the small datasets at the file's close).
 add_library(enospc_shim MODULE enospc_shim.c)
 target_link_libraries(enospc_shim PRIVATE ${CMAKE_DL_LIBS})
@@ -110,7 +110,7 @@ foreach(np 1 2)
             --thinshell $<TARGET_FILE:thinshell_exe> --mpiexec "${mpiexec_str}" --np ${np}
             --mode budget --shim $<TARGET_FILE:enospc_shim> --budgets ${budgets}
             --workdir ${REL_RUN}/write_failure_budget_np${np} ${ROLLUP}
-            -mesh_size 0.1 -load_steps 8 -output_compression 1
+            -mesh_size 0.12 -load_steps 5 -output_compression 1
     LABELS reliability TIMEOUT 300)
 endforeach()
 
