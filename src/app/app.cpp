@@ -103,6 +103,16 @@ PetscErrorCode error_handler(MPI_Comm comm, int line, const char *fun, const cha
   return PetscTraceBackErrorHandler(comm, line, fun, file, n, p, mess, ctx);
 }
 
+/// Print `format` (with this rank's number for its %d) and abort the whole job with `code`: for an
+/// error on some ranks only, while the others may be in a collective.
+void abort_job(const char *format, int code) {
+  PetscMPIInt rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  std::fprintf(stderr, format, rank);
+  std::fflush(stderr);
+  MPI_Abort(MPI_COMM_WORLD, code);
+}
+
 bool is_case_file(const char *arg) {
   if (!arg || arg[0] == '-') return false;
   const std::size_t n = std::strlen(arg);
@@ -532,15 +542,10 @@ int run(int argc, char **argv) {
     ierr = run_case(PETSC_COMM_WORLD, case_file, pargc, pargv, status);
   } catch (const std::bad_alloc &) {
     // Possibly on one rank only, with the others in a collective: abort the job.
-    PetscMPIInt rank = 0;
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-    std::fprintf(stderr,
-                 "thinshell: error: out of memory on rank %d (std::bad_alloc) during setup; try a "
-                 "coarser mesh, more ranks on more machines, or the iterative solver (-solver "
-                 "iterative)\n",
-                 rank);
-    std::fflush(stderr);
-    MPI_Abort(MPI_COMM_WORLD, 1);
+    abort_job("thinshell: error: out of memory on rank %d (std::bad_alloc) during setup; try a "
+              "coarser mesh, more ranks on more machines, or the iterative solver (-solver "
+              "iterative)\n",
+              1);
     return 1;
   }
   PetscPopErrorHandler();
@@ -561,17 +566,10 @@ int run(int argc, char **argv) {
     std::fflush(stderr);
     PetscMPIInt size = 1;
     MPI_Comm_size(MPI_COMM_WORLD, &size);
-    if (size > 1 && !all_ranks_failed(exit_comm, 10.0)) {
-      PetscMPIInt rank = 0;
-      MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-      std::fprintf(stderr,
-                   "thinshell: the error above stopped rank %d while other ranks went on (they "
-                   "did not reach it within 10 s): aborting the job; the files saved before are "
-                   "intact\n",
-                   rank);
-      std::fflush(stderr);
-      MPI_Abort(MPI_COMM_WORLD, ierr == PETSC_ERR_USER_INPUT ? 2 : 1);
-    }
+    if (size > 1 && !all_ranks_failed(exit_comm, 10.0))
+      abort_job("thinshell: the error above stopped rank %d while other ranks went on (they did "
+                "not reach it within 10 s): aborting the job; the files saved before are intact\n",
+                ierr == PETSC_ERR_USER_INPUT ? 2 : 1);
     // Unused-option warnings at finalize would only repeat the error.
     PetscOptionsSetValue(nullptr, "-options_left", "0");
   }

@@ -110,17 +110,17 @@ msh_check::ElementType element_type(int type) {
 }
 
 // Before a .geo is meshed: a finite geometry within kMaxCoordinate, and at -mesh_size h an
-// extent of at most kMaxExtentPerSize h.
-void check_geometry(const std::string &path, double mesh_size) {
+// extent of at most kMaxExtentPerSize h. Returns the extent (0: no entities or an empty box).
+double check_geometry(const std::string &path, double mesh_size) {
   double lo[3], hi[3];
   try {
     gmsh::model::getBoundingBox(-1, -1, lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
   } catch (...) {
-    return; // no entities: "no triangles" below
+    return 0; // no entities: "no triangles" below
   }
   double extent = 0;
   for (int d = 0; d < 3; ++d) {
-    if (lo[d] > hi[d]) return; // an empty box
+    if (lo[d] > hi[d]) return 0; // an empty box
     if (!(std::fabs(lo[d]) <= kMaxCoordinate && std::fabs(hi[d]) <= kMaxCoordinate))
       throw MeshError("mesh file '" + path + "': the geometry spans " + point_text(lo) + " to " +
                       point_text(hi) + ", beyond +-" + fmt_g(kMaxCoordinate) +
@@ -132,6 +132,7 @@ void check_geometry(const std::string &path, double mesh_size) {
                     fmt_g(mesh_size / extent) + " of the geometry's extent " + fmt_g(extent) +
                     ": gmsh would make more than " + fmt_g(kMaxExtentPerSize * kMaxExtentPerSize) +
                     " triangles; give a size above " + fmt_g(extent / kMaxExtentPerSize));
+  return extent;
 }
 
 // gmsh's memory for a triangle while it meshes a surface (a .geo of the unit square at 5.8e5
@@ -141,17 +142,10 @@ constexpr double kGmshBytesPerTriangle = 800;
 // checked: the coarse trial mesh of the check would cost more than it saves.
 constexpr double kCheckedExtentPerSize = 1e3;
 
-// Before a .geo is meshed at the uniform size h: whether gmsh could make that mesh in
-// memory_bytes. Its triangles, about area / (sqrt(3)/4 h^2), from the area of a coarse trial mesh
-// (sizes of the extent / 40, removed after).
-void check_mesh_memory(const std::string &path, double h, double memory_bytes) {
-  double lo[3], hi[3];
-  try {
-    gmsh::model::getBoundingBox(-1, -1, lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
-  } catch (...) {
-    return;
-  }
-  const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+// Before a .geo of the given extent (check_geometry) is meshed at the uniform size h: whether
+// gmsh could make that mesh in memory_bytes. Its triangles, about area / (sqrt(3)/4 h^2), from
+// the area of a coarse trial mesh (sizes of the extent / 40, removed after).
+void check_mesh_memory(const std::string &path, double extent, double h, double memory_bytes) {
   if (!(h > 0 && memory_bytes > 0 && extent > kCheckedExtentPerSize * h)) return;
   gmsh::option::setNumber("Mesh.MeshSizeMax", extent / 40);
   gmsh::model::mesh::generate(2);
@@ -254,13 +248,13 @@ SurfaceMesh read_mesh(const std::string &path, const MeshReadOptions &opts) {
     if (ext == ".geo") {
       const SizeField *sf =
           opts.size_field && !opts.size_field->empty() ? opts.size_field : nullptr;
-      check_geometry(path, sf ? sf->min() : opts.mesh_size);
+      const double extent = check_geometry(path, sf ? sf->min() : opts.mesh_size);
       if (opts.mesh_size > 0 || sf) {
         gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
         gmsh::option::setNumber("Mesh.MeshSizeMax", sf ? sf->max() : opts.mesh_size);
         gmsh::option::setNumber("Mesh.MeshSizeMin", 0);
       }
-      if (!sf) check_mesh_memory(path, opts.mesh_size, opts.memory_bytes);
+      if (!sf) check_mesh_memory(path, extent, opts.mesh_size, opts.memory_bytes);
       if (sf) {
         // The field alone: no size from the curves' lengths or curvature (gmsh's defaults).
         gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 0);

@@ -11,19 +11,20 @@ namespace {
 volatile std::sig_atomic_t g_signal = 0;
 volatile std::sig_atomic_t g_setup = 1; // until the output folder is open: end at once
 
+/// Write a constant string to stderr (async-signal-safe).
+void say(const char *text) {
+  std::size_t n = 0;
+  while (text[n])
+    ++n;
+  const ssize_t ignored = write(STDERR_FILENO, text, n);
+  (void)ignored;
+}
+
 /// End the process now (async-signal-safe: write and _exit only).
 [[noreturn]] void end_in_setup(int sig) {
-  const char *msg =
-      sig == SIGINT
-          ? "thinshell: interrupted by SIGINT during the setup (mesh, partition, assembly "
-            "plan): nothing was solved or saved\n"
-          : "thinshell: interrupted by SIGTERM during the setup (mesh, partition, assembly "
-            "plan): nothing was solved or saved\n";
-  std::size_t n = 0;
-  while (msg[n])
-    ++n;
-  const ssize_t ignored = write(STDERR_FILENO, msg, n);
-  (void)ignored;
+  say("thinshell: interrupted by ");
+  say(sig == SIGINT ? "SIGINT" : "SIGTERM"); // the only two handled
+  say(" during the setup (mesh, partition, assembly plan): nothing was solved or saved\n");
   _exit(128 + sig); // as a shell reports a process killed by the signal
 }
 

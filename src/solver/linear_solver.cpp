@@ -133,7 +133,8 @@ PetscErrorCode LinearSolver::set_defaults(KSP ksp, const Case &c, const Assemble
       in.steps = arclength ? 1 : c.steps.steps;
       const SolveTimePrediction t = predict_solve_time(in);
       const bool faster = t.iterative < kIterativeMargin * t.direct;
-      const bool quick = t.direct * (arclength ? c.steps.steps : 1) < kDirectSeconds; // all
+      // quick: the whole run's direct time (arc-length: up to its bound on steps).
+      const bool quick = t.direct * (arclength ? c.steps.steps : 1) < kDirectSeconds;
       direct_ = fits && (wants_inertia || quick || !faster);
       why << "; predicted solve time" << (arclength ? " a step" : "") << " direct "
           << fmt_g(t.direct) << " s, iterative " << fmt_g(t.iterative) << " s ("

@@ -25,18 +25,20 @@ set(CHECK_OUT ${THINSHELL_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_output.py)
 set(CHECK_EQ ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_equilibrium.py)
 set(CHECK_DRIFT ${THINSHELL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_drift.py)
 # A case file's reference is for the case as written: a load changed on the command line leaves
-# it uncompared (summary.json without reference_*), unless -reference_value comes with it; a
-# finer mesh keeps it.
+# it uncompared (summary.json without reference_*), unless -reference_value comes with it (twice
+# the load: twice the case's value, met within 5 % at h = 0.05: +3.6 %); another mesh size and two load steps keep it.
 thinshell_test(reference_changed_case
   ARGS ${PROJECT_SOURCE_DIR}/examples/plate_clamped.yaml -mesh_size 0.1 -load_pressure 2e-4
   OUTPUT ${RUN}/reference_changed_case LABELS solver TIMEOUT 60
   MATCH "probe center: u_z = [^\n]*. not compared with the case file's reference 1.26532e-06: it is for the case as written, which -load_pressure changes"
-  REJECT "relative error")
+  REJECT "relative error"
+  CHECK reference ${CHECK_REF} ${RUN}/reference_changed_case --none)
 thinshell_test(reference_changed_case_given
-  ARGS ${PROJECT_SOURCE_DIR}/examples/plate_clamped.yaml -mesh_size 0.1 -load_pressure 2e-4
+  ARGS ${PROJECT_SOURCE_DIR}/examples/plate_clamped.yaml -mesh_size 0.05 -load_pressure 2e-4
        -reference_value 2.53064e-06
   OUTPUT ${RUN}/reference_changed_case_given LABELS solver TIMEOUT 60
-  MATCH "probe center: u_z = [^\n]*, reference 2.53064e-06 [^\n]*relative error [-+]")
+  MATCH "probe center: u_z = [^\n]*, reference 2.53064e-06 [^\n]*relative error [-+]"
+  CHECK reference ${CHECK_REF} ${RUN}/reference_changed_case_given 0.05)
 thinshell_test(reference_same_case
   ARGS ${PROJECT_SOURCE_DIR}/examples/plate_clamped.yaml -mesh_size 0.1 -load_steps 2
   OUTPUT ${RUN}/reference_same_case LABELS solver TIMEOUT 60

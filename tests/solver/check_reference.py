@@ -2,6 +2,7 @@
 """Check a run's summary.json: converged, and the reference probe within a relative tolerance.
 
 usage: check_reference.py OUTPUT_DIR TOLERANCE
+       check_reference.py OUTPUT_DIR --none    converged, and no reference comparison at all
 """
 import json
 import math
@@ -11,14 +12,21 @@ import sys
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
-    folder, tol = sys.argv[1], float(sys.argv[2])
+    folder = sys.argv[1]
     with open(f"{folder}/summary.json") as f:
         s = json.load(f)
     if not s.get("converged"):
         sys.exit(f"{folder}: the run did not converge: {s.get('message')}")
     extra = s.get("extra", {})
+    if sys.argv[2] == "--none":
+        found = sorted(k for k in extra if k.startswith("reference_"))
+        if found:
+            sys.exit(f"{folder}: summary.json compares with a reference: {found}")
+        print(f"{s['case']}: converged, no reference comparison in summary.json")
+        return
     if "reference_relative_error" not in extra:
         sys.exit(f"{folder}: summary.json has no reference comparison (-reference_probe)")
+    tol = float(sys.argv[2])
     err = extra["reference_relative_error"]
     computed, ref = extra["reference_computed"], extra["reference_value"]
     print(f"{s['case']} on {s['ranks']} rank(s), {s['mesh']['unknowns']} unknowns: "

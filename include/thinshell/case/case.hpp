@@ -198,7 +198,7 @@ struct Reference {
   double value = 0.0; ///< -reference_value
   std::string source; ///< -reference_source: where the value comes from (free text)
   /// The command-line option that changes the case the case file's value was given for (its
-  /// load, material, sections, supports or mesh file): the value is then not compared. ""
+  /// loads, materials, sections, supports or imperfection): the value is then not compared. ""
   /// when it applies (or -reference_value is on the command line too).
   std::string changed_by;
   bool active() const { return !probe.empty(); }
